@@ -1,0 +1,38 @@
+# uavm — a Lua-scriptable mission engine that guides a multirotor through a window
+# into a building and along the walls of its rooms.
+cmake_minimum_required(VERSION 3.16)
+project(uavm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UAVM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(UAVM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(UAVM_WERROR "Treat compiler warnings as errors" OFF)
+option(UAVM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(UAVM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(UAVM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_subdirectory(engine)
+add_subdirectory(drivers)
+add_subdirectory(examples)
+if(UAVM_BUILD_TESTS OR UAVM_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

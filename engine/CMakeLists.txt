@@ -1,0 +1,18 @@
+# The engine core: perception, estimation and planning. Eigen only: no Lua, no LCM, no I/O.
+add_library(uavm_engine STATIC
+  perception/laser_scan.cc
+  perception/successive_edge_following.cc
+  perception/iterative_end_point_fit.cc
+  perception/lidar_window_detector.cc
+  perception/depth_window_detector.cc
+  estimation/window_kalman_filter.cc
+  estimation/window_estimator.cc
+  estimation/median_filter.cc
+  estimation/altitude_filter.cc
+  planning/trajectory.cc
+  planning/flythrough_goals.cc
+  planning/wall_following.cc
+)
+target_include_directories(uavm_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavm_engine PUBLIC Eigen3::Eigen)
+set_target_properties(uavm_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

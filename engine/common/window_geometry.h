@@ -1,0 +1,36 @@
+// window_geometry.h — A rectangular window in a vertical wall, and what is known a priori.
+//
+// A window is the thesis' state (3.25) read as geometry: centre C, yaw phi of its normal
+// (rotation about z of the normal's xy projection), width w and height h. Windows are
+// assumed vertical and untilted (thesis 3.3.2). Which way the normal points is a
+// convention of the estimate; "left" and "right" are as seen looking along the normal.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace uavm {
+
+struct WindowGeometry {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // [m] world frame
+  double yaw = 0.0;     // [rad] phi: direction of the normal in the xy-plane
+  double width = 0.0;   // [m] w
+  double height = 0.0;  // [m] h
+
+  Eigen::Vector2d Normal2D() const { return {std::cos(yaw), std::sin(yaw)}; }
+  // Unit vector along the window's horizontal edge, to the left when looking along
+  // the normal.
+  Eigen::Vector2d Left2D() const { return {-std::sin(yaw), std::cos(yaw)}; }
+  Eigen::Vector2d LeftEdge2D() const { return center.head<2>() + 0.5 * width * Left2D(); }
+  Eigen::Vector2d RightEdge2D() const { return center.head<2>() - 0.5 * width * Left2D(); }
+};
+
+// What is known of a building's windows before flight (thesis 3.2.3): sizes and the
+// altitude of their centres, in the frame the UAV altitude is estimated in.
+struct AprioriWindow {
+  double width = 0.0;     // [m] w_w
+  double height = 0.0;    // [m] w_h
+  double altitude = 0.0;  // [m] c_z of the window centre
+};
+
+}  // namespace uavm

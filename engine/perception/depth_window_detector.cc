@@ -1,0 +1,463 @@
+// depth_window_detector.cc — Surface labelling, enclosed-hole search and rectangle fit.
+#include "engine/perception/depth_window_detector.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace uavm {
+
+const char* ToString(DepthRejection r) {
+  switch (r) {
+    case DepthRejection::kNone: return "none";
+    case DepthRejection::kEmpty: return "image width or height <= 0";
+    case DepthRejection::kSizeMismatch: return "depth array size != width * height";
+    case DepthRejection::kTooLarge: return "image larger than 4096 x 4096";
+    case DepthRejection::kBadIntrinsics: return "intrinsics must be finite with fx, fy > 0";
+    case DepthRejection::kBadPose: return "camera pose must be finite";
+  }
+  return "unknown";
+}
+
+CameraIntrinsics CameraIntrinsics::FromFov(int width, int height, double hfov_rad) {
+  CameraIntrinsics k;
+  k.fx = k.fy = 0.5 * width / std::tan(0.5 * hfov_rad);
+  k.cx = 0.5 * (width - 1);
+  k.cy = 0.5 * (height - 1);
+  return k;
+}
+
+CameraPose CameraPose::FromUav(const Pose& uav, const Eigen::Vector3d& offset) {
+  const Eigen::Matrix3d r_world_body =
+      (Eigen::AngleAxisd(uav.yaw, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(uav.pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(uav.roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  Eigen::Matrix3d r_body_optical;  // columns: optical x, y, z in the body frame
+  r_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  CameraPose p;
+  p.rotation = r_world_body * r_body_optical;
+  p.position = uav.position + r_world_body * offset;
+  return p;
+}
+
+DepthWindowDetector::DepthWindowDetector(const DepthDetectorParams& params) : params_(params) {
+  queue_.reserve(160 * 90);
+  region_pixels_.reserve(160 * 90);
+  regions_.reserve(256);
+  frame_points_.reserve(4096);
+}
+
+void DepthWindowDetector::Downsample(const DepthImage& image, const CameraIntrinsics& k) {
+  const int f = std::max(1, image.width / std::max(1, params_.working_width));
+  w_ = image.width / f;
+  h_ = image.height / f;
+  fx_ = k.fx / f;
+  fy_ = k.fy / f;
+  cx_ = (k.cx + 0.5) / f - 0.5;
+  cy_ = (k.cy + 0.5) / f - 0.5;
+  d_.assign(static_cast<std::size_t>(w_) * h_, 0.0f);
+  const float lo = static_cast<float>(params_.min_depth), hi = static_cast<float>(params_.max_depth);
+  for (int y = 0; y < h_; ++y) {
+    for (int x = 0; x < w_; ++x) {
+      // Nearest valid return of the block: a surface pixel wins over a hole pixel, so
+      // downsampling can shrink a hole but never enlarge it.
+      float best = std::numeric_limits<float>::infinity();
+      for (int by = 0; by < f; ++by) {
+        const float* row = &image.depth[static_cast<std::size_t>(y * f + by) * image.width + x * f];
+        for (int bx = 0; bx < f; ++bx) {
+          const float v = row[bx];
+          if (v >= lo && v <= hi && v < best) best = v;  // NaN fails every comparison
+        }
+      }
+      d_[static_cast<std::size_t>(y) * w_ + x] = std::isfinite(best) ? best : 0.0f;
+    }
+  }
+}
+
+void DepthWindowDetector::LabelSurfaces() {
+  const int n = w_ * h_;
+  label_.assign(n, -1);
+  surface_size_.clear();
+  surface_box_.clear();
+  const double abs_t = params_.continuity_abs, rel_t = params_.continuity_rel;
+  for (int start = 0; start < n; ++start) {
+    if (d_[start] <= 0.0f || label_[start] >= 0) continue;
+    const int id = static_cast<int>(surface_size_.size());
+    Box box{w_, -1, h_, -1};
+    int size = 0;
+    queue_.clear();
+    queue_.push_back(start);
+    label_[start] = id;
+    for (std::size_t qi = 0; qi < queue_.size(); ++qi) {
+      const int p = queue_[qi];
+      const int x = p % w_, y = p / w_;
+      ++size;
+      box.min_x = std::min(box.min_x, x);
+      box.max_x = std::max(box.max_x, x);
+      box.min_y = std::min(box.min_y, y);
+      box.max_y = std::max(box.max_y, y);
+      const float dp = d_[p];
+      const int nbr[4] = {x > 0 ? p - 1 : -1, x + 1 < w_ ? p + 1 : -1, y > 0 ? p - w_ : -1,
+                          y + 1 < h_ ? p + w_ : -1};
+      for (int q : nbr) {
+        if (q < 0 || label_[q] >= 0 || d_[q] <= 0.0f) continue;
+        const double dq = d_[q];
+        if (std::abs(dq - dp) < abs_t + rel_t * std::min<double>(dp, dq)) {
+          label_[q] = id;
+          queue_.push_back(q);
+        }
+      }
+    }
+    surface_size_.push_back(size);
+    surface_box_.push_back(box);
+  }
+  MergeCoplanarSurfaces();
+}
+
+// Close to a window the wall beside it can fall apart into pieces the image does not
+// connect (the two jambs, with the lintel and sill out of view). Pieces of one plane
+// are one wall: merge planar surfaces whose planes agree.
+void DepthWindowDetector::MergeCoplanarSurfaces() {
+  const int m = static_cast<int>(surface_size_.size());
+  using Plane = SurfacePlane;
+  planes_.assign(m, {});
+  sums_.assign(m, {});
+  const int n = w_ * h_;
+  const int min_px = std::max(4, params_.min_surface_pixels / 4);
+  for (int p = 0; p < n; ++p) {
+    const int l = label_[p];
+    if (l < 0 || surface_size_[l] < min_px) continue;
+    const Eigen::Vector3d q = static_cast<double>(d_[p]) * Ray(p % w_, p / w_);
+    sums_[l].s += q;
+    sums_[l].ss += q * q.transpose();
+    ++sums_[l].count;
+  }
+  for (int l = 0; l < m; ++l) {
+    if (sums_[l].count < min_px) continue;
+    const Eigen::Vector3d mean = sums_[l].s / sums_[l].count;
+    const Eigen::Matrix3d cov = sums_[l].ss / sums_[l].count - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    planes_[l].mean = mean;
+    planes_[l].normal = es.eigenvectors().col(0);
+    planes_[l].planar = std::sqrt(std::max(0.0, es.eigenvalues()(0))) < params_.max_plane_rms;
+  }
+  parent_.resize(m);
+  for (int l = 0; l < m; ++l) parent_[l] = l;
+  auto find = [&](int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  };
+  bool merged = false;
+  for (int a = 0; a < m; ++a) {
+    if (!planes_[a].planar) continue;
+    for (int b = a + 1; b < m; ++b) {
+      if (!planes_[b].planar) continue;
+      const Plane& pa = planes_[a];
+      const Plane& pb = planes_[b];
+      const bool parallel = std::abs(pa.normal.dot(pb.normal)) > std::cos(0.1);
+      const Eigen::Vector3d d = pb.mean - pa.mean;
+      if (parallel && std::abs(pa.normal.dot(d)) < params_.coplanar_tol &&
+          std::abs(pb.normal.dot(d)) < params_.coplanar_tol) {
+        const int ra = find(a), rb = find(b);
+        if (ra != rb) {
+          parent_[rb] = ra;
+          merged = true;
+        }
+      }
+    }
+  }
+  if (!merged) return;
+  for (int l = 0; l < m; ++l) {
+    const int r = find(l);
+    if (r == l) continue;
+    surface_size_[r] += surface_size_[l];
+    surface_size_[l] = 0;
+    Box& br = surface_box_[r];
+    const Box& bl = surface_box_[l];
+    br.min_x = std::min(br.min_x, bl.min_x);
+    br.max_x = std::max(br.max_x, bl.max_x);
+    br.min_y = std::min(br.min_y, bl.min_y);
+    br.max_y = std::max(br.max_y, bl.max_y);
+  }
+  for (int p = 0; p < n; ++p)
+    if (label_[p] >= 0) label_[p] = find(label_[p]);
+}
+
+bool DepthWindowDetector::Detect(const DepthImage& image, const CameraIntrinsics& k,
+                                 const CameraPose& pose, std::vector<DepthWindowDetection>* out) {
+  out->clear();
+  ++stats_.frames;
+  DepthRejection rej = DepthRejection::kNone;
+  if (image.width <= 0 || image.height <= 0) {
+    rej = DepthRejection::kEmpty;
+  } else if (image.width > 4096 || image.height > 4096) {
+    rej = DepthRejection::kTooLarge;
+  } else if (image.depth.size() != static_cast<std::size_t>(image.width) * image.height) {
+    rej = DepthRejection::kSizeMismatch;
+  } else if (!std::isfinite(k.fx) || !std::isfinite(k.fy) || !std::isfinite(k.cx) ||
+             !std::isfinite(k.cy) || k.fx <= 0.0 || k.fy <= 0.0) {
+    rej = DepthRejection::kBadIntrinsics;
+  } else if (!pose.rotation.allFinite() || !pose.position.allFinite()) {
+    rej = DepthRejection::kBadPose;
+  }
+  if (rej != DepthRejection::kNone) {
+    ++stats_.frames_rejected;
+    stats_.last_rejection = rej;
+    return false;
+  }
+  pose_ = pose;
+  Downsample(image, k);
+  LabelSurfaces();
+  mark_.assign(static_cast<std::size_t>(w_) * h_, 0);
+  stamp_ = 0;
+  for (int s = 0; s < static_cast<int>(surface_size_.size()); ++s) {
+    if (surface_size_[s] < params_.min_surface_pixels) continue;
+    FindHoles(s, out);
+    if (static_cast<int>(out->size()) >= params_.max_detections) break;
+  }
+  return true;
+}
+
+void DepthWindowDetector::FindHoles(int surface, std::vector<DepthWindowDetection>* out) {
+  const Box& b = surface_box_[surface];
+  regions_.clear();
+  region_pixels_.clear();
+  // Region stamps are unique across the frame: a pixel stamped above `base` belongs to a
+  // region of this surface already; one claimed by an earlier surface is claimed again.
+  const int base = stamp_;
+  for (int y = b.min_y; y <= b.max_y; ++y) {
+    for (int x = b.min_x; x <= b.max_x; ++x) {
+      const int start = y * w_ + x;
+      if (label_[start] == surface || mark_[start] > base) continue;
+      Region r;
+      r.first = static_cast<int>(region_pixels_.size());
+      r.min_x = r.max_x = x;
+      r.min_y = r.max_y = y;
+      const int stamp = ++stamp_;
+      queue_.clear();
+      queue_.push_back(start);
+      mark_[start] = stamp;
+      for (std::size_t qi = 0; qi < queue_.size(); ++qi) {
+        const int p = queue_[qi];
+        const int px = p % w_, py = p / w_;
+        region_pixels_.push_back(p);
+        r.min_x = std::min(r.min_x, px);
+        r.max_x = std::max(r.max_x, px);
+        r.min_y = std::min(r.min_y, py);
+        r.max_y = std::max(r.max_y, py);
+        if (px == 0) r.border_left = true;
+        if (px == w_ - 1) r.border_right = true;
+        if (py == 0) r.border_top = true;
+        if (py == h_ - 1) r.border_bottom = true;
+        // Reaching the box edge away from the image border: not enclosed by the surface.
+        if ((px == b.min_x && px > 0) || (px == b.max_x && px < w_ - 1) ||
+            (py == b.min_y && py > 0) || (py == b.max_y && py < h_ - 1))
+          r.enclosed = false;
+        const int nbr[4] = {px > b.min_x ? p - 1 : -1, px < b.max_x ? p + 1 : -1,
+                            py > b.min_y ? p - w_ : -1, py < b.max_y ? p + w_ : -1};
+        for (int q : nbr) {
+          if (q < 0 || label_[q] == surface || mark_[q] == stamp) continue;
+          mark_[q] = stamp;
+          queue_.push_back(q);
+        }
+      }
+      r.count = static_cast<int>(region_pixels_.size()) - r.first;
+      regions_.push_back(r);
+    }
+  }
+  for (const Region& r : regions_) {
+    if (!r.enclosed || r.count < params_.min_hole_pixels) continue;
+    ++stats_.candidates;
+    DepthWindowDetection det;
+    if (Examine(surface, r, &det)) {
+      out->push_back(det);
+      if (static_cast<int>(out->size()) >= params_.max_detections) return;
+    }
+  }
+}
+
+bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetection* det) {
+  const int stamp = mark_[region_pixels_[r.first]];
+  // 1. The wall around the hole: surface pixels within frame_ring of it, fitted by a plane.
+  frame_points_.clear();
+  const int ring = std::max(1, params_.frame_ring);
+  const int frame_stamp = -stamp;  // negative stamps mark frame pixels of this region
+  for (int i = 0; i < r.count; ++i) {
+    const int p = region_pixels_[r.first + i];
+    const int px = p % w_, py = p / w_;
+    for (int dy = -ring; dy <= ring; ++dy) {
+      const int y = py + dy;
+      if (y < 0 || y >= h_) continue;
+      for (int dx = -ring; dx <= ring; ++dx) {
+        const int x = px + dx;
+        if (x < 0 || x >= w_) continue;
+        const int q = y * w_ + x;
+        if (label_[q] != surface || mark_[q] == frame_stamp) continue;
+        mark_[q] = frame_stamp;
+        frame_points_.push_back(static_cast<double>(d_[q]) * Ray(x, y));
+      }
+    }
+  }
+  if (frame_points_.size() < 10) {
+    ++stats_.rejected_plane;
+    return false;
+  }
+  auto fit = [&](Eigen::Vector3d* mean, Eigen::Vector3d* normal, double max_residual) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    int used = 0;
+    for (const auto& p : frame_points_) {
+      if (max_residual < std::numeric_limits<double>::infinity() &&
+          std::abs(normal->dot(p - *mean)) > max_residual)
+        continue;
+      m += p;
+      ++used;
+    }
+    if (used < 10) return std::numeric_limits<double>::infinity();
+    m /= used;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : frame_points_) {
+      if (max_residual < std::numeric_limits<double>::infinity() &&
+          std::abs(normal->dot(p - *mean)) > max_residual)
+        continue;
+      cov += (p - m) * (p - m).transpose();
+    }
+    cov /= used;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    *mean = m;
+    *normal = es.eigenvectors().col(0);
+    return std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+  };
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();
+  double rms = fit(&mean, &n, std::numeric_limits<double>::infinity());
+  if (rms > params_.max_plane_rms && std::isfinite(rms)) {
+    // A window reveal or a sill leaks into the band: refit without the outliers.
+    rms = fit(&mean, &n, std::max(2.0 * rms, 0.03));
+  }
+  if (!(rms <= params_.max_plane_rms)) {
+    ++stats_.rejected_plane;
+    return false;
+  }
+  if (n.dot(mean) < 0.0) n = -n;  // away from the camera
+  const double c = n.dot(mean);
+
+  // 2. A hole, not a protrusion: its pixels lie behind the wall plane (or show nothing).
+  int behind = 0;
+  for (int i = 0; i < r.count; ++i) {
+    const int p = region_pixels_[r.first + i];
+    const double d = d_[p];
+    if (d <= 0.0) {
+      ++behind;
+      continue;
+    }
+    const double nr = n.dot(Ray(p % w_, p / w_));
+    const double plane_depth = nr > 1e-6 ? c / nr : std::numeric_limits<double>::infinity();
+    if (d > plane_depth + params_.behind_margin) ++behind;
+  }
+  if (behind < params_.min_behind_fraction * r.count) {
+    ++stats_.rejected_not_behind;
+    return false;
+  }
+
+  // 3. The rectangle in the wall plane (world frame, vertical window assumed).
+  const Eigen::Matrix3d& rot = pose_.rotation;
+  const Eigen::Vector3d cam = pose_.position;
+  const Eigen::Vector3d n_w = rot * n;
+  const Eigen::Vector3d p0 = rot * mean + cam;
+  Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(n_w);
+  if (left.norm() < 0.3) {  // a floor or ceiling opening, not a window
+    ++stats_.rejected_plane;
+    return false;
+  }
+  left.normalize();
+  const Eigen::Vector3d up = n_w.cross(left).normalized();
+  auto plane_coords = [&](int x, int y, Eigen::Vector2d* ab) {
+    const Eigen::Vector3d dir = rot * Ray(x, y);
+    const double denom = n_w.dot(dir);
+    if (denom <= 1e-9) return false;
+    const double t = n_w.dot(p0 - cam) / denom;
+    const Eigen::Vector3d q = cam + t * dir - p0;
+    *ab = Eigen::Vector2d(left.dot(q), up.dot(q));
+    return true;
+  };
+  double a_min = std::numeric_limits<double>::infinity(), a_max = -a_min, b_min = a_min, b_max = -a_min;
+  for (int i = 0; i < r.count; ++i) {
+    const int p = region_pixels_[r.first + i];
+    Eigen::Vector2d ab;
+    if (!plane_coords(p % w_, p / w_, &ab)) continue;
+    a_min = std::min(a_min, ab.x());
+    a_max = std::max(a_max, ab.x());
+    b_min = std::min(b_min, ab.y());
+    b_max = std::max(b_max, ab.y());
+  }
+  if (!(a_max > a_min && b_max > b_min)) {
+    ++stats_.rejected_size;
+    return false;
+  }
+  // Outermost hole pixels sit half a pixel inside the true edge on average.
+  const int xc = (r.min_x + r.max_x) / 2, yc = (r.min_y + r.max_y) / 2;
+  Eigen::Vector2d c0, cx1, cy1;
+  double fa = 0.0, fb = 0.0;
+  if (plane_coords(xc, yc, &c0) && plane_coords(xc + 1, yc, &cx1) && plane_coords(xc, yc + 1, &cy1)) {
+    fa = (cx1 - c0).norm();
+    fb = (cy1 - c0).norm();
+  }
+  a_min -= 0.5 * fa;
+  a_max += 0.5 * fa;
+  b_min -= 0.5 * fb;
+  b_max += 0.5 * fb;
+
+  // 4. The region must fill its rectangle.
+  int in_rect = 0, in_rect_hole = 0;
+  for (int y = r.min_y; y <= r.max_y; ++y) {
+    for (int x = r.min_x; x <= r.max_x; ++x) {
+      Eigen::Vector2d ab;
+      if (!plane_coords(x, y, &ab)) continue;
+      if (ab.x() < a_min + fa || ab.x() > a_max - fa || ab.y() < b_min + fb || ab.y() > b_max - fb) continue;
+      ++in_rect;
+      if (mark_[y * w_ + x] == stamp) ++in_rect_hole;
+    }
+  }
+  if (in_rect == 0 || in_rect_hole < params_.min_fill * in_rect) {
+    ++stats_.rejected_fill;
+    return false;
+  }
+
+  det->valid.left = !r.border_left;
+  det->valid.right = !r.border_right;
+  det->valid.top = !r.border_top;
+  det->valid.bottom = !r.border_bottom;
+  const double width = a_max - a_min, height = b_max - b_min;
+  if (4 - det->valid.Count() > params_.max_invalid_edges || width < params_.min_size ||
+      height < params_.min_size) {
+    ++stats_.rejected_size;
+    return false;
+  }
+  if (!params_.apriori_sizes.empty()) {
+    const double tol = params_.apriori_tol;
+    bool fits = false;
+    for (const Eigen::Vector2d& s : params_.apriori_sizes) {
+      const bool w_ok = (det->valid.left && det->valid.right) ? std::abs(width - s.x()) < tol : width < s.x() + tol;
+      const bool h_ok = (det->valid.top && det->valid.bottom) ? std::abs(height - s.y()) < tol : height < s.y() + tol;
+      fits = fits || (w_ok && h_ok);
+    }
+    if (!fits) {
+      ++stats_.rejected_apriori;
+      return false;
+    }
+  }
+  auto corner = [&](double a, double b) -> Eigen::Vector3d { return p0 + a * left + b * up; };
+  det->corners[DepthWindowDetection::kTopLeft] = corner(a_max, b_max);
+  det->corners[DepthWindowDetection::kTopRight] = corner(a_min, b_max);
+  det->corners[DepthWindowDetection::kBottomRight] = corner(a_min, b_min);
+  det->corners[DepthWindowDetection::kBottomLeft] = corner(a_max, b_min);
+  det->center = corner(0.5 * (a_min + a_max), 0.5 * (b_min + b_max));
+  det->normal = n_w.normalized();
+  det->distance = (det->center - cam).norm();
+  det->width = width;
+  det->height = height;
+  return true;
+}
+
+}  // namespace uavm

@@ -1,0 +1,62 @@
+// edge_candidates.h — Window edge candidates found in a scan, and the scan segments.
+//
+// Candidates come from two places (thesis 3.2.1): range jumps found by the modified
+// Successive Edge Following (start and end edges), and corners sticking out towards
+// the UAV found by Iterative End-Point Fit. Each remembers how long the wall segment it
+// belongs to is, which the standalone detector (Alg. 4) uses to reject noise.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "engine/perception/laser_scan.h"
+
+namespace uavm {
+
+enum class EdgeKind : std::uint8_t {
+  kStartEdge,  // eq. 3.3: the next range is farther by more than d_thr
+  kEndEdge,    // eq. 3.4: the previous range was farther by more than d_thr
+  kCorner,     // Alg. 2: an IEPF split point on the UAV's side of its chord
+};
+const char* ToString(EdgeKind kind);
+
+struct EdgeCandidate {
+  int beam = -1;                                  // index into the scan
+  EdgeKind kind = EdgeKind::kStartEdge;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // [m] UAV frame
+  double range = 0.0;                             // [m] |point|
+  int segment_beams = 0;  // beams in the longest final IEPF segment ending at this beam
+};
+
+// Beams first, first+1, ..., first+count-1, modulo the scan size on a circular scan.
+struct ScanSegment {
+  int first = 0;
+  int count = 0;
+  int last(int n) const { return (first + count - 1) % n; }
+};
+
+// Algorithm 1, Modified Successive Edge Following. Appends start/end edges to `edges`
+// and writes the segments between range jumps to `segments` (cleared first). Segments
+// may wrap around the array end of a circular scan; their end points always have a
+// return, interior beams may not. A circular scan without any jump is one segment.
+// With sub_beam_edges the edge point is moved along the wall to half a beam towards
+// the gap (the expected position of the true edge); `beam` stays the beam it came from.
+void SuccessiveEdgeFollowing(const PreparedScan& scan, double d_thr, bool sub_beam_edges,
+                             std::vector<EdgeCandidate>* edges,
+                             std::vector<ScanSegment>* segments);
+
+// Algorithm 2, Iterative End-Point Fit with corner detection. Splits every segment at
+// its point farthest from the chord while that distance exceeds d_thr; split points on
+// the UAV's side of the chord are appended to `edges` as corners. The final segments go
+// to `leaves` (cleared first); `stack` is scratch space. Beams without return inside a
+// segment are ignored.
+void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
+                          double d_thr, std::vector<EdgeCandidate>* edges,
+                          std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack);
+
+// Sets segment_beams of every candidate from the final segments.
+void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
+                          std::vector<EdgeCandidate>* edges);
+
+}  // namespace uavm

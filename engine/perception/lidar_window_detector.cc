@@ -1,0 +1,211 @@
+// lidar_window_detector.cc — Algorithms 3 and 4 and SPACE_IS_EMPTY on top of SEF + IEPF.
+#include "engine/perception/lidar_window_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace uavm {
+
+LidarWindowDetector::LidarWindowDetector(const LidarDetectorParams& params) : params_(params) {
+  candidates_.reserve(256);
+  sef_segments_.reserve(256);
+  leaves_.reserve(512);
+  stack_.reserve(128);
+  standalone_.reserve(64);
+}
+
+bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
+  ++stats_.scans;
+  candidates_.clear();
+  sef_segments_.clear();
+  leaves_.clear();
+  const ScanRejection r = PrepareScan(scan, params_.limits, &scan_, &stats_.beams);
+  if (r != ScanRejection::kNone) {
+    ++stats_.scans_rejected;
+    stats_.last_rejection = r;
+    return false;
+  }
+  SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
+  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_);
+  AssignSegmentLengths(scan_, leaves_, &candidates_);
+  return true;
+}
+
+LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
+                                                         const EdgeCandidate& b,
+                                                         double margin) const {
+  Gap gap;
+  const int n = scan_.size();
+  // Walk the shorter way round from one edge to the other: a window subtends less than
+  // half the circle.
+  int from = a.beam, to = b.beam;
+  if (scan_.circular) {
+    int forward = to - from;
+    if (forward < 0) forward += n;
+    if (forward > n / 2) std::swap(from, to);
+  } else if (from > to) {
+    std::swap(from, to);
+  }
+  // The window line through the two edges, as n.p = c with the normal away from the UAV.
+  const Eigen::Vector2d chord = b.point - a.point;
+  Eigen::Vector2d normal(-chord.y(), chord.x());
+  const double len = normal.norm();
+  if (len < 1e-9) return gap;
+  normal /= len;
+  double c = normal.dot(a.point);
+  if (c < 0.0) {
+    normal = -normal;
+    c = -c;
+  }
+  for (int k = scan_.Next(from); k >= 0 && k != to; k = scan_.Next(k)) {
+    ++gap.beams;
+    if (!scan_.HasReturn(k)) {
+      ++gap.beams_through;
+      continue;
+    }
+    ++gap.beams_finite;
+    // Range at which beam k crosses the window line. Comparing with it, rather than with
+    // max(d1, d2) of eq. 3.10, keeps obliquely seen windows: for a window seen face-on
+    // the two are the same.
+    const double r = scan_.ranges[k];
+    const double along = normal.dot(scan_.points[k]) / r;  // cos of the beam to the normal
+    const double r_line = along > 1e-9 ? c / along : std::numeric_limits<double>::infinity();
+    if (r > r_line + margin) ++gap.beams_through;
+  }
+  return gap;
+}
+
+bool LidarWindowDetector::SpaceIsEmpty(const Gap& gap) const {
+  if (gap.beams == 0) return false;
+  const double f = double(gap.beams - gap.beams_through) / gap.beams;  // eq. 3.11
+  return f < params_.f_max;
+}
+
+LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
+                                                        const EdgeCandidate& b,
+                                                        const LidarScanContext& ctx) const {
+  // Order the edges so that the normal of eq. 3.39, (e1 - e2) turned by +90 deg, points
+  // away from the UAV (the origin of the scan frame).
+  const Eigen::Vector2d d = a.point - b.point;
+  const Eigen::Vector2d normal(-d.y(), d.x());
+  const bool a_first = normal.dot(a.point + b.point) > 0.0;
+  const EdgeCandidate& e1 = a_first ? a : b;
+  const EdgeCandidate& e2 = a_first ? b : a;
+  LidarWindowDetection det;
+  det.e1 = BodyToWorld2D(ctx.uav, e1.point);
+  det.e2 = BodyToWorld2D(ctx.uav, e2.point);
+  det.beam1 = e1.beam;
+  det.beam2 = e2.beam;
+  det.scan_z = ctx.uav.position.z();
+  return det;
+}
+
+void LidarWindowDetector::LinkToEstimates(const std::vector<EstimateForLinking>& estimates,
+                                          const LidarScanContext& ctx,
+                                          std::vector<LidarWindowDetection>* out) {
+  if (scan_.size() == 0 || !ctx.uav.IsFinite()) return;
+  const double u_z = ctx.uav.position.z();
+  const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
+  const int m = static_cast<int>(candidates_.size());
+  for (const EstimateForLinking& est : estimates) {
+    const WindowGeometry& g = est.geometry;
+    if (!(std::abs(u_z - g.center.z()) < 0.5 * g.height + params_.h_tol)) continue;  // eq. 3.5
+    const Eigen::Vector2d corner1 = WorldToBody2D(ctx.uav, g.LeftEdge2D());
+    const Eigen::Vector2d corner2 = WorldToBody2D(ctx.uav, g.RightEdge2D());
+    const Eigen::Vector2d centre = WorldToBody2D(ctx.uav, g.center.head<2>());
+    int best1 = -1, best2 = -1;
+    double sum1 = std::numeric_limits<double>::infinity(), sum2 = sum1;
+    for (int i = 0; i < m; ++i) {
+      const Eigen::Vector2d& e = candidates_[i].point;
+      const double d_cent = std::abs((e - centre).norm() - 0.5 * g.width);  // eq. 3.8
+      const double d_cor1 = (corner1 - e).norm();                           // eq. 3.7
+      const double d_cor2 = (corner2 - e).norm();
+      if (d_cor1 < params_.d_cor_max && d_cor1 + params_.alpha * d_cent < sum1) {  // eq. 3.6
+        sum1 = d_cor1 + params_.alpha * d_cent;
+        best1 = i;
+      }
+      if (d_cor2 < params_.d_cor_max && d_cor2 + params_.alpha * d_cent < sum2) {
+        sum2 = d_cor2 + params_.alpha * d_cent;
+        best2 = i;
+      }
+    }
+    if (best1 < 0 || best2 < 0 || best1 == best2) continue;
+    const EdgeCandidate& a = candidates_[best1];
+    const EdgeCandidate& b = candidates_[best2];
+    const double mutual = (a.point - b.point).norm();
+    if (!(params_.w_w_min < mutual && mutual < params_.w_w_max)) continue;  // eq. 3.9
+    if (!SpaceIsEmpty(MeasureGap(a, b, margin))) continue;
+    LidarWindowDetection det = MakeDetection(a, b, ctx);
+    det.estimate_id = est.id;
+    det.z = g.center.z();
+    out->push_back(det);
+  }
+}
+
+void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apriori,
+                                           const LidarScanContext& ctx,
+                                           std::vector<LidarWindowDetection>* out) {
+  if (scan_.size() == 0 || !ctx.uav.IsFinite() || apriori.empty()) return;
+  const double u_z = ctx.uav.position.z();
+  const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
+  const int m = static_cast<int>(candidates_.size());
+  standalone_.clear();
+  Eigen::Vector2d building_dir(0.0, 0.0);
+  if (ctx.building_direction)
+    building_dir = {std::cos(*ctx.building_direction), std::sin(*ctx.building_direction)};
+  for (int i = 0; i < m; ++i) {
+    const EdgeCandidate& a = candidates_[i];
+    for (int j = i + 1; j < m; ++j) {
+      const EdgeCandidate& b = candidates_[j];
+      if (std::max(a.segment_beams, b.segment_beams) < params_.l_min) continue;  // line 5
+      const double dist = (a.point - b.point).norm();
+      int match = -1;
+      double match_err = params_.w_tol;
+      for (int k = 0; k < static_cast<int>(apriori.size()); ++k) {  // line 6
+        const AprioriWindow& w = apriori[k];
+        if (!(std::abs(u_z - w.altitude) < 0.5 * w.height + params_.h_tol)) continue;  // eq. 3.12
+        const double err = std::abs(dist - w.width);                                // eq. 3.13
+        if (err < match_err) {
+          match_err = err;
+          match = k;
+        }
+      }
+      if (match < 0) continue;
+      const Gap gap = MeasureGap(a, b, margin);
+      if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
+      // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
+      if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
+      if (!ctx.inside) {
+        if (double(gap.beams_finite) / gap.beams < params_.f_min_finite) continue;  // line 10
+        if (ctx.building_direction) {                                               // line 12
+          const Eigen::Vector2d mid_body = 0.5 * (a.point + b.point);
+          const double c = std::cos(ctx.uav.yaw), s = std::sin(ctx.uav.yaw);
+          const Eigen::Vector2d mid_dir(c * mid_body.x() - s * mid_body.y(),
+                                        s * mid_body.x() + c * mid_body.y());
+          if (mid_dir.dot(building_dir) < 0.0) continue;
+        }
+      }
+      LidarWindowDetection det = MakeDetection(a, b, ctx);
+      det.apriori_index = match;
+      det.z = apriori[match].altitude;
+      standalone_.push_back({det, match_err});
+    }
+  }
+  // Several candidate pairs often describe one window (a jump edge and a nearby
+  // corner): keep the pair whose width fits best, drop the others near it.
+  std::sort(standalone_.begin(), standalone_.end(),
+            [](const Scored& x, const Scored& y) { return x.score < y.score; });
+  const std::size_t first_out = out->size();
+  for (const Scored& s : standalone_) {
+    const Eigen::Vector2d c = 0.5 * (s.detection.e1 + s.detection.e2);
+    bool duplicate = false;
+    for (std::size_t k = first_out; k < out->size() && !duplicate; ++k) {
+      const Eigen::Vector2d ck = 0.5 * ((*out)[k].e1 + (*out)[k].e2);
+      duplicate = (c - ck).norm() < params_.d_duplicate;
+    }
+    if (!duplicate) out->push_back(s.detection);
+  }
+}
+
+}  // namespace uavm

@@ -1,0 +1,127 @@
+// lidar_window_detector.h — Window detection from one 2D laser scan (thesis 3.2).
+//
+// Pipeline per scan: validate (PrepareScan) -> edge candidates by Successive Edge
+// Following (Alg. 1) and Iterative End-Point Fit corners (Alg. 2) -> either edge pairs
+// linked to existing window estimates (Alg. 3) or standalone pairs matching an a-priori
+// window width (Alg. 4). The detector owns its scratch buffers, so after the first scans
+// of a given size it does not allocate.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "engine/common/angles.h"
+#include "engine/common/pose.h"
+#include "engine/common/window_geometry.h"
+#include "engine/perception/edge_candidates.h"
+#include "engine/perception/laser_scan.h"
+#include "engine/perception/window_detections.h"
+
+namespace uavm {
+
+struct LidarDetectorParams {
+  // Alg. 1: range jump between neighbouring beams that separates segments [m]. Larger
+  // than range noise and than the beam-to-beam step on a wall seen at 70 deg incidence
+  // from 10 m with 0.54 deg beams (0.26 m).
+  double d_thr_sef = 0.3;
+  // Place jump edges half a beam towards the gap (halves the edge quantisation error).
+  bool sub_beam_edges = true;
+  // Alg. 2: distance from the chord that splits a segment / makes a corner [m] (thesis: 0.1).
+  double d_thr_iepf = 0.1;
+  // eq. 3.5 / 3.12: altitude tolerance for a window to be in the scan plane [m]; covers
+  // altitude error and the scan plane's tilt over the detection distance.
+  double h_tol = 0.5;
+
+  // Alg. 3 (linking to estimates).
+  double alpha = 0.5;      // eq. 3.6: weight of d_cent [-]
+  double d_cor_max = 0.6;  // eq. 3.7: max distance of an edge from the estimate's corner [m]
+  double w_w_min = 0.6;    // eq. 3.9: narrowest plausible window [m]
+  double w_w_max = 5.0;    // eq. 3.9: widest plausible window [m]
+
+  // SPACE_IS_EMPTY (eq. 3.10-3.11, 3.14).
+  double f_max = 0.2;             // max fraction of beams between the edges not beyond the window
+  double d_beyond_outside = 0.2;  // [m] a beam counts as through the window when it goes this far behind it
+  double d_empty = 1.0;           // [m] eq. 3.14: free space required behind a window seen from inside
+
+  // Alg. 4 (standalone detection from a-priori widths).
+  int l_min = 8;                       // [beams] one edge must end a wall segment at least this long
+  double w_tol = 0.25;                 // [m] eq. 3.13
+  double fov_min = DegToRad(3.0);      // [rad] eq. 3.15: minimal angle the window subtends
+  double f_min_finite = 0.3;           // outside: min fraction of returns between the edges
+  double d_duplicate = 0.3;            // [m] detections with closer centres are the same window
+
+  ScanLimits limits;
+};
+
+// Where the scan was taken from, and what the mission knows.
+struct LidarScanContext {
+  Pose uav;             // world pose of the UAV (and LiDAR) when the scan was taken
+  bool inside = false;  // UAV inside the building: eq. 3.14 applies, outside-only filters do not
+  // World-frame direction [rad] from the UAV towards the building, when known: pairs in
+  // the opposite half-plane are skipped (Alg. 4, line 11).
+  std::optional<double> building_direction;
+};
+
+// An existing estimate as Alg. 3 sees it.
+struct EstimateForLinking {
+  int id = -1;
+  WindowGeometry geometry;
+};
+
+// Counters of what the detector skipped, and why.
+struct LidarDetectorStats {
+  std::uint64_t scans = 0;
+  std::uint64_t scans_rejected = 0;
+  ScanRejection last_rejection = ScanRejection::kNone;
+  BeamDefects beams;
+};
+
+class LidarWindowDetector {
+ public:
+  explicit LidarWindowDetector(const LidarDetectorParams& params = {});
+
+  // Validates the scan and finds edge candidates (Alg. 1 + Alg. 2). Returns false, with
+  // the reason in stats(), when the scan is refused; candidates are then empty.
+  bool ProcessScan(const LaserScan& scan);
+
+  // Alg. 3: pairs of candidates that fit existing estimates. Appends to `out`.
+  void LinkToEstimates(const std::vector<EstimateForLinking>& estimates,
+                       const LidarScanContext& ctx, std::vector<LidarWindowDetection>* out);
+
+  // Alg. 4: pairs of candidates matching an a-priori window width. Appends to `out`.
+  void DetectStandalone(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
+                        std::vector<LidarWindowDetection>* out);
+
+  const std::vector<EdgeCandidate>& candidates() const { return candidates_; }
+  const std::vector<ScanSegment>& segments() const { return leaves_; }
+  const PreparedScan& scan() const { return scan_; }
+  const LidarDetectorStats& stats() const { return stats_; }
+  const LidarDetectorParams& params() const { return params_; }
+
+ private:
+  struct Gap {
+    int beams = 0;          // beams strictly between the two edges
+    int beams_through = 0;  // of those, beams reaching beyond the window line (+ margin)
+    int beams_finite = 0;   // of those, beams with a return
+  };
+  // SPACE_IS_EMPTY's counts for the beams between candidates a and b.
+  Gap MeasureGap(const EdgeCandidate& a, const EdgeCandidate& b, double margin) const;
+  bool SpaceIsEmpty(const Gap& gap) const;
+  LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
+                                     const LidarScanContext& ctx) const;
+
+  LidarDetectorParams params_;
+  PreparedScan scan_;
+  std::vector<EdgeCandidate> candidates_;
+  std::vector<ScanSegment> sef_segments_;
+  std::vector<ScanSegment> leaves_;
+  std::vector<ScanSegment> stack_;
+  struct Scored {
+    LidarWindowDetection detection;
+    double score;
+  };
+  std::vector<Scored> standalone_;
+  LidarDetectorStats stats_;
+};
+
+}  // namespace uavm

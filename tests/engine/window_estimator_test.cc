@@ -1,0 +1,340 @@
+// window_estimator_test.cc — Linking, modes, partial updates, safe/discard/best (thesis 3.3).
+#include "engine/estimation/window_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/common/angles.h"
+
+namespace uavm {
+namespace {
+
+// The window: centre (0, 1, 2.5), normal +x, 2 x 1.5 m; the UAV outside at x < 0.
+WindowGeometry Truth() {
+  WindowGeometry g;
+  g.center = {0.0, 1.0, 2.5};
+  g.yaw = 0.0;
+  g.width = 2.0;
+  g.height = 1.5;
+  return g;
+}
+
+const Eigen::Vector3d kUav(-5.0, 1.0, 2.5);
+
+// A depth detection of `g` as seen from the side the normal points away from.
+DepthWindowDetection Depth(const WindowGeometry& g, const EdgeValidity& valid = {true, true, true, true},
+                           const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+  DepthWindowDetection d;
+  const Eigen::Vector3d left(g.Left2D().x(), g.Left2D().y(), 0.0), up(0, 0, 1);
+  const Eigen::Vector3d c = g.center + offset;
+  d.corners[DepthWindowDetection::kTopLeft] = c + 0.5 * g.width * left + 0.5 * g.height * up;
+  d.corners[DepthWindowDetection::kTopRight] = c - 0.5 * g.width * left + 0.5 * g.height * up;
+  d.corners[DepthWindowDetection::kBottomRight] = c - 0.5 * g.width * left - 0.5 * g.height * up;
+  d.corners[DepthWindowDetection::kBottomLeft] = c + 0.5 * g.width * left - 0.5 * g.height * up;
+  d.center = c;
+  d.normal = {std::cos(g.yaw), std::sin(g.yaw), 0.0};
+  d.width = g.width;
+  d.height = g.height;
+  d.distance = (c - kUav).norm();
+  d.valid = valid;
+  return d;
+}
+
+LidarWindowDetection Lidar(const WindowGeometry& g, std::mt19937_64* rng = nullptr, double sigma = 0.0,
+                           int estimate_id = -1) {
+  std::normal_distribution<double> n(0.0, sigma);
+  auto jitter = [&] { return rng ? Eigen::Vector2d(n(*rng), n(*rng)) : Eigen::Vector2d::Zero(); };
+  LidarWindowDetection d;
+  // Eq. 3.39 turns e1 - e2 by +90 deg into the normal: e1 is the right edge as seen
+  // looking along the normal.
+  d.e1 = g.RightEdge2D() + jitter();
+  d.e2 = g.LeftEdge2D() + jitter();
+  d.z = g.center.z();
+  d.scan_z = g.center.z();
+  d.estimate_id = estimate_id;
+  d.apriori_index = 0;
+  return d;
+}
+
+const std::vector<AprioriWindow> kApriori = {{2.0, 1.5, 2.5}};
+
+TEST(WindowEstimator, DepthInitialisedEstimateConvergesToLidarTruth) {
+  WindowEstimator est(EstimationMode::kRealsenseLidar);
+  WindowGeometry off = Truth();
+  est.AddDepthDetection(Depth(off, {true, true, true, true}, {0.2, -0.2, 0.1}));  // 0.3 m off
+  est.Step(kUav, 0.0);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const int id = est.estimates()[0].id;
+  EXPECT_GT((est.estimates()[0].x.head<3>() - Truth().center).norm(), 0.29);
+  std::mt19937_64 rng(5);
+  for (int k = 1; k <= 60; ++k) {
+    est.AddLidarDetection(Lidar(Truth(), &rng, 0.02, id));
+    est.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_TRUE(e.safe);
+  EXPECT_LT((e.x.head<2>() - Truth().center.head<2>()).norm(), 0.02);
+  EXPECT_LT(std::abs(e.x[kWidth] - 2.0), 0.02);
+  EXPECT_LT(std::abs(AngleDifference(e.x[kPhi], 0.0)), DegToRad(1.0));
+  // c_z and h are seen by the depth camera only: they stay at its value.
+  EXPECT_NEAR(e.x[kCz], 2.6, 1e-6);
+}
+
+// Fig. 3.7: for every combination of valid edges, the states that may change.
+TEST(WindowEstimator, PartialDepthEdgesChangeOnlyAllowedStates) {
+  for (int mask = 1; mask < 16; ++mask) {
+    const EdgeValidity v{bool(mask & 1), bool(mask & 2), bool(mask & 4), bool(mask & 8)};  // top, left, right, bottom
+    WindowEstimator est(EstimationMode::kRealsenseLidar);
+    est.AddDepthDetection(Depth(Truth()));
+    est.Step(kUav, 0.0);
+    ASSERT_EQ(est.estimates().size(), 1u);
+    const WindowState before = est.estimates()[0].x;
+    // A detection of a window 0.3 m further right, 0.2 m higher, 5 deg turned, larger.
+    WindowGeometry moved = Truth();
+    moved.center += Eigen::Vector3d(0.0, -0.3, 0.2);
+    moved.yaw = DegToRad(5.0);
+    moved.width = 2.3;
+    moved.height = 1.8;
+    est.AddDepthDetection(Depth(moved, v));
+    est.Step(kUav, 0.05);
+    const WindowState after = est.estimates()[0].x;
+    bool allowed[6] = {false, false, false, false, false, false};
+    if (v.top || v.bottom) allowed[kPhi] = allowed[kCz] = true;          // steps 1 and 4
+    if (v.top && v.bottom) allowed[kCz] = allowed[kHeight] = true;       // step 2
+    if (v.left && v.right) allowed[kCx] = allowed[kCy] = allowed[kPhi] = allowed[kWidth] = true;  // step 3
+    if (v.left || v.right) allowed[kCx] = allowed[kCy] = true;           // step 5
+    for (int s = 0; s < 6; ++s) {
+      if (!allowed[s]) {
+        EXPECT_DOUBLE_EQ(after[s], before[s]) << "mask " << mask << " state " << s;
+      }
+    }
+    if (v.top && v.bottom) {
+      EXPECT_GT(after[kHeight], before[kHeight] + 0.05) << mask;
+    }
+    if (v.left && v.right) {
+      EXPECT_GT(after[kWidth], before[kWidth] + 0.05) << mask;
+    }
+  }
+}
+
+TEST(WindowEstimator, OneVerticalEdgeGivesTheCentreFromKnownWidth) {
+  WindowEstimator est(EstimationMode::kRealsenseLidar);
+  est.AddDepthDetection(Depth(Truth()));
+  est.Step(kUav, 0.0);
+  // Only the left edge seen, and it is where the truth's left edge is: the centre
+  // measured is the truth, so the estimate stays.
+  DepthWindowDetection d = Depth(Truth(), {false, true, false, false});
+  d.width = 0.7;  // only part of the window in view
+  est.AddDepthDetection(d);
+  est.Step(kUav, 0.05);
+  EXPECT_LT((est.estimates()[0].x.head<2>() - Truth().center.head<2>()).norm(), 1e-6);
+  PartialMeasurement z = DepthMeasurement(d, {1.5, 2.0, 0.0}, WindowEstimatorParams{}.r_depth);
+  EXPECT_TRUE(z.Has(kCx));
+  EXPECT_FALSE(z.Has(kWidth));
+  EXPECT_FALSE(z.Has(kPhi));
+  EXPECT_NEAR(z.Get(kCy), 1.0, 1e-9);
+}
+
+TEST(WindowEstimator, YawNearPiDoesNotJump) {
+  WindowGeometry g = Truth();
+  g.yaw = kPi - 0.01;
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, kApriori);
+  std::mt19937_64 rng(9);
+  for (int k = 0; k < 100; ++k) {
+    WindowGeometry seen = g;
+    seen.yaw = (k % 2) ? -kPi + 0.01 : kPi - 0.03;  // both sides of the seam
+    est.AddLidarDetection(Lidar(seen, &rng, 0.005));
+    est.Step(Eigen::Vector3d(5.0, 1.0, 2.5), 0.05 * k);
+    ASSERT_EQ(est.estimates().size(), 1u);
+    EXPECT_GT(std::abs(est.estimates()[0].x[kPhi]), kPi - 0.05) << k;
+  }
+}
+
+TEST(WindowEstimator, DetectionsFromInsideAreFlipped) {
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, kApriori);
+  for (int k = 0; k < 30; ++k) {
+    est.AddLidarDetection(Lidar(Truth()));
+    est.Step(kUav, 0.05 * k);
+  }
+  // From inside the normal points the other way; the estimate keeps its own.
+  WindowGeometry inside = Truth();
+  inside.yaw = kPi;
+  for (int k = 30; k < 60; ++k) {
+    est.AddLidarDetection(Lidar(inside));
+    est.Step(Eigen::Vector3d(3.0, 1.0, 2.5), 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_NEAR(est.estimates()[0].x[kPhi], 0.0, 1e-6);
+  EXPECT_NEAR(est.estimates()[0].x[kCx], 0.0, 1e-6);
+}
+
+TEST(WindowEstimator, RealsenseLidarStartsOnlyFromCompleteDepthDetections) {
+  WindowEstimator est(EstimationMode::kRealsenseLidar, {}, kApriori);
+  est.AddDepthDetection(Depth(Truth(), {true, true, false, true}));
+  est.AddLidarDetection(Lidar(Truth()));
+  est.Step(kUav, 0.0);
+  EXPECT_TRUE(est.estimates().empty());
+  EXPECT_EQ(est.stats().depth_unlinked, 1u);
+  EXPECT_EQ(est.stats().lidar_unlinked, 1u);
+  est.AddDepthDetection(Depth(Truth()));
+  est.Step(kUav, 0.05);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_LT((est.estimates()[0].x.head<3>() - Truth().center).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(est.estimates()[0].P(0, 0), 1.0);  // P0 = I (thesis)
+}
+
+TEST(WindowEstimator, AprioriModeStartsFromPartialDepthDetections) {
+  WindowEstimator est(EstimationMode::kRealsenseLidarApriori, {}, kApriori);
+  // Left and bottom edges only: phi from the bottom edge, c_z from it and the a-priori
+  // height, the centre from the left edge and the a-priori width.
+  DepthWindowDetection d = Depth(Truth(), {false, true, false, true});
+  d.width = 1.2;
+  d.height = 0.9;
+  est.AddDepthDetection(d);
+  est.Step(kUav, 0.0);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowState& x = est.estimates()[0].x;
+  EXPECT_LT((x.head<3>() - Truth().center).norm(), 1e-6);
+  EXPECT_NEAR(x[kWidth], 2.0, 1e-9);
+  EXPECT_NEAR(x[kHeight], 1.5, 1e-9);
+  // Without any horizontal edge there is no orientation: no estimate.
+  WindowEstimator est2(EstimationMode::kRealsenseLidarApriori, {}, kApriori);
+  est2.AddDepthDetection(Depth(Truth(), {false, true, false, false}));
+  est2.Step(kUav, 0.0);
+  EXPECT_TRUE(est2.estimates().empty());
+  // LiDAR alone does not start estimates in this mode.
+  est2.AddLidarDetection(Lidar(Truth()));
+  est2.Step(kUav, 0.05);
+  EXPECT_TRUE(est2.estimates().empty());
+}
+
+TEST(WindowEstimator, LidarAprioriStartsFromLidarWithAprioriAltitudeAndHeight) {
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, kApriori);
+  WindowGeometry g = Truth();
+  g.width = 2.1;  // the detected width starts the estimate, not the a-priori one
+  est.AddLidarDetection(Lidar(g));
+  est.AddDepthDetection(Depth(Truth()));  // ignored in this mode
+  est.Step(kUav, 0.0);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowState& x = est.estimates()[0].x;
+  EXPECT_NEAR(x[kWidth], 2.1, 1e-9);
+  EXPECT_NEAR(x[kHeight], 1.5, 1e-9);
+  EXPECT_NEAR(x[kCz], 2.5, 1e-9);
+  EXPECT_NEAR(x[kCy], 1.0, 1e-9);
+  EXPECT_EQ(est.stats().depth_ignored_mode, 1u);
+}
+
+TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
+  WindowEstimatorParams p;
+  p.k_safe = 10;
+  // Depth only: never seen by the LiDAR, discarded at k_safe.
+  WindowEstimator depth_only(EstimationMode::kRealsenseLidar, p);
+  for (int k = 0; k <= p.k_safe + 1; ++k) {
+    depth_only.AddDepthDetection(Depth(Truth()));
+    depth_only.Step(kUav, 0.05 * k);
+    if (k <= p.k_safe) {
+      ASSERT_EQ(depth_only.estimates().size(), 1u) << k;
+      EXPECT_FALSE(depth_only.estimates()[0].safe);
+    }
+  }
+  EXPECT_TRUE(depth_only.estimates().empty());
+  EXPECT_EQ(depth_only.stats().discarded_unsafe, 1u);
+  // With LiDAR: safe.
+  WindowEstimator both(EstimationMode::kRealsenseLidar, p);
+  both.AddDepthDetection(Depth(Truth()));
+  both.Step(kUav, 0.0);
+  const int id = both.estimates()[0].id;
+  for (int k = 1; k <= p.k_safe + 1; ++k) {
+    both.AddLidarDetection(Lidar(Truth(), nullptr, 0.0, id));
+    both.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(both.estimates().size(), 1u);
+  EXPECT_TRUE(both.estimates()[0].safe);
+}
+
+TEST(WindowEstimator, LostEstimatesAreDiscarded) {
+  WindowEstimatorParams p;
+  p.n_lost_max = 5;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, kApriori);
+  est.AddLidarDetection(Lidar(Truth()));
+  est.Step(kUav, 0.0);
+  for (int k = 1; k <= p.n_lost_max; ++k) {
+    est.Step(kUav, 0.05 * k);
+    ASSERT_EQ(est.estimates().size(), 1u) << k;
+    EXPECT_EQ(est.estimates()[0].steps_without_detection, k);
+  }
+  est.Step(kUav, 1.0);
+  EXPECT_TRUE(est.estimates().empty());
+  EXPECT_EQ(est.stats().discarded_lost, 1u);
+}
+
+TEST(WindowEstimator, BestIsTheNearestEligibleEstimate) {
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, kApriori);
+  WindowGeometry near = Truth(), far = Truth(), fresh = Truth();
+  far.center.y() = 9.0;
+  fresh.center.y() = -3.0;  // nearest of all, but too young to be safe
+  const Eigen::Vector3d uav(-4.0, -2.0, 2.5);
+  for (int k = 0; k < 40; ++k) {
+    est.AddLidarDetection(Lidar(near));
+    est.AddLidarDetection(Lidar(far));
+    if (k > 30) est.AddLidarDetection(Lidar(fresh));
+    est.Step(uav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 3u);
+  const WindowEstimate* best = est.Best();
+  ASSERT_NE(best, nullptr);
+  EXPECT_NEAR(best->x[kCy], 1.0, 1e-6);
+  EXPECT_EQ(est.Find(-1), nullptr);
+}
+
+TEST(WindowEstimator, NonFiniteDetectionsAreRefusedAndNothingBecomesNaN) {
+  WindowEstimator est(EstimationMode::kRealsenseLidarApriori, {}, kApriori);
+  DepthWindowDetection bad = Depth(Truth());
+  bad.center.x() = std::nan("");
+  est.AddDepthDetection(bad);
+  LidarWindowDetection lbad = Lidar(Truth());
+  lbad.e1.y() = std::numeric_limits<double>::infinity();
+  est.AddLidarDetection(lbad);
+  DepthWindowDetection tilted = Depth(Truth());
+  tilted.normal = Eigen::Vector3d(0.5, 0.0, 0.8).normalized();  // |v_z| over v_max
+  est.AddDepthDetection(tilted);
+  est.Step(kUav, 0.0);
+  EXPECT_TRUE(est.estimates().empty());
+  EXPECT_EQ(est.stats().depth_rejected_nonfinite, 1u);
+  EXPECT_EQ(est.stats().lidar_rejected_nonfinite, 1u);
+  EXPECT_EQ(est.stats().depth_rejected_limits, 1u);
+  est.AddDepthDetection(Depth(Truth()));
+  est.Step(Eigen::Vector3d(std::nan(""), 0, 0), 0.05);  // a broken UAV position
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_TRUE(est.estimates()[0].x.allFinite());
+  EXPECT_EQ(est.Best(), nullptr);
+}
+
+TEST(WindowEstimator, QueueAndCapacityLimitsAreCounted) {
+  WindowEstimatorParams p;
+  p.max_queued = 3;
+  p.max_estimates = 2;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, kApriori);
+  for (int i = 0; i < 5; ++i) {
+    WindowGeometry g = Truth();
+    g.center.y() = 5.0 * i;
+    est.AddLidarDetection(Lidar(g));
+  }
+  EXPECT_EQ(est.stats().queue_overflow, 2u);
+  est.Step(kUav, 0.0);
+  EXPECT_EQ(est.estimates().size(), 2u);
+  EXPECT_EQ(est.stats().estimates_refused_full, 1u);
+}
+
+TEST(EstimationMode, NamesRoundTrip) {
+  for (EstimationMode m : {EstimationMode::kRealsenseLidar, EstimationMode::kRealsenseLidarApriori,
+                           EstimationMode::kLidarApriori}) {
+    EXPECT_EQ(ParseEstimationMode(ToString(m)), m);
+  }
+  EXPECT_FALSE(ParseEstimationMode("lidar").has_value());
+}
+
+}  // namespace
+}  // namespace uavm
