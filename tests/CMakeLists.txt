@@ -21,6 +21,7 @@ if(UAVM_BUILD_TESTS)
     engine/wall_following_test.cc
     engine/real_scans_test.cc
     engine/bad_input_test.cc
+    engine/docs_test.cc
   )
   target_link_libraries(uavm_engine_tests PRIVATE uavm_engine uavm_synthetic uavm_test_support
                         GTest::gtest GTest::gtest_main)

@@ -192,7 +192,8 @@ int WindowEstimator::LinkLidar(const LidarWindowDetection& d) const {
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     const WindowState& x = tracks_[i].filter.x();
     if (!(std::abs(x[kCz] - d.z) < params_.z_lidar_thr)) continue;
-    const double dist = std::hypot(x[kCx] - m.cx, x[kCy] - m.cy);
+    const double dx = x[kCx] - m.cx, dy = x[kCy] - m.cy;
+    const double dist = std::sqrt(dx * dx + dy * dy);
     if (dist < best_dist) {
       best_dist = dist;
       best = i;

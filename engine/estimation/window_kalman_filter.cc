@@ -2,6 +2,7 @@
 #include "engine/estimation/window_kalman_filter.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
@@ -50,44 +51,66 @@ void WindowKalmanFilter::Initialize(const WindowState& x0, const WindowCovarianc
 
 void WindowKalmanFilter::Predict(const WindowState& q_diagonal) { p_.diagonal() += q_diagonal; }
 
-bool WindowKalmanFilter::Update(const PartialMeasurement& z) {
-  const int m = z.rows;
-  if (m == 0) return true;
-  if (!z.AllFinite()) return false;
-  using MatM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, PartialMeasurement::kMaxRows,
-                             PartialMeasurement::kMaxRows>;
-  using VecM = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, PartialMeasurement::kMaxRows, 1>;
-  using MatK = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, PartialMeasurement::kMaxRows>;
+namespace {
 
-  VecM y(m);
-  MatM s(m, m);
-  MatK pht(6, m);  // P H^T: the columns of P selected by the measured states
-  for (int i = 0; i < m; ++i) {
+// The update for exactly M measured rows: fixed-size Eigen types are unrolled and stay
+// on the stack, where Eigen's dynamic-size solvers would run their blocked kernels.
+template <int M>
+bool UpdateRows(const PartialMeasurement& z, WindowState* x, WindowCovariance* p) {
+  Eigen::Matrix<double, M, 1> y;
+  Eigen::Matrix<double, M, M> s;
+  Eigen::Matrix<double, 6, M> pht;  // P H^T: the columns of P of the measured states
+  for (int i = 0; i < M; ++i) {
     const int si = z.state[i];
-    y[i] = z.value[i] - x_[si];
+    y[i] = z.value[i] - (*x)[si];
     if (si == kPhi) y[i] = WrapAngle(y[i]);
-    pht.col(i) = p_.col(si);
+    pht.col(i) = p->col(si);
   }
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j) s(i, j) = p_(z.state[i], z.state[j]);
+  for (int i = 0; i < M; ++i) {
+    for (int j = 0; j < M; ++j) s(i, j) = (*p)(z.state[i], z.state[j]);
     s(i, i) += z.variance[i];
   }
-  Eigen::LLT<MatM> llt(s);
-  if (llt.info() != Eigen::Success) return false;
-  const MatK k = llt.solve(pht.transpose()).transpose();  // K = P H^T S^-1 (S symmetric)
-
-  WindowState x_new = x_ + k * y;
-  // Joseph form (I - KH) P (I - KH)^T + K R K^T keeps P symmetric positive definite.
-  WindowCovariance i_kh = WindowCovariance::Identity();
-  for (int i = 0; i < m; ++i) i_kh.col(z.state[i]) -= k.col(i);
-  WindowCovariance p_new = i_kh * p_ * i_kh.transpose();
-  for (int i = 0; i < m; ++i) p_new += z.variance[i] * k.col(i) * k.col(i).transpose();
-  p_new = 0.5 * (p_new + p_new.transpose());
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(s);
+  if (llt.info() != Eigen::Success) return false;  // S must be positive definite
+  Eigen::Matrix<double, 6, M> k;                    // K = P H^T S^-1
+  if constexpr (M <= 4) {
+    k.noalias() = pht * s.inverse();  // closed form for small fixed sizes
+  } else {
+    k = llt.solve(pht.transpose()).transpose();
+  }
+  const WindowState x_new = *x + k * y;
+  // P - K S K^T = P - K (P H^T)^T, symmetrised: every row observes a state directly, so
+  // S is far from singular and the short form keeps P positive definite; a non-positive
+  // variance is still refused below.
+  WindowCovariance p_new = *p;
+  p_new.noalias() -= k * pht.transpose();
+  p_new = (0.5 * (p_new + p_new.transpose())).eval();
+  if ((p_new.diagonal().array() <= 0.0).any()) return false;
   if (!x_new.allFinite() || !p_new.allFinite()) return false;
-  x_new[kPhi] = WrapAngle(x_new[kPhi]);
-  x_ = x_new;
-  p_ = p_new;
+  *x = x_new;
+  (*x)[kPhi] = WrapAngle((*x)[kPhi]);
+  *p = p_new;
   return true;
+}
+
+}  // namespace
+
+bool WindowKalmanFilter::Update(const PartialMeasurement& z) {
+  if (z.rows == 0) return true;
+  if (!z.AllFinite()) return false;
+  switch (z.rows) {
+    case 1: return UpdateRows<1>(z, &x_, &p_);
+    case 2: return UpdateRows<2>(z, &x_, &p_);
+    case 3: return UpdateRows<3>(z, &x_, &p_);
+    case 4: return UpdateRows<4>(z, &x_, &p_);
+    case 5: return UpdateRows<5>(z, &x_, &p_);
+    case 6: return UpdateRows<6>(z, &x_, &p_);
+    case 7: return UpdateRows<7>(z, &x_, &p_);
+    case 8: return UpdateRows<8>(z, &x_, &p_);
+    case 9: return UpdateRows<9>(z, &x_, &p_);
+    case 10: return UpdateRows<10>(z, &x_, &p_);
+    default: return false;
+  }
 }
 
 }  // namespace uavm

@@ -39,9 +39,9 @@ class WindowKalmanFilter {
   void Initialize(const WindowState& x0, const WindowCovariance& p0);
   // Eq. 3.18-3.19 with F = I, G = 0.
   void Predict(const WindowState& q_diagonal);
-  // Eq. 3.20-3.24 in Joseph form; phi innovations are wrapped to (-pi, pi]. Returns false
-  // and leaves the filter unchanged if the update is not finite or S is not positive
-  // definite.
+  // Eq. 3.20-3.24; phi innovations are wrapped to (-pi, pi]. Returns false and leaves
+  // the filter unchanged if the update is not finite, S is not positive definite, or a
+  // variance would not stay positive.
   bool Update(const PartialMeasurement& z);
 
   const WindowState& x() const { return x_; }

@@ -58,6 +58,19 @@ void DepthWindowDetector::Downsample(const DepthImage& image, const CameraIntrin
   cx_ = (k.cx + 0.5) / f - 0.5;
   cy_ = (k.cy + 0.5) / f - 0.5;
   d_.assign(static_cast<std::size_t>(w_) * h_, 0.0f);
+  ray_x_.resize(w_);
+  ray_y_.resize(h_);
+  for (int x = 0; x < w_; ++x) ray_x_[x] = (x - cx_) / fx_;
+  for (int y = 0; y < h_; ++y) ray_y_[y] = (y - cy_) / fy_;
+  if (static_cast<int>(col_.size()) != w_ * h_ || (w_ > 0 && col_[w_ - 1] != w_ - 1)) {
+    col_.resize(static_cast<std::size_t>(w_) * h_);
+    row_.resize(col_.size());
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        col_[y * w_ + x] = x;
+        row_[y * w_ + x] = y;
+      }
+  }
   const float lo = static_cast<float>(params_.min_depth), hi = static_cast<float>(params_.max_depth);
   for (int y = 0; y < h_; ++y) {
     for (int x = 0; x < w_; ++x) {
@@ -77,41 +90,98 @@ void DepthWindowDetector::Downsample(const DepthImage& image, const CameraIntrin
 }
 
 void DepthWindowDetector::LabelSurfaces() {
+  // Two-pass connected components (union-find on a raster scan): each pixel is compared
+  // with its left and upper neighbours only, which is branch- and cache-friendly where a
+  // flood fill is not. The continuity test is symmetric, so the components are those of
+  // 4-connectivity.
   const int n = w_ * h_;
   label_.assign(n, -1);
-  surface_size_.clear();
-  surface_box_.clear();
-  const double abs_t = params_.continuity_abs, rel_t = params_.continuity_rel;
-  for (int start = 0; start < n; ++start) {
-    if (d_[start] <= 0.0f || label_[start] >= 0) continue;
-    const int id = static_cast<int>(surface_size_.size());
-    Box box{w_, -1, h_, -1};
-    int size = 0;
-    queue_.clear();
-    queue_.push_back(start);
-    label_[start] = id;
-    for (std::size_t qi = 0; qi < queue_.size(); ++qi) {
-      const int p = queue_[qi];
-      const int x = p % w_, y = p / w_;
-      ++size;
-      box.min_x = std::min(box.min_x, x);
-      box.max_x = std::max(box.max_x, x);
-      box.min_y = std::min(box.min_y, y);
-      box.max_y = std::max(box.max_y, y);
+  parent_.clear();
+  const float abs_t = static_cast<float>(params_.continuity_abs);
+  const float rel_t = static_cast<float>(params_.continuity_rel);
+  auto continuous = [&](float a, float b) { return std::abs(a - b) < abs_t + rel_t * std::min(a, b); };
+  auto find = [&](int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  };
+  for (int y = 0; y < h_; ++y) {
+    const int row = y * w_;
+    for (int x = 0; x < w_; ++x) {
+      const int p = row + x;
       const float dp = d_[p];
-      const int nbr[4] = {x > 0 ? p - 1 : -1, x + 1 < w_ ? p + 1 : -1, y > 0 ? p - w_ : -1,
-                          y + 1 < h_ ? p + w_ : -1};
-      for (int q : nbr) {
-        if (q < 0 || label_[q] >= 0 || d_[q] <= 0.0f) continue;
-        const double dq = d_[q];
-        if (std::abs(dq - dp) < abs_t + rel_t * std::min<double>(dp, dq)) {
-          label_[q] = id;
-          queue_.push_back(q);
+      if (dp <= 0.0f) continue;
+      int l = -1;
+      if (x > 0 && label_[p - 1] >= 0 && continuous(dp, d_[p - 1])) l = label_[p - 1];
+      if (y > 0 && label_[p - w_] >= 0 && continuous(dp, d_[p - w_])) {
+        const int up = label_[p - w_];
+        if (l < 0) {
+          l = up;
+        } else {
+          const int ra = find(l), rb = find(up);
+          if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
         }
       }
+      if (l < 0) {
+        l = static_cast<int>(parent_.size());
+        parent_.push_back(l);
+      }
+      label_[p] = l;
     }
-    surface_size_.push_back(size);
-    surface_box_.push_back(box);
+  }
+  // Second pass: compact labels, sizes, boxes, and the sums for a plane fit per
+  // surface, accumulated locally along runs of one label (accumulating into memory
+  // pixel by pixel stalls on store forwarding).
+  compact_.assign(parent_.size(), -1);
+  surface_size_.clear();
+  surface_box_.clear();
+  sums_.clear();
+  for (int y = 0; y < h_; ++y) {
+    const int row = y * w_;
+    int run_label = -1, run_x0 = 0, run_x1 = 0;
+    PlaneSums run;
+    auto flush = [&] {
+      if (run_label < 0) return;
+      PlaneSums& t = sums_[run_label];
+      t.s += run.s;
+      t.ss += run.ss;
+      t.count += run.count;
+      surface_size_[run_label] += run.count;
+      Box& b = surface_box_[run_label];
+      b.min_x = std::min(b.min_x, run_x0);
+      b.max_x = std::max(b.max_x, run_x1);
+      b.min_y = std::min(b.min_y, y);
+      b.max_y = std::max(b.max_y, y);
+      run = PlaneSums();
+      run_label = -1;
+    };
+    for (int x = 0; x < w_; ++x) {
+      const int p = row + x;
+      if (label_[p] < 0) {
+        flush();
+        continue;
+      }
+      const int root = find(label_[p]);
+      int& c = compact_[root];
+      if (c < 0) {
+        c = static_cast<int>(surface_size_.size());
+        surface_size_.push_back(0);
+        surface_box_.push_back({x, x, y, y});
+        sums_.push_back(PlaneSums());
+      }
+      const int l = c;
+      label_[p] = l;
+      if (l != run_label) {
+        flush();
+        run_label = l;
+        run_x0 = x;
+      }
+      run_x1 = x;
+      const Eigen::Vector3d q = static_cast<double>(d_[p]) * Ray(x, y);
+      run.s += q;
+      run.ss.noalias() += q * q.transpose();
+      ++run.count;
+    }
+    flush();
   }
   MergeCoplanarSurfaces();
 }
@@ -123,17 +193,7 @@ void DepthWindowDetector::MergeCoplanarSurfaces() {
   const int m = static_cast<int>(surface_size_.size());
   using Plane = SurfacePlane;
   planes_.assign(m, {});
-  sums_.assign(m, {});
-  const int n = w_ * h_;
   const int min_px = std::max(4, params_.min_surface_pixels / 4);
-  for (int p = 0; p < n; ++p) {
-    const int l = label_[p];
-    if (l < 0 || surface_size_[l] < min_px) continue;
-    const Eigen::Vector3d q = static_cast<double>(d_[p]) * Ray(p % w_, p / w_);
-    sums_[l].s += q;
-    sums_[l].ss += q * q.transpose();
-    ++sums_[l].count;
-  }
   for (int l = 0; l < m; ++l) {
     if (sums_[l].count < min_px) continue;
     const Eigen::Vector3d mean = sums_[l].s / sums_[l].count;
@@ -149,11 +209,16 @@ void DepthWindowDetector::MergeCoplanarSurfaces() {
     while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
     return x;
   };
+  // Grazing surfaces (the ground near the horizon) break into many tiny pieces; only
+  // the planar ones take part in the pairwise test.
+  planar_.clear();
+  for (int l = 0; l < m; ++l)
+    if (planes_[l].planar) planar_.push_back(l);
   bool merged = false;
-  for (int a = 0; a < m; ++a) {
-    if (!planes_[a].planar) continue;
-    for (int b = a + 1; b < m; ++b) {
-      if (!planes_[b].planar) continue;
+  for (std::size_t ia = 0; ia < planar_.size(); ++ia) {
+    const int a = planar_[ia];
+    for (std::size_t ib = ia + 1; ib < planar_.size(); ++ib) {
+      const int b = planar_[ib];
       const Plane& pa = planes_[a];
       const Plane& pb = planes_[b];
       const bool parallel = std::abs(pa.normal.dot(pb.normal)) > std::cos(0.1);
@@ -181,7 +246,7 @@ void DepthWindowDetector::MergeCoplanarSurfaces() {
     br.min_y = std::min(br.min_y, bl.min_y);
     br.max_y = std::max(br.max_y, bl.max_y);
   }
-  for (int p = 0; p < n; ++p)
+  for (int p = 0, n = w_ * h_; p < n; ++p)
     if (label_[p] >= 0) label_[p] = find(label_[p]);
 }
 
@@ -241,7 +306,7 @@ void DepthWindowDetector::FindHoles(int surface, std::vector<DepthWindowDetectio
       mark_[start] = stamp;
       for (std::size_t qi = 0; qi < queue_.size(); ++qi) {
         const int p = queue_[qi];
-        const int px = p % w_, py = p / w_;
+        const int px = X(p), py = Y(p);
         region_pixels_.push_back(p);
         r.min_x = std::min(r.min_x, px);
         r.max_x = std::max(r.max_x, px);
@@ -286,7 +351,7 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
   const int frame_stamp = -stamp;  // negative stamps mark frame pixels of this region
   for (int i = 0; i < r.count; ++i) {
     const int p = region_pixels_[r.first + i];
-    const int px = p % w_, py = p / w_;
+    const int px = X(p), py = Y(p);
     for (int dy = -ring; dy <= ring; ++dy) {
       const int y = py + dy;
       if (y < 0 || y >= h_) continue;
@@ -351,7 +416,7 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
       ++behind;
       continue;
     }
-    const double nr = n.dot(Ray(p % w_, p / w_));
+    const double nr = n.dot(Ray(X(p), Y(p)));
     const double plane_depth = nr > 1e-6 ? c / nr : std::numeric_limits<double>::infinity();
     if (d > plane_depth + params_.behind_margin) ++behind;
   }
@@ -385,7 +450,7 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
   for (int i = 0; i < r.count; ++i) {
     const int p = region_pixels_[r.first + i];
     Eigen::Vector2d ab;
-    if (!plane_coords(p % w_, p / w_, &ab)) continue;
+    if (!plane_coords(X(p), Y(p), &ab)) continue;
     a_min = std::min(a_min, ab.x());
     a_max = std::max(a_max, ab.x());
     b_min = std::min(b_min, ab.y());

@@ -113,9 +113,11 @@ class DepthWindowDetector {
   void MergeCoplanarSurfaces();
   void FindHoles(int surface, std::vector<DepthWindowDetection>* out);
   bool Examine(int surface, const Region& r, DepthWindowDetection* det);
-  Eigen::Vector3d Ray(int x, int y) const {  // z = 1
-    return {(x - cx_) / fx_, (y - cy_) / fy_, 1.0};
-  }
+  // Per-pixel lookups: integer division and the ray's divisions are the hot spots of a
+  // per-pixel loop, so both are tabulated once per image size / intrinsics.
+  Eigen::Vector3d Ray(int x, int y) const { return {ray_x_[x], ray_y_[y], 1.0}; }  // z = 1
+  int X(int p) const { return col_[p]; }
+  int Y(int p) const { return row_[p]; }
 
   DepthDetectorParams params_;
   DepthDetectorStats stats_;
@@ -123,6 +125,8 @@ class DepthWindowDetector {
   int w_ = 0, h_ = 0;
   double fx_ = 0, fy_ = 0, cx_ = 0, cy_ = 0;
   std::vector<float> d_;         // working depth, 0 = no data
+  std::vector<double> ray_x_, ray_y_;
+  std::vector<int> col_, row_;
   std::vector<int> label_;       // surface label per pixel, -1 = no data
   std::vector<int> surface_size_;
   struct Box { int min_x, max_x, min_y, max_y; };
@@ -145,6 +149,8 @@ class DepthWindowDetector {
   std::vector<PlaneSums> sums_;
   std::vector<SurfacePlane> planes_;
   std::vector<int> parent_;
+  std::vector<int> planar_;
+  std::vector<int> compact_;
 };
 
 }  // namespace uavm

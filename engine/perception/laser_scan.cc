@@ -22,17 +22,6 @@ const char* ToString(ScanRejection r) {
   return "unknown";
 }
 
-int PreparedScan::Next(int i) const {
-  const int n = size();
-  if (i + 1 < n) return i + 1;
-  return circular ? 0 : -1;
-}
-
-int PreparedScan::Prev(int i) const {
-  if (i > 0) return i - 1;
-  return circular ? size() - 1 : -1;
-}
-
 int PreparedScan::BeamsBetween(int a, int b) const {
   const int n = size();
   int d = b - a;

@@ -62,9 +62,9 @@ struct PreparedScan {
   int size() const { return static_cast<int>(ranges.size()); }
   double Bearing(int i) const { return angle_min + angle_increment * i; }
   bool HasReturn(int i) const { return ranges[i] < std::numeric_limits<double>::infinity(); }
-  // Index arithmetic on the circle (or clamped to "none" = -1 on an open scan).
-  int Next(int i) const;
-  int Prev(int i) const;
+  // Index arithmetic on the circle (or "none" = -1 past the ends of an open scan).
+  int Next(int i) const { return i + 1 < size() ? i + 1 : (circular ? 0 : -1); }
+  int Prev(int i) const { return i > 0 ? i - 1 : (circular ? size() - 1 : -1); }
   // Number of beams strictly between a and b going forward from a (a < b on open scans).
   int BeamsBetween(int a, int b) const;
 };
