@@ -27,6 +27,13 @@ if(UAVM_BUILD_TESTS)
                         GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_engine_tests DISCOVERY_TIMEOUT 60)
 
+  # Separate program: it replaces the global operator new to count allocations.
+  add_executable(uavm_allocation_tests engine/allocation_test.cc)
+  target_link_libraries(uavm_allocation_tests PRIVATE uavm_engine uavm_synthetic GTest::gtest GTest::gtest_main)
+  if(NOT UAVM_SANITIZE)  # the sanitizers bring their own allocator
+    gtest_discover_tests(uavm_allocation_tests DISCOVERY_TIMEOUT 60)
+  endif()
+
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
   set_tests_properties(demo_synthetic_approach PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
 endif()
