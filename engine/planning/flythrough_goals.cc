@@ -31,22 +31,26 @@ Goal ThroughGoal(const WindowGeometry& w, int s, double d_beh, double u0z) {
   return g;
 }
 
+namespace {
+// Approach and hover differ only in speed: to the point in front, facing the centre.
+bool FrontPointTrajectory(const WindowGeometry& w, const Eigen::Vector3d& uav, double d_front,
+                          double v, double dt, TrajectoryReference* out) {
+  const Goal g = ApproachGoal(w, uav, d_front);
+  LineTrajectoryParams lp;
+  lp.v_des = v;
+  lp.dt = dt;
+  return SampleLineTrajectory(uav, g.position, HeadingRule::Facing(w.center.head<2>()), lp, out);
+}
+}  // namespace
+
 bool ApproachTrajectory(const WindowGeometry& w, const Eigen::Vector3d& uav,
                         const FlythroughParams& p, TrajectoryReference* out) {
-  const Goal g = ApproachGoal(w, uav, p.d_front);
-  LineTrajectoryParams lp;
-  lp.v_des = p.v_appr;
-  lp.dt = p.dt;
-  return SampleLineTrajectory(uav, g.position, HeadingRule::Facing(w.center.head<2>()), lp, out);
+  return FrontPointTrajectory(w, uav, p.d_front, p.v_appr, p.dt, out);
 }
 
 bool HoverTrajectory(const WindowGeometry& w, const Eigen::Vector3d& uav,
                      const FlythroughParams& p, TrajectoryReference* out) {
-  const Goal g = ApproachGoal(w, uav, p.d_front);
-  LineTrajectoryParams lp;
-  lp.v_des = p.v_hover;
-  lp.dt = p.dt;
-  return SampleLineTrajectory(uav, g.position, HeadingRule::Facing(w.center.head<2>()), lp, out);
+  return FrontPointTrajectory(w, uav, p.d_front, p.v_hover, p.dt, out);
 }
 
 bool ThroughTrajectory(const WindowGeometry& w, const Eigen::Vector3d& uav, int s, double u0z,
