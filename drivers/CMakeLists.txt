@@ -1,2 +1,4 @@
-# Where data comes from. synthetic/: analytic scans and depth images for tests and demos.
+# Where data comes from. synthetic/: analytic scans and depth images for unit tests;
+# sim/: the built-in simulator.
 add_subdirectory(synthetic)
+add_subdirectory(sim)

@@ -34,6 +34,15 @@ if(UAVM_BUILD_TESTS)
     gtest_discover_tests(uavm_allocation_tests DISCOVERY_TIMEOUT 60)
   endif()
 
+  add_executable(uavm_sim_tests
+    sim/world_loader_test.cc
+    sim/sim_sensors_test.cc
+    sim/sim_flight_test.cc
+    sim/sim_estimation_test.cc
+  )
+  target_link_libraries(uavm_sim_tests PRIVATE uavm_sim uavm_test_support GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_sim_tests DISCOVERY_TIMEOUT 60)
+
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
   set_tests_properties(demo_synthetic_approach PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
 endif()

@@ -341,10 +341,13 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
     p.track = k;
     p.depth = false;
     const double phi = AlignYaw(m.phi, tracks_[k].filter.x()[kPhi]);
-    p.z.Add(kCx, m.cx, params_.r_lidar[0]);
-    p.z.Add(kCy, m.cy, params_.r_lidar[1]);
-    p.z.Add(kPhi, phi, params_.r_lidar[2]);
-    p.z.Add(kWidth, m.w, params_.r_lidar[3]);
+    // R_lidar (eq. 3.42) plus the edges' quantisation, propagated through eq. 3.37-3.40:
+    // a window seen at grazing incidence or from far away counts for less.
+    const double q = params_.lidar_quantisation ? d.edge_var1 + d.edge_var2 : 0.0;
+    p.z.Add(kCx, m.cx, params_.r_lidar[0] + 0.25 * q);
+    p.z.Add(kCy, m.cy, params_.r_lidar[1] + 0.25 * q);
+    p.z.Add(kPhi, phi, params_.r_lidar[2] + q / std::max(m.w * m.w, 0.25));
+    p.z.Add(kWidth, m.w, params_.r_lidar[3] + q);
     pending_.push_back(p);
   }
   depth_queue_.clear();

@@ -41,6 +41,9 @@ struct WindowEstimatorParams {
   std::array<double, 6> r_depth = {0.05, 0.05, 0.05, 0.05, 0.05, 0.05};
   // eq. 3.42: LiDAR edges are precise (sigma 5 cm, ~3 deg) but quantised by the beam spacing.
   std::array<double, 4> r_lidar = {0.0025, 0.0025, 0.0025, 0.0025};
+  // Add each detection's edge quantisation variance (LidarWindowDetection::edge_var*) to
+  // R_lidar; the thesis uses R_lidar alone.
+  bool lidar_quantisation = true;
   // Initial covariance (thesis: identity).
   std::array<double, 6> p0 = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 

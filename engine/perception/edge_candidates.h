@@ -27,6 +27,8 @@ struct EdgeCandidate {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // [m] UAV frame
   double range = 0.0;                             // [m] |point|
   int segment_beams = 0;  // beams in the longest final IEPF segment ending at this beam
+  // Unit direction of that segment (the wall the edge belongs to); zero when unknown.
+  Eigen::Vector2d wall_direction = Eigen::Vector2d::Zero();
 };
 
 // Beams first, first+1, ..., first+count-1, modulo the scan size on a circular scan.
@@ -48,15 +50,24 @@ void SuccessiveEdgeFollowing(const PreparedScan& scan, double d_thr, bool sub_be
 
 // Algorithm 2, Iterative End-Point Fit with corner detection. Splits every segment at
 // its point farthest from the chord while that distance exceeds d_thr; split points on
-// the UAV's side of the chord are appended to `edges` as corners. The final segments go
-// to `leaves` (cleared first); `stack` is scratch space. Beams without return inside a
-// segment are ignored.
+// the UAV's side of the chord are appended to `edges` as corners. Then the optional merge
+// step of split-and-merge joins neighbouring final segments that are one line within
+// d_thr (and drops their corner). The final segments go to `leaves` (cleared first);
+// `stack` is scratch space. Beams without return inside a segment are ignored.
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
                           std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack);
 
-// Sets segment_beams of every candidate from the final segments.
+// Sets segment_beams and wall_direction of every candidate from the final segments.
 void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
                           std::vector<EdgeCandidate>* edges);
+
+// Moves every corner candidate to the intersection of the lines fitted to the two final
+// segments that meet at it: a corner lies between beams, and the beam that split the
+// segment can be up to a beam spacing away from it. Corners whose lines are nearly
+// parallel, or whose intersection lies more than one beam away in bearing (the line of a
+// short, noisy segment), stay where they are.
+void RefineCorners(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
+                   std::vector<EdgeCandidate>* edges);
 
 }  // namespace uavm

@@ -1,16 +1,40 @@
 // iterative_end_point_fit.cc — Algorithm 2: segment splitting and corner candidates.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/perception/edge_candidates.h"
 
 namespace uavm {
+
+namespace {
+
+// Largest distance of the returns inside s from the chord of its end points.
+double ChordDeviation(const PreparedScan& scan, const ScanSegment& s) {
+  const int n = scan.size();
+  const Eigen::Vector2d& p1 = scan.points[s.first];
+  const Eigen::Vector2d chord = scan.points[s.last(n)] - p1;
+  const double len = chord.norm();
+  if (len < 1e-9) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d normal(-chord.y() / len, chord.x() / len);
+  double worst = 0.0;
+  for (int k = 1; k + 1 < s.count; ++k) {
+    const int b = (s.first + k) % n;
+    if (scan.HasReturn(b)) worst = std::max(worst, std::abs(normal.dot(scan.points[b] - p1)));
+  }
+  return worst;
+}
+
+}  // namespace
 
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
                           std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack) {
   leaves->clear();
   const int n = scan.size();
+  const std::size_t first_corner = edges->size();
   for (const ScanSegment& root : segments) {
+    const std::size_t root_leaves = leaves->size();
     stack->clear();
     stack->push_back(root);
     while (!stack->empty()) {
@@ -73,18 +97,147 @@ void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegmen
       stack->push_back({b_max, s.count - k_max});
       stack->push_back({s.first, k_max + 1});
     }
+    // Merge step (split-and-merge): near a corner the distance to a long chord is flat,
+    // so noise can place a split a few beams off the bend and leave a spurious split on
+    // straight wall. Neighbouring leaves that are one line within d_thr are joined again.
+    std::size_t out = root_leaves;
+    for (std::size_t i = root_leaves; i < leaves->size(); ++i) {
+      const ScanSegment next = (*leaves)[i];
+      if (out > root_leaves) {
+        ScanSegment& cur = (*leaves)[out - 1];
+        const ScanSegment joined{cur.first, cur.count + next.count - 1};
+        if (cur.last(n) == next.first && joined.count <= n && ChordDeviation(scan, joined) <= d_thr) {
+          cur = joined;
+          continue;
+        }
+      }
+      (*leaves)[out++] = next;
+    }
+    leaves->resize(out);
   }
+  // Corners that are no longer where two final segments meet were such spurious splits.
+  auto is_joint = [&](int beam) {
+    int ends = 0;
+    for (const ScanSegment& s : *leaves) ends += (s.first == beam) + (s.last(n) == beam);
+    return ends >= 2;
+  };
+  std::size_t kept = first_corner;
+  for (std::size_t i = first_corner; i < edges->size(); ++i)
+    if ((*edges)[i].kind != EdgeKind::kCorner || is_joint((*edges)[i].beam)) (*edges)[kept++] = (*edges)[i];
+  edges->resize(kept);
 }
+
+namespace {
+
+// Total least squares line through the returns of a segment, without beam `skip` (the
+// corner itself, which may lie on either wall): point and unit direction.
+bool FitLine(const PreparedScan& scan, const ScanSegment& s, int skip, Eigen::Vector2d* point,
+             Eigen::Vector2d* dir) {
+  const int n = scan.size();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (int k = 0; k < s.count; ++k) {
+    const int b = (s.first + k) % n;
+    if (b == skip || !scan.HasReturn(b)) continue;
+    mean += scan.points[b];
+    ++count;
+  }
+  if (count < 2) return false;
+  mean /= count;
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (int k = 0; k < s.count; ++k) {
+    const int b = (s.first + k) % n;
+    if (b == skip || !scan.HasReturn(b)) continue;
+    const Eigen::Vector2d d = scan.points[b] - mean;
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    syy += d.y() * d.y();
+  }
+  const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);  // major axis
+  *point = mean;
+  *dir = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  return true;
+}
+
+}  // namespace
 
 void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
                           std::vector<EdgeCandidate>* edges) {
   const int n = scan.size();
   for (EdgeCandidate& e : *edges) {
     int longest = 0;
+    const ScanSegment* wall = nullptr;
     for (const ScanSegment& s : leaves) {
-      if ((s.first == e.beam || s.last(n) == e.beam) && s.count > longest) longest = s.count;
+      if ((s.first == e.beam || s.last(n) == e.beam) && s.count > longest) {
+        longest = s.count;
+        wall = &s;
+      }
     }
     e.segment_beams = longest;
+    e.wall_direction.setZero();
+    if (wall && wall->count >= 2) {
+      const Eigen::Vector2d d = scan.points[wall->last(n)] - scan.points[wall->first];
+      if (d.allFinite() && d.norm() > 1e-6) e.wall_direction = d.normalized();
+    }
+  }
+}
+
+void RefineCorners(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
+                   std::vector<EdgeCandidate>* edges) {
+  const int n = scan.size();
+  constexpr int kReach = 6;  // beams on each side of the corner looked at
+  auto at = [&](int b, int k) { return ((b + k) % n + n) % n; };
+  for (EdgeCandidate& e : *edges) {
+    if (e.kind != EdgeKind::kCorner) continue;
+    const ScanSegment* before = nullptr;
+    const ScanSegment* after = nullptr;
+    for (const ScanSegment& s : leaves) {
+      if (s.last(n) == e.beam) before = &s;
+      if (s.first == e.beam) after = &s;
+    }
+    if (!before || !after) continue;
+    const int lo = -std::min(kReach, before->count - 1), hi = std::min(kReach, after->count - 1);
+    if (lo > -2 || hi < 2) continue;
+    // 1. The split beam of a long chord can sit a few beams off the bend, where noise
+    //    decides the maximum of a flat distance profile. Against the local chord spanning
+    //    both arms the bend is a sharp maximum.
+    const Eigen::Vector2d& a = scan.points[at(e.beam, lo)];
+    const Eigen::Vector2d& c = scan.points[at(e.beam, hi)];
+    const Eigen::Vector2d chord = c - a;
+    if (!chord.allFinite() || chord.norm() < 1e-6) continue;
+    const Eigen::Vector2d nrm = Eigen::Vector2d(-chord.y(), chord.x()).normalized();
+    int best_k = 0;
+    double best_d = -1.0;
+    for (int k = lo + 1; k < hi; ++k) {
+      const int b = at(e.beam, k);
+      if (!scan.HasReturn(b)) continue;
+      const double d = std::abs(nrm.dot(scan.points[b] - a));
+      if (d > best_d) {
+        best_d = d;
+        best_k = k;
+      }
+    }
+    const int corner = at(e.beam, best_k);
+    e.beam = corner;
+    e.point = scan.points[corner];
+    e.range = scan.ranges[corner];
+    // 2. Between beams: intersect the lines of the two arms next to it.
+    const ScanSegment arm1{at(corner, lo - best_k), -best_k + lo < 0 ? best_k - lo : 0};
+    const ScanSegment arm2{at(corner, 1), hi - best_k};
+    if (arm1.count < 2 || arm2.count < 2) continue;
+    Eigen::Vector2d pa, da, pb, db;
+    if (!FitLine(scan, arm1, -1, &pa, &da) || !FitLine(scan, arm2, -1, &pb, &db)) continue;
+    const double cross = da.x() * db.y() - da.y() * db.x();
+    if (std::abs(cross) < std::sin(0.35)) continue;  // under 20 deg apart: no sharp corner
+    const Eigen::Vector2d w = pb - pa;
+    const Eigen::Vector2d q = pa + ((w.x() * db.y() - w.y() * db.x()) / cross) * da;
+    // The true corner lies within a beam of the corner beam in bearing; an intersection
+    // outside that comes from an arm whose line is poorly known.
+    if (!q.allFinite() || q.norm() < 1e-6) continue;
+    const double off = std::abs(std::atan2(e.point.x() * q.y() - e.point.y() * q.x(), e.point.dot(q)));
+    if (off > scan.angle_increment || std::abs(q.norm() - e.range) > 0.5) continue;
+    e.point = q;
+    e.range = q.norm();
   }
 }
 

@@ -29,6 +29,7 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
   SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
   IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_);
   AssignSegmentLengths(scan_, leaves_, &candidates_);
+  RefineCorners(scan_, leaves_, &candidates_);
   return true;
 }
 
@@ -93,6 +94,17 @@ LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
   const EdgeCandidate& e1 = a_first ? a : b;
   const EdgeCandidate& e2 = a_first ? b : a;
   LidarWindowDetection det;
+  auto quantisation = [&](const EdgeCandidate& e) {
+    // Beam spacing on the wall: r * dtheta over the sine between beam and wall, which
+    // grows without bound at grazing incidence (capped at 1/0.2).
+    const Eigen::Vector2d u = e.point / std::max(e.range, 1e-9);
+    const Eigen::Vector2d& t = e.wall_direction;
+    const double sine = t.squaredNorm() > 0.0 ? std::abs(u.x() * t.y() - u.y() * t.x()) : 1.0;
+    const double s = e.range * scan_.angle_increment / std::max(sine, 0.2);
+    return s * s / 12.0;
+  };
+  det.edge_var1 = quantisation(e1);
+  det.edge_var2 = quantisation(e2);
   det.e1 = BodyToWorld2D(ctx.uav, e1.point);
   det.e2 = BodyToWorld2D(ctx.uav, e2.point);
   det.beam1 = e1.beam;
@@ -187,9 +199,22 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
         }
       }
       LidarWindowDetection det = MakeDetection(a, b, ctx);
+      const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
+      if (det.edge_var1 > var_max || det.edge_var2 > var_max) continue;
       det.apriori_index = match;
       det.z = apriori[match].altitude;
-      standalone_.push_back({det, match_err});
+      // A window lies in its wall: of the pairs describing one window, prefer the one
+      // whose line runs along the walls its edges end. Seen obliquely through a thick
+      // wall, the far edge may also be found at the inner end of the reveal; that pair
+      // can match the width as well, but cuts across the wall.
+      const Eigen::Vector2d line = (b.point - a.point) / dist;
+      double misalignment = 0.0;
+      for (const EdgeCandidate* e : {&a, &b}) {
+        if (e->wall_direction.squaredNorm() > 0.0)
+          misalignment = std::max(misalignment, std::abs(line.x() * e->wall_direction.y() - line.y() * e->wall_direction.x()));
+      }
+      if (misalignment > std::sin(params_.max_misalignment)) continue;
+      standalone_.push_back({det, match_err + params_.alignment_weight * misalignment});
     }
   }
   // Several candidate pairs often describe one window (a jump edge and a nearby

@@ -49,6 +49,15 @@ struct LidarDetectorParams {
   double fov_min = DegToRad(3.0);      // [rad] eq. 3.15: minimal angle the window subtends
   double f_min_finite = 0.3;           // outside: min fraction of returns between the edges
   double d_duplicate = 0.3;            // [m] detections with closer centres are the same window
+  // [m] weight of a pair's misalignment with its edges' walls (sine of the angle) against
+  // its width error, when choosing among pairs of one window.
+  double alignment_weight = 0.5;
+  // [rad] pairs whose line turns more than this from the wall of either edge are not a
+  // window in that wall (e.g. the far edge found at the inner end of a reveal).
+  double max_misalignment = DegToRad(30.0);
+  // [m] edges whose beams fall further apart than this on their wall (far away or at
+  // grazing incidence) are too coarse to place a window: such pairs are not reported.
+  double max_edge_spacing = 0.2;
 
   ScanLimits limits;
 };

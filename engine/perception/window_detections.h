@@ -27,6 +27,9 @@ struct LidarWindowDetection {
   int estimate_id = -1;      // Alg. 3: the estimate these edges were linked to; -1 for Alg. 4
   int apriori_index = -1;    // Alg. 4: index of the a-priori window whose width matched
   int beam1 = -1, beam2 = -1;
+  // Quantisation variance of each edge along its wall [m^2]: the beams are a spacing
+  // apart on the wall, so an edge is known to within that spacing (variance s^2 / 12).
+  double edge_var1 = 0.0, edge_var2 = 0.0;
 
   // Eq. 3.37-3.40.
   LidarMeasurement Measurement() const {

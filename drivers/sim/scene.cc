@@ -1,0 +1,93 @@
+// scene.cc — Ray casts against solids and ground, smoke integration, clearance queries.
+#include "drivers/sim/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace uavm::sim {
+
+Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) { bvh_.Build(compiled_.solids); }
+
+bool Scene::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, SceneHit* hit) const {
+  double best = max_range;
+  bool found = false;
+  RayHit rh;
+  if (bvh_.Raycast(origin, dir, max_range, &rh)) {
+    best = rh.t;
+    const Box& b = compiled_.solids[rh.box];
+    hit->surface = b.surface;
+    hit->sunlit = b.sunlit;
+    hit->ground = false;
+    hit->solid = rh.box;
+    found = true;
+  }
+  if (world_.ground && dir.z() < -1e-12) {
+    const double t = (world_.ground_z - origin.z()) / dir.z();
+    if (t >= 0.0 && t < best) {
+      best = t;
+      hit->surface = world_.ground_surface;
+      hit->sunlit = false;
+      hit->ground = true;
+      hit->solid = -1;
+      found = true;
+    }
+  }
+  if (found) hit->range = best;
+  return found;
+}
+
+bool Scene::Sunlit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const SceneHit& hit) const {
+  if (hit.sunlit) return true;
+  if (!world_.sun) return false;
+  // Step back off the surface towards the sensor, then look straight up.
+  const Eigen::Vector3d p = origin + (hit.range - 0.05) * dir;
+  RayHit above;
+  return !bvh_.Raycast(p, Eigen::Vector3d::UnitZ(), 1e4, &above);
+}
+
+SmokeAlongRay Scene::Smoke(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range) const {
+  SmokeAlongRay s;
+  s.first_entry = std::numeric_limits<double>::infinity();
+  for (const SmokeVolume& v : compiled_.smoke) {
+    const double c = std::cos(v.box.yaw), sn = std::sin(v.box.yaw);
+    const Eigen::Vector3d d0 = origin - v.box.center;
+    const Eigen::Vector3d o(c * d0.x() + sn * d0.y(), -sn * d0.x() + c * d0.y(), d0.z());
+    const Eigen::Vector3d d(c * dir.x() + sn * dir.y(), -sn * dir.x() + c * dir.y(), dir.z());
+    const Eigen::Vector3d h = 0.5 * v.box.size;
+    double t0 = 0.0, t1 = range;
+    bool miss = false;
+    for (int a = 0; a < 3 && !miss; ++a) {
+      if (std::abs(d[a]) < 1e-12) {
+        miss = std::abs(o[a]) > h[a];
+        continue;
+      }
+      double ta = (-h[a] - o[a]) / d[a], tb = (h[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      miss = t0 > t1;
+    }
+    if (miss || t1 <= t0) continue;
+    s.optical_depth += v.density * (t1 - t0);
+    if (t0 < s.first_entry) {
+      s.first_entry = t0;
+      s.first_exit = t1;
+      s.first_density = v.density;
+    }
+  }
+  if (!std::isfinite(s.first_entry)) s.first_entry = s.first_exit = 0.0;
+  return s;
+}
+
+double Scene::Clearance(const Eigen::Vector3d& center, const Eigen::Vector3d& half, double yaw, double search) const {
+  double best = search;
+  if (world_.ground) best = std::min(best, std::max(0.0, center.z() - half.z() - world_.ground_z));
+  const double r = std::hypot(half.x(), half.y()) + search;
+  const Eigen::Vector3d lo = center - Eigen::Vector3d(r, r, half.z() + search);
+  const Eigen::Vector3d hi = center + Eigen::Vector3d(r, r, half.z() + search);
+  bvh_.Overlapping(lo, hi, [&](int b) { best = std::min(best, bvh_.Distance(b, center, half, yaw)); });
+  return best;
+}
+
+}  // namespace uavm::sim

@@ -1,0 +1,142 @@
+// simulator.h — The built-in simulator: a world, a UAV, its sensors, collisions, time.
+//
+// Deterministic for a seed: every random draw comes from generators seeded from it, one
+// per sensor, so switching a sensor off does not change what the others see. The caller
+// drives it step by step (C++ tests) or through the engine host (`uavm sim`): send a
+// trajectory reference or hover, step, take the sensor data that became due.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "drivers/sim/scene.h"
+#include "drivers/sim/sensors.h"
+#include "drivers/sim/uav_model.h"
+#include "engine/estimation/altitude_filter.h"
+#include "engine/planning/trajectory.h"
+
+namespace uavm::sim {
+
+struct LocalisationConfig {
+  bool exact = false;              // report the true pose
+  // Gauss-Markov position error per horizontal axis: GPS-like outside, SLAM-like inside.
+  double sigma_outside = 0.15;     // [m]
+  double sigma_inside = 0.02;      // [m]
+  double correlation_time = 20.0;  // [s]
+  double sigma_yaw = 0.005;        // [rad] white
+  // The altitude the tracker flies on comes from the engine's AltitudeFilter over the
+  // simulated rangefinders (plus the start's ground altitude); off: the true altitude.
+  bool altitude_from_filter = true;
+};
+
+struct WindConfig {
+  double sigma = 0.0;              // [m/s^2] gust acceleration (Ornstein-Uhlenbeck), 0 = calm
+  double correlation_time = 2.0;   // [s]
+};
+
+struct SimConfig {
+  double physics_dt = 0.01;        // [s]
+  LidarConfig lidar;
+  LidarMode lidar_mode = LidarMode::kStability;
+  DepthCameraConfig depth;
+  bool depth_enabled = true;
+  RangefinderConfig rangefinder;
+  double rangefinder_rate_hz = 50.0;
+  UavLimits uav;
+  LocalisationConfig localisation;
+  WindConfig wind;
+  AltitudeFilterParams altitude_filter;
+  Eigen::Vector3d body_half = Eigen::Vector3d(0.4, 0.4, 0.225);  // [m] 0.8 x 0.8 x 0.45 m
+  double clearance_search = 3.0;   // [m] clearances beyond this are reported as this
+};
+
+struct SimScan {
+  double stamp = 0.0;
+  LaserScan scan;   // sensor convention: apply ApplyRplidarArrayConvention
+  LidarMode mode = LidarMode::kStability;
+  Pose pose;        // the UAV pose estimate when it was taken
+};
+
+struct SimDepthFrame {
+  double stamp = 0.0;
+  DepthImage image;
+  CameraIntrinsics intrinsics;
+  CameraPose camera;  // from the pose estimate
+};
+
+struct SimRangefinders {
+  double stamp = 0.0;
+  double lower = 0.0, upper = 0.0;  // [m], NaN = no return
+  double roll = 0.0, pitch = 0.0;
+};
+
+struct Collision {
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+class Simulator {
+ public:
+  Simulator(const World& world, const SimConfig& config, std::uint64_t seed);
+
+  // One physics step; sensors due in it are rendered and kept until taken.
+  void Step();
+  void RunFor(double seconds);
+
+  // Commands.
+  void SetReference(const TrajectoryReference& ref);
+  void Hover();  // hold the estimated position
+  void SetLidarMode(LidarMode mode) { lidar_mode_ = mode; }
+  void SetInside(bool inside) { altitude_filter_.SetInside(inside); }
+
+  // Sensor data that became due since last taken (the latest of each).
+  std::optional<SimScan> TakeScan();
+  std::optional<SimDepthFrame> TakeDepthFrame();
+  std::optional<SimRangefinders> TakeRangefinders();
+
+  double time() const { return t_; }
+  const UavState& truth() const { return uav_.state(); }
+  Pose TruePose() const;
+  Pose EstimatedPose() const;
+  Eigen::Vector3d EstimatedVelocity() const { return uav_.state().velocity; }
+  double FilteredAltitude() const { return altitude_filter_.output(); }
+  const AltitudeFilter& altitude_filter() const { return altitude_filter_; }
+  LidarMode lidar_mode() const { return lidar_mode_; }
+  bool TrulyInside() const;  // a ceiling within 10 m above
+
+  const std::vector<Collision>& collisions() const { return collisions_; }
+  double min_clearance() const { return min_clearance_; }
+  double clearance() const { return clearance_; }
+  const Scene& scene() const { return scene_; }
+  const SimConfig& config() const { return config_; }
+  const std::vector<WorldWindow>& windows() const { return scene_.compiled().windows; }
+  CameraIntrinsics DepthIntrinsics() const;
+
+ private:
+  void UpdateLocalisation(double dt);
+  void RenderDueSensors();
+
+  SimConfig config_;
+  Scene scene_;
+  UavModel uav_;
+  AltitudeFilter altitude_filter_;
+  LidarMode lidar_mode_;
+  double t_ = 0.0;
+  long steps_ = 0;
+  std::mt19937_64 rng_lidar_, rng_depth_, rng_range_, rng_loc_, rng_wind_;
+  Eigen::Vector2d loc_error_ = Eigen::Vector2d::Zero();
+  double yaw_error_ = 0.0;
+  Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
+  double next_scan_ = 0.0, next_depth_ = 0.0, next_range_ = 0.0;
+  std::optional<SimScan> scan_;
+  std::optional<SimDepthFrame> depth_;
+  std::optional<SimRangefinders> range_;
+  std::vector<Collision> collisions_;
+  bool in_contact_ = false;
+  double min_clearance_, clearance_;
+};
+
+}  // namespace uavm::sim

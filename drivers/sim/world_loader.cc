@@ -1,0 +1,378 @@
+// world_loader.cc — Lua world files into World, with every key accounted for.
+#include "drivers/sim/world_loader.h"
+
+#include <lua5.4/lua.hpp>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace uavm::sim {
+
+namespace {
+
+constexpr int kInstructionBudget = 50'000'000;  // a world file that runs longer is stuck
+
+std::string Describe(lua_State* L, int idx) {
+  switch (lua_type(L, idx)) {
+    case LUA_TNUMBER: {
+      std::ostringstream s;
+      s << lua_tonumber(L, idx);
+      return s.str();
+    }
+    case LUA_TSTRING: return std::string("'") + lua_tostring(L, idx) + "'";
+    case LUA_TBOOLEAN: return lua_toboolean(L, idx) ? "true" : "false";
+    default: return luaL_typename(L, idx);
+  }
+}
+
+// Reads one Lua table, remembering which keys were used; Finish() refuses the rest.
+class Reader {
+ public:
+  Reader(lua_State* L, int idx, std::string path, std::string file)
+      : L_(L), idx_(lua_absindex(L, idx)), path_(std::move(path)), file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw WorldError(file_ + ": " + Path(key) + ": " + what);
+  }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  bool Has(const char* key) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    const bool has = !lua_isnil(L_, -1);
+    lua_pop(L_, 1);
+    return has;
+  }
+
+  double Number(const char* key, std::optional<double> def, const char* constraint = nullptr,
+                const std::function<bool(double)>& ok = nullptr) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      if (!def) Fail(key, std::string("missing (a number") + (constraint ? std::string(" ") + constraint : "") + ")");
+      return *def;
+    }
+    if (!lua_isnumber(L_, -1) || lua_type(L_, -1) != LUA_TNUMBER) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected a number, got " + got);
+    }
+    const double v = lua_tonumber(L_, -1);
+    lua_pop(L_, 1);
+    if (!std::isfinite(v) || (ok && !ok(v))) {
+      std::ostringstream s;
+      s << "expected a number " << (constraint ? constraint : "that is finite") << ", got " << v;
+      Fail(key, s.str());
+    }
+    return v;
+  }
+
+  bool Bool(const char* key, bool def) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      return def;
+    }
+    if (!lua_isboolean(L_, -1)) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected true or false, got " + got);
+    }
+    const bool v = lua_toboolean(L_, -1);
+    lua_pop(L_, 1);
+    return v;
+  }
+
+  std::string String(const char* key, std::optional<std::string> def, const std::vector<std::string>& allowed = {}) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      if (!def) Fail(key, "missing (a string)");
+      return *def;
+    }
+    if (lua_type(L_, -1) != LUA_TSTRING) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected a string, got " + got);
+    }
+    std::string v = lua_tostring(L_, -1);
+    lua_pop(L_, 1);
+    if (!allowed.empty()) {
+      bool found = false;
+      std::string list;
+      for (const auto& a : allowed) {
+        found = found || a == v;
+        list += (list.empty() ? "'" : ", '") + a + "'";
+      }
+      if (!found) Fail(key, "expected one of " + list + ", got '" + v + "'");
+    }
+    return v;
+  }
+
+  // A list of exactly three numbers.
+  Eigen::Vector3d Vec3(const char* key, std::optional<Eigen::Vector3d> def = std::nullopt,
+                       const char* constraint = nullptr, const std::function<bool(double)>& ok = nullptr) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      if (!def) Fail(key, "missing (a list of three numbers {x, y, z})");
+      return *def;
+    }
+    if (!lua_istable(L_, -1) || luaL_len(L_, -1) != 3) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected a list of three numbers {x, y, z}, got " + got);
+    }
+    Eigen::Vector3d v;
+    for (int i = 1; i <= 3; ++i) {
+      lua_geti(L_, -1, i);
+      if (lua_type(L_, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L_, -1)) ||
+          (ok && !ok(lua_tonumber(L_, -1)))) {
+        const std::string got = Describe(L_, -1);
+        lua_pop(L_, 2);
+        Fail(std::string(key) + "[" + std::to_string(i) + "]",
+             std::string("expected a number") + (constraint ? std::string(" ") + constraint : "") + ", got " + got);
+      }
+      v[i - 1] = lua_tonumber(L_, -1);
+      lua_pop(L_, 1);
+    }
+    // Extra keys in the vector table (e.g. {1, 2, 3, x = 4}) are mistakes too.
+    lua_pushnil(L_);
+    while (lua_next(L_, -2)) {
+      lua_pop(L_, 1);
+      if (!lua_isinteger(L_, -1) || lua_tointeger(L_, -1) < 1 || lua_tointeger(L_, -1) > 3) {
+        const std::string got = Describe(L_, -1);
+        lua_pop(L_, 2);
+        Fail(key, "unexpected entry " + got + " in a list of three numbers");
+      }
+    }
+    lua_pop(L_, 1);
+    return v;
+  }
+
+  // A nested table (optional).
+  template <typename F>
+  bool Table(const char* key, F&& read) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      return false;
+    }
+    if (!lua_istable(L_, -1)) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected a table, got " + got);
+    }
+    Reader sub(L_, -1, Path(key), file_);
+    read(sub);
+    sub.Finish();
+    lua_pop(L_, 1);
+    return true;
+  }
+
+  // A list of tables: read(element_reader, index starting at 1).
+  template <typename F>
+  void List(const char* key, F&& read) {
+    used_.insert(key);
+    lua_getfield(L_, idx_, key);
+    if (lua_isnil(L_, -1)) {
+      lua_pop(L_, 1);
+      return;
+    }
+    if (!lua_istable(L_, -1)) {
+      const std::string got = Describe(L_, -1);
+      lua_pop(L_, 1);
+      Fail(key, "expected a list of tables, got " + got);
+    }
+    const lua_Integer n = luaL_len(L_, -1);
+    // Keys other than 1..n mean a mistake like walls = { w1 = {...} }.
+    lua_pushnil(L_);
+    while (lua_next(L_, -2)) {
+      lua_pop(L_, 1);
+      if (!lua_isinteger(L_, -1) || lua_tointeger(L_, -1) < 1 || lua_tointeger(L_, -1) > n) {
+        const std::string got = Describe(L_, -1);
+        lua_pop(L_, 2);
+        Fail(key, "expected a list; found the key " + got);
+      }
+    }
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_geti(L_, -1, i);
+      const std::string where = std::string(key) + "[" + std::to_string(i) + "]";
+      if (!lua_istable(L_, -1)) {
+        const std::string got = Describe(L_, -1);
+        lua_pop(L_, 2);
+        Fail(where, "expected a table, got " + got);
+      }
+      Reader element(L_, -1, Path(where), file_);
+      read(element, static_cast<int>(i));
+      element.Finish();
+      lua_pop(L_, 1);
+    }
+    lua_pop(L_, 1);
+  }
+
+  void Finish() {
+    lua_pushnil(L_);
+    while (lua_next(L_, idx_)) {
+      lua_pop(L_, 1);
+      const bool string_key = lua_type(L_, -1) == LUA_TSTRING;
+      const std::string k = string_key ? lua_tostring(L_, -1) : Describe(L_, -1);
+      if (!string_key || !used_.count(k)) {
+        std::string known;
+        for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+        lua_pop(L_, 1);
+        throw WorldError(file_ + ": " + Path(k) + ": unknown key" + (known.empty() ? "" : " (known here: " + known + ")"));
+      }
+    }
+  }
+
+ private:
+  lua_State* L_;
+  int idx_;
+  std::string path_, file_;
+  std::set<std::string> used_;
+};
+
+const auto kPositive = [](double v) { return v > 0.0; };
+const auto kNonNegative = [](double v) { return v >= 0.0; };
+
+Surface ReadSurface(Reader& r) {
+  const std::string s = r.String("surface", std::string("white"), {"white", "dark", "black"});
+  return s == "white" ? Surface::kWhite : s == "dark" ? Surface::kDark : Surface::kBlack;
+}
+
+Box ReadBox(Reader& r, bool with_surface = true) {
+  Box b;
+  b.center = r.Vec3("center");
+  b.size = r.Vec3("size", std::nullopt, "> 0", kPositive);
+  b.yaw = r.Number("yaw", 0.0);
+  if (with_surface) {
+    b.surface = ReadSurface(r);
+    b.sunlit = r.Bool("sunlit", false);
+  }
+  return b;
+}
+
+World ReadWorld(lua_State* L, const std::string& file) {
+  World w;
+  w.source = file;
+  Reader root(L, -1, "", file);
+  w.name = root.String("name", std::string("unnamed"));
+  w.sun = root.Bool("sun", false);
+  root.List("walls", [&](Reader& r, int i) {
+    Wall wall;
+    wall.box = ReadBox(r);
+    r.List("openings", [&](Reader& o, int k) {
+      Opening op;
+      op.name = o.String("name", "walls[" + std::to_string(i) + "].openings[" + std::to_string(k) + "]");
+      op.offset = o.Number("offset", 0.0);
+      op.z = o.Number("z", std::nullopt);
+      op.width = o.Number("width", std::nullopt, "> 0", kPositive);
+      op.height = o.Number("height", std::nullopt, "> 0", kPositive);
+      const std::string st = o.String("state", std::string("open"), {"open", "closed", "covered"});
+      op.state = st == "open" ? OpeningState::kOpen : st == "closed" ? OpeningState::kClosed : OpeningState::kCovered;
+      wall.openings.push_back(op);
+    });
+    w.walls.push_back(wall);
+  });
+  root.List("floors", [&](Reader& r, int) { w.floors.push_back(ReadBox(r)); });
+  root.List("ceilings", [&](Reader& r, int) { w.ceilings.push_back(ReadBox(r)); });
+  root.List("obstacles", [&](Reader& r, int) { w.obstacles.push_back(ReadBox(r)); });
+  root.List("smoke", [&](Reader& r, int) {
+    SmokeVolume s;
+    s.box = ReadBox(r, false);
+    s.density = r.Number("density", std::nullopt, ">= 0 (extinction per metre)", kNonNegative);
+    w.smoke.push_back(s);
+  });
+  // ground = false removes the ground plane; a table sets its altitude and surface.
+  if (root.Has("ground")) {
+    lua_getfield(L, -1, "ground");
+    const bool is_false = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    if (is_false) {
+      w.ground = false;
+    } else {
+      root.Table("ground", [&](Reader& g) {
+        w.ground_z = g.Number("z", 0.0);
+        w.ground_surface = ReadSurface(g);
+      });
+    }
+  }
+  if (!root.Table("start", [&](Reader& s) {
+        w.start.position = s.Vec3("position");
+        w.start.yaw = s.Number("yaw", 0.0);
+      }))
+    root.Fail("start", "missing (a table {position = {x, y, z}, yaw = ...})");
+  root.List("apriori_windows", [&](Reader& r, int) {
+    AprioriWindow a;
+    a.width = r.Number("width", std::nullopt, "> 0", kPositive);
+    a.height = r.Number("height", std::nullopt, "> 0", kPositive);
+    a.altitude = r.Number("altitude", std::nullopt);
+    w.apriori.push_back(a);
+  });
+  root.Table("bounds", [&](Reader& b) {
+    w.bounds_min = b.Vec3("min");
+    w.bounds_max = b.Vec3("max");
+  });
+  root.Finish();
+  const std::string geometry = ValidateGeometry(w);
+  if (!geometry.empty()) throw WorldError(file + ": " + geometry);
+  return w;
+}
+
+void Budget(lua_State* L, lua_Debug*) { luaL_error(L, "world file ran too long (more than %d instructions)", kInstructionBudget); }
+
+int Traceback(lua_State* L) {
+  luaL_traceback(L, L, lua_tostring(L, 1), 1);
+  return 1;
+}
+
+World Load(const std::string& source, bool is_file, const std::string& name) {
+  std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
+  lua_State* L = state.get();
+  if (!L) throw WorldError(name + ": cannot create a Lua state");
+  for (const auto& lib : std::vector<std::pair<const char*, lua_CFunction>>{
+           {LUA_GNAME, luaopen_base}, {LUA_MATHLIBNAME, luaopen_math}, {LUA_STRLIBNAME, luaopen_string},
+           {LUA_TABLIBNAME, luaopen_table}}) {
+    luaL_requiref(L, lib.first, lib.second, 1);
+    lua_pop(L, 1);
+  }
+  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage"}) {
+    lua_pushnil(L);
+    lua_setglobal(L, unsafe);
+  }
+  lua_sethook(L, Budget, LUA_MASKCOUNT, kInstructionBudget);
+  const int status = is_file ? luaL_loadfilex(L, source.c_str(), "t")
+                             : luaL_loadbufferx(L, source.data(), source.size(), ("@" + name).c_str(), "t");
+  if (status != LUA_OK) {
+    std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "cannot load";
+    if (status == LUA_ERRFILE) msg = name + ": cannot read the world file";
+    throw WorldError(msg);
+  }
+  lua_pushcfunction(L, Traceback);
+  lua_insert(L, -2);
+  if (lua_pcall(L, 0, 1, -2) != LUA_OK) throw WorldError(lua_tostring(L, -1) ? lua_tostring(L, -1) : name + ": error");
+  lua_sethook(L, nullptr, 0, 0);
+  if (!lua_istable(L, -1)) throw WorldError(name + ": the world file must return a table, it returned " + Describe(L, -1));
+  return ReadWorld(L, name);
+}
+
+}  // namespace
+
+World LoadWorldFile(const std::string& path) { return Load(path, true, path); }
+
+World LoadWorldString(const std::string& source, const std::string& chunk_name) {
+  return Load(source, false, chunk_name);
+}
+
+}  // namespace uavm::sim
