@@ -7,7 +7,11 @@
 
 namespace uavm::sim {
 
-Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) { bvh_.Build(compiled_.solids); }
+Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
+  bvh_.Build(compiled_.solids);
+  for (const SmokeVolume& v : compiled_.smoke)
+    smoke_.push_back({v.box.center, 0.5 * v.box.size, std::cos(v.box.yaw), std::sin(v.box.yaw), v.density});
+}
 
 bool Scene::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, SceneHit* hit) const {
   double best = max_range;
@@ -49,12 +53,12 @@ bool Scene::Sunlit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, co
 SmokeAlongRay Scene::Smoke(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range) const {
   SmokeAlongRay s;
   s.first_entry = std::numeric_limits<double>::infinity();
-  for (const SmokeVolume& v : compiled_.smoke) {
-    const double c = std::cos(v.box.yaw), sn = std::sin(v.box.yaw);
-    const Eigen::Vector3d d0 = origin - v.box.center;
+  for (const SmokeLocal& v : smoke_) {
+    const double c = v.c, sn = v.s;
+    const Eigen::Vector3d d0 = origin - v.center;
     const Eigen::Vector3d o(c * d0.x() + sn * d0.y(), -sn * d0.x() + c * d0.y(), d0.z());
     const Eigen::Vector3d d(c * dir.x() + sn * dir.y(), -sn * dir.x() + c * dir.y(), dir.z());
-    const Eigen::Vector3d h = 0.5 * v.box.size;
+    const Eigen::Vector3d& h = v.half;
     double t0 = 0.0, t1 = range;
     bool miss = false;
     for (int a = 0; a < 3 && !miss; ++a) {

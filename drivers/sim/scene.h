@@ -51,9 +51,14 @@ class Scene {
   const BoxBvh& bvh() const { return bvh_; }
 
  private:
+  struct SmokeLocal {  // a smoke volume prepared for ray tests
+    Eigen::Vector3d center, half;
+    double c, s, density;
+  };
   World world_;
   CompiledWorld compiled_;
   BoxBvh bvh_;
+  std::vector<SmokeLocal> smoke_;
 };
 
 }  // namespace uavm::sim

@@ -1,10 +1,53 @@
 // sensors.cc — Ray-cast sensor models.
 #include "drivers/sim/sensors.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace uavm::sim {
+
+namespace {
+
+// Standard normal quantiles at (i + 0.5) / 4096: a table lookup per draw.
+struct NormalTable {
+  std::array<double, 4096> q;
+  NormalTable() {
+    for (int i = 0; i < 4096; ++i) {
+      // Inverse CDF by bisection on erf: done once.
+      const double p = (i + 0.5) / 4096.0;
+      double lo = -6.0, hi = 6.0;
+      for (int it = 0; it < 80; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p) lo = mid; else hi = mid;
+      }
+      q[i] = 0.5 * (lo + hi);
+    }
+  }
+};
+const NormalTable& Table() {
+  static const NormalTable t;
+  return t;
+}
+
+}  // namespace
+
+FastNoise::FastNoise(std::mt19937_64* seed_source) : table_(Table().q.data()) {
+  s_[0] = (*seed_source)() | 1ULL;
+  s_[1] = (*seed_source)();
+}
+
+std::uint64_t FastNoise::Next() {  // xorshift128+
+  std::uint64_t a = s_[0];
+  const std::uint64_t b = s_[1];
+  s_[0] = b;
+  a ^= a << 23;
+  s_[1] = a ^ b ^ (a >> 17) ^ (b >> 26);
+  return s_[1] + b;
+}
+
+double FastNoise::Normal() { return table_[Next() >> 52]; }
+double FastNoise::Uniform() { return (Next() >> 11) * (1.0 / 9007199254740992.0); }
 
 const char* ToString(LidarMode m) { return m == LidarMode::kSensitivity ? "sensitivity" : "stability"; }
 
@@ -28,8 +71,7 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
   scan.ranges.assign(n, kInf);
   const double max_range = scan.range_max;
   const double smoke_k = indoor ? cfg.smoke_k_sensitivity : cfg.smoke_k_stability;
-  std::normal_distribution<double> noise(0.0, cfg.noise_sigma);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  FastNoise noise(rng);
   const Eigen::Vector3d origin = position + body_to_world * cfg.offset;
   const Eigen::Vector3d ex = body_to_world.col(0), ey = body_to_world.col(1);
   for (int i = 0; i < n; ++i) {
@@ -39,7 +81,7 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
     SceneHit hit;
     // Draw the noise for every beam, hit or not, so that one beam's outcome does not
     // shift the random stream of the others.
-    const double e = noise(*rng), u = uniform(*rng);
+    const double e = cfg.noise_sigma * noise.Normal(), u = noise.Uniform();
     if (!scene.Cast(origin, dir, max_range, &hit)) continue;
     if (hit.surface == Surface::kBlack && !indoor) continue;       // absorbed in outdoor mode
     if (hit.surface != Surface::kWhite && (!indoor || hit.range > cfg.range_dark_sensitivity)) continue;
@@ -55,52 +97,212 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
   return scan;
 }
 
-DepthImage RenderDepth(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
-                       const DepthCameraConfig& cfg, std::mt19937_64* rng) {
+namespace {
+
+// Turns the exact depth of the ray through pixel (x, y) into what the camera reports:
+// smoke scattering, the range limits, stereo noise. `depth` is +inf without a hit.
+// Every pixel draws the same random numbers, hit or not, so frames stay reproducible.
+float FinishPixel(const Scene& scene, const CameraPose& pose, const DepthCameraConfig& cfg, const Eigen::Vector3d& ray_opt,
+                  double depth, bool smoky, FastNoise& noise) {
+  const double e = noise.Normal(), u = noise.Uniform();
+  if (smoky) {
+    // Stereo matching locks onto the smoke where the ray first scatters: a free path
+    // drawn from the smoke's extinction. Dense smoke so returns a false surface just
+    // inside the smoke front (thesis 6.3: the window looks filled); thin smoke scatters
+    // few rays, spread deeper.
+    const double len = ray_opt.norm();
+    const Eigen::Vector3d dir = pose.rotation * (ray_opt / len);
+    const double range = std::min(depth, cfg.range_max) * len;
+    const SmokeAlongRay s = scene.Smoke(pose.position, dir, range);
+    if (s.first_density > 0.0) {
+      const double free_path = -std::log(std::max(u, 1e-300)) / (cfg.smoke_k * s.first_density);
+      const double at = s.first_entry + free_path;
+      if (at < s.first_exit && at < range) depth = at / len;
+    }
+  }
+  if (!(depth >= cfg.range_min && depth <= cfg.range_max)) return 0.0f;
+  return static_cast<float>(depth + e * cfg.noise_k * depth * depth);
+}
+
+}  // namespace
+
+DepthImage RenderDepthRaycast(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
+                              const DepthCameraConfig& cfg, std::mt19937_64* rng) {
   DepthImage img;
   img.width = cfg.width;
   img.height = cfg.height;
   img.depth.assign(static_cast<std::size_t>(cfg.width) * cfg.height, 0.0f);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  FastNoise noise(rng);
   const bool smoky = !scene.compiled().smoke.empty();
-  const Eigen::Vector3d fwd = pose.rotation.col(2);
   for (int y = 0; y < cfg.height; ++y) {
     for (int x = 0; x < cfg.width; ++x) {
       const Eigen::Vector3d ray_opt((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
       const double len = ray_opt.norm();
       const Eigen::Vector3d dir = pose.rotation * (ray_opt / len);
-      const double max_range = cfg.range_max * len;  // the depth limit is along the optical axis
-      const double e = noise(*rng), u = uniform(*rng);
       SceneHit hit;
-      double range = std::numeric_limits<double>::infinity();
-      if (scene.Cast(pose.position, dir, max_range, &hit)) range = hit.range;
-      if (smoky) {
-        // Stereo matching locks onto the smoke where the ray first scatters: a free path
-        // drawn from the smoke's extinction. Dense smoke so returns a false surface just
-        // inside the smoke front (thesis 6.3: the window looks filled); thin smoke
-        // scatters few rays, spread deeper.
-        const SmokeAlongRay s = scene.Smoke(pose.position, dir, std::min(range, max_range));
-        if (s.first_density > 0.0) {
-          const double free_path = -std::log(std::max(u, 1e-300)) / (cfg.smoke_k * s.first_density);
-          const double at = s.first_entry + free_path;
-          if (at < s.first_exit && at < range) range = at;
-        }
-      }
-      if (!std::isfinite(range)) continue;
-      double depth = range * dir.dot(fwd);
-      if (depth < cfg.range_min || depth > cfg.range_max) continue;
-      depth += e * cfg.noise_k * depth * depth;
-      img.depth[static_cast<std::size_t>(y) * cfg.width + x] = static_cast<float>(depth);
+      double depth = std::numeric_limits<double>::infinity();
+      if (scene.Cast(pose.position, dir, cfg.range_max * len, &hit)) depth = hit.range / len;
+      img.depth[static_cast<std::size_t>(y) * cfg.width + x] =
+          FinishPixel(scene, pose, cfg, ray_opt, depth, smoky, noise);
     }
   }
   return img;
 }
 
+DepthImage RenderDepth(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
+                       const DepthCameraConfig& cfg, std::mt19937_64* rng) {
+  std::vector<double> zbuf;
+  DepthImage img;
+  RenderDepthInto(scene, pose, k, cfg, rng, &zbuf, &img);
+  return img;
+}
+
+void RenderDepthInto(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
+                     const DepthCameraConfig& cfg, std::mt19937_64* rng, std::vector<double>* zbuf_storage,
+                     DepthImage* out) {
+  const int w = cfg.width, h = cfg.height;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kNear = 0.01;  // [m] clip plane, below the camera's minimum range
+  std::vector<double>& zbuf = *zbuf_storage;
+  zbuf.assign(static_cast<std::size_t>(w) * h + w + h, kInf);
+  double* rx = zbuf.data() + static_cast<std::size_t>(w) * h;  // ray tables share the buffer
+  double* ry = rx + w;
+  for (int x = 0; x < w; ++x) rx[x] = (x - k.cx) / k.fx;
+  for (int y = 0; y < h; ++y) ry[y] = (y - k.cy) / k.fy;
+  const Eigen::Matrix3d r_cw = pose.rotation.transpose();  // world -> optical
+  const Eigen::Vector3d cam = pose.position;
+  const World& world = scene.world();
+  // The ground plane, analytically per pixel.
+  if (world.ground) {
+    const Eigen::Vector3d up_c = r_cw * Eigen::Vector3d::UnitZ();
+    const double height = world.ground_z - cam.z();  // negative above the ground
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double dz = up_c.x() * rx[x] + up_c.y() * ry[y] + up_c.z();  // world z of the ray
+        if (dz < -1e-12 && height < 0.0) zbuf[static_cast<std::size_t>(y) * w + x] = height / dz;
+      }
+  }
+  // Every face of every box in reach, front-facing, clipped to z > kNear, filled.
+  const double reach = cfg.range_max * std::sqrt(1.0 + std::pow(0.5 * w / k.fx, 2) + std::pow(0.5 * h / k.fy, 2));
+  for (const Box& b : scene.compiled().solids) {
+    const double c = std::cos(b.yaw), sn = std::sin(b.yaw);
+    const Eigen::Vector3d ax(c, sn, 0.0), ay(-sn, c, 0.0), az(0.0, 0.0, 1.0);
+    const Eigen::Vector3d half = 0.5 * b.size;
+    if ((b.center - cam).norm() - half.norm() > reach) continue;
+    for (int f = 0; f < 6; ++f) {
+      const int axis = f / 2;
+      const double sign = (f % 2) ? 1.0 : -1.0;
+      const Eigen::Vector3d& a0 = axis == 0 ? ax : axis == 1 ? ay : az;
+      const Eigen::Vector3d& a1 = axis == 0 ? ay : axis == 1 ? az : ax;
+      const Eigen::Vector3d& a2 = axis == 0 ? az : axis == 1 ? ax : ay;
+      const double h0 = half[axis], h1 = half[(axis + 1) % 3], h2 = half[(axis + 2) % 3];
+      const Eigen::Vector3d normal = sign * a0;
+      const Eigen::Vector3d fc = b.center + sign * h0 * a0;
+      if (normal.dot(fc - cam) >= 0.0) continue;  // facing away
+      Eigen::Vector3d quad[4] = {fc + h1 * a1 + h2 * a2, fc - h1 * a1 + h2 * a2, fc - h1 * a1 - h2 * a2,
+                                 fc + h1 * a1 - h2 * a2};
+      // To the optical frame, then clip against z = kNear (Sutherland-Hodgman, one plane).
+      Eigen::Vector3d in[4], poly[8];
+      for (int i = 0; i < 4; ++i) in[i] = r_cw * (quad[i] - cam);
+      int np = 0;
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector3d& p = in[i];
+        const Eigen::Vector3d& q = in[(i + 1) % 4];
+        const bool pin = p.z() >= kNear, qin = q.z() >= kNear;
+        if (pin) poly[np++] = p;
+        if (pin != qin) poly[np++] = p + (q - p) * ((kNear - p.z()) / (q.z() - p.z()));
+      }
+      if (np < 3) continue;
+      // Pixel-space polygon and its bounding box.
+      double px[8], py[8];
+      double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+      for (int i = 0; i < np; ++i) {
+        px[i] = k.fx * poly[i].x() / poly[i].z() + k.cx;
+        py[i] = k.fy * poly[i].y() / poly[i].z() + k.cy;
+        x_lo = std::min(x_lo, px[i]);
+        x_hi = std::max(x_hi, px[i]);
+        y_lo = std::min(y_lo, py[i]);
+        y_hi = std::max(y_hi, py[i]);
+      }
+      const int x0 = std::max(0, static_cast<int>(std::ceil(x_lo))), x1 = std::min(w - 1, static_cast<int>(std::floor(x_hi)));
+      const int y0 = std::max(0, static_cast<int>(std::ceil(y_lo))), y1 = std::min(h - 1, static_cast<int>(std::floor(y_hi)));
+      if (x0 > x1 || y0 > y1) continue;
+      // Convex polygon: each row it covers is one span between its edges' crossings.
+      const Eigen::Vector3d n_c = r_cw * normal;
+      const double d_c = n_c.dot(in[0]);
+      for (int y = y0; y <= y1; ++y) {
+        double span_lo = kInf, span_hi = -kInf;
+        for (int i = 0; i < np; ++i) {
+          const int j = (i + 1) % np;
+          const double ya = py[i], yb = py[j];
+          if ((y < ya && y < yb) || (y > ya && y > yb)) continue;
+          if (std::abs(yb - ya) < 1e-12) {
+            span_lo = std::min({span_lo, px[i], px[j]});
+            span_hi = std::max({span_hi, px[i], px[j]});
+            continue;
+          }
+          const double xc = px[i] + (px[j] - px[i]) * ((y - ya) / (yb - ya));
+          span_lo = std::min(span_lo, xc);
+          span_hi = std::max(span_hi, xc);
+        }
+        const int xa = std::max(x0, static_cast<int>(std::ceil(span_lo - 1e-9)));
+        const int xb = std::min(x1, static_cast<int>(std::floor(span_hi + 1e-9)));
+        const double row_term = n_c.y() * ry[y] + n_c.z();
+        double* zrow = &zbuf[static_cast<std::size_t>(y) * w];
+        for (int x = xa; x <= xb; ++x) {
+          const double denom = n_c.x() * rx[x] + row_term;
+          if (denom >= -1e-12) continue;
+          const double depth = d_c / denom;
+          if (depth > 0.0 && depth < zrow[x]) zrow[x] = depth;
+        }
+      }
+    }
+  }
+  // Smoke is looked up only in the image rectangles its volumes project to (all of the
+  // image for a volume reaching behind the camera).
+  int sx0 = w, sx1 = -1, sy0 = h, sy1 = -1;
+  for (const SmokeVolume& v : scene.compiled().smoke) {
+    const double c = std::cos(v.box.yaw), sn = std::sin(v.box.yaw);
+    const Eigen::Vector3d half = 0.5 * v.box.size;
+    bool behind = false;
+    for (int corner = 0; corner < 8 && !behind; ++corner) {
+      const Eigen::Vector3d l((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
+                              (corner & 4 ? 1 : -1) * half.z());
+      const Eigen::Vector3d p = v.box.center + Eigen::Vector3d(c * l.x() - sn * l.y(), sn * l.x() + c * l.y(), l.z());
+      const Eigen::Vector3d q = r_cw * (p - cam);
+      if (q.z() < kNear) {
+        behind = true;
+        break;
+      }
+      const double u = k.fx * q.x() / q.z() + k.cx, vv = k.fy * q.y() / q.z() + k.cy;
+      sx0 = std::min(sx0, static_cast<int>(std::floor(u)));
+      sx1 = std::max(sx1, static_cast<int>(std::ceil(u)));
+      sy0 = std::min(sy0, static_cast<int>(std::floor(vv)));
+      sy1 = std::max(sy1, static_cast<int>(std::ceil(vv)));
+    }
+    if (behind) {
+      sx0 = sy0 = 0;
+      sx1 = w - 1;
+      sy1 = h - 1;
+    }
+  }
+  DepthImage& img = *out;
+  img.width = w;
+  img.height = h;
+  img.depth.resize(static_cast<std::size_t>(w) * h);
+  FastNoise noise(rng);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const bool smoky = x >= sx0 && x <= sx1 && y >= sy0 && y <= sy1;
+      img.depth[i] = FinishPixel(scene, pose, cfg, Eigen::Vector3d(rx[x], ry[y], 1.0), zbuf[i], smoky, noise);
+    }
+}
+
 double RenderRangefinder(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                          const RangefinderConfig& cfg, std::mt19937_64* rng) {
-  std::normal_distribution<double> noise(0.0, cfg.noise_sigma);
-  const double e = noise(*rng);
+  FastNoise noise(rng);
+  const double e = cfg.noise_sigma * noise.Normal();
   SceneHit hit;
   if (!scene.Cast(origin, dir, cfg.range_max, &hit)) return std::numeric_limits<double>::quiet_NaN();
   const double r = hit.range + e;

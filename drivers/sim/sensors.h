@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <random>
 
 #include "drivers/sim/scene.h"
@@ -56,6 +57,22 @@ struct RangefinderConfig {
   Eigen::Vector3d offset_down = Eigen::Vector3d(0.0, 0.0, -0.2);
 };
 
+// Per-pixel and per-beam noise: a small, fast generator seeded from the sensor's
+// std::mt19937_64 once per frame, with normals from a quantile table (3.4 sigma tails).
+// Deterministic like the rest; std::normal_distribution per pixel cost more than the
+// rendering itself.
+class FastNoise {
+ public:
+  explicit FastNoise(std::mt19937_64* seed_source);
+  double Normal();   // N(0, 1)
+  double Uniform();  // [0, 1)
+
+ private:
+  std::uint64_t Next();
+  std::uint64_t s_[2];
+  const double* table_;
+};
+
 // Body to world rotation: yaw about z, then pitch about y, then roll about x.
 Eigen::Matrix3d BodyRotation(double roll, double pitch, double yaw);
 
@@ -66,8 +83,18 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
                       LidarMode mode, const LidarConfig& cfg, std::mt19937_64* rng);
 
 // One depth frame from a camera at `pose` (optical frame: z forward, x right, y down).
+// The boxes' faces are rasterised into a depth buffer (several times faster than a ray
+// per pixel); every pixel's depth is that of the ray through the pixel centre.
 DepthImage RenderDepth(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
                        const DepthCameraConfig& cfg, std::mt19937_64* rng);
+// The same into `out`, reusing its storage and the caller's depth buffer `zbuf`, so that
+// a simulator rendering every frame does not allocate.
+void RenderDepthInto(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
+                     const DepthCameraConfig& cfg, std::mt19937_64* rng, std::vector<double>* zbuf,
+                     DepthImage* out);
+// The same by casting one ray per pixel: the reference the rasteriser is tested against.
+DepthImage RenderDepthRaycast(const Scene& scene, const CameraPose& pose, const CameraIntrinsics& k,
+                              const DepthCameraConfig& cfg, std::mt19937_64* rng);
 
 // Range along `dir` (unit, world) from `origin`, or NaN without a return in range.
 double RenderRangefinder(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,

@@ -98,15 +98,16 @@ void Simulator::RenderDueSensors() {
   }
   if (config_.depth_enabled && t_ >= next_depth_ - 1e-9) {
     next_depth_ += 1.0 / config_.depth.rate_hz;
-    SimDepthFrame f;
+    // Render into the scratch frame, whose image storage is reused frame after frame
+    // (the one taken by the caller is handed back on the next take).
+    SimDepthFrame& f = depth_scratch_;
     f.stamp = t_;
     f.intrinsics = DepthIntrinsics();
-    Pose truth = TruePose();
-    truth.position = s.position;
-    const CameraPose true_cam = CameraPose::FromUav(truth, config_.depth.offset);
-    f.image = RenderDepth(scene_, true_cam, f.intrinsics, config_.depth, &rng_depth_);
+    const CameraPose true_cam = CameraPose::FromUav(TruePose(), config_.depth.offset);
+    RenderDepthInto(scene_, true_cam, f.intrinsics, config_.depth, &rng_depth_, &zbuf_, &f.image);
     f.camera = CameraPose::FromUav(EstimatedPose(), config_.depth.offset);
-    depth_ = std::move(f);
+    if (!depth_) depth_.emplace();
+    std::swap(*depth_, f);
   }
   if (t_ >= next_range_ - 1e-9) {
     next_range_ += 1.0 / config_.rangefinder_rate_hz;

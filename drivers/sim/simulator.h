@@ -133,6 +133,8 @@ class Simulator {
   double next_scan_ = 0.0, next_depth_ = 0.0, next_range_ = 0.0;
   std::optional<SimScan> scan_;
   std::optional<SimDepthFrame> depth_;
+  SimDepthFrame depth_scratch_;   // rendered into, then swapped into depth_
+  std::vector<double> zbuf_;
   std::optional<SimRangefinders> range_;
   std::vector<Collision> collisions_;
   bool in_contact_ = false;

@@ -227,3 +227,39 @@ TEST(SimRangefinder, LimitsAndNoise) {
 
 }  // namespace
 }  // namespace uavm::sim
+
+namespace uavm::sim {
+namespace {
+
+// The rasteriser must give the depth of the ray through each pixel centre: compare with
+// one ray cast per pixel from several poses in the MBZIRC world (no noise, no smoke).
+TEST(SimDepth, RasterisedDepthEqualsRayCastDepth) {
+  World w = LoadWorldFile(std::string(UAVM_SOURCE_DIR) + "/examples/worlds/mbzirc_building.lua");
+  w.smoke.clear();
+  const Scene scene(w);
+  DepthCameraConfig cfg;
+  cfg.noise_k = 0.0;
+  const CameraIntrinsics k = CameraIntrinsics::FromFov(cfg.width, cfg.height, cfg.hfov);
+  int compared = 0, differing = 0;
+  const Pose poses[] = {
+      [] { Pose p; p.position = {-2.5, -9.0, 2.2}; p.yaw = 0.5 * kPi; return p; }(),           // facing a window
+      [] { Pose p; p.position = {-2.5, -6.2, 2.2}; p.yaw = 0.5 * kPi + 0.3; p.pitch = 0.1; return p; }(),  // in it
+      [] { Pose p; p.position = {0.0, 0.0, 2.0}; p.yaw = -2.0; p.roll = 0.1; return p; }(),    // inside
+      [] { Pose p; p.position = {12.0, -14.0, 6.0}; p.yaw = 2.3; return p; }(),                // a corner, high
+  };
+  for (const Pose& uav : poses) {
+    const CameraPose cam = CameraPose::FromUav(uav, cfg.offset);
+    std::mt19937_64 r1(1), r2(1);
+    const DepthImage a = RenderDepth(scene, cam, k, cfg, &r1);
+    const DepthImage b = RenderDepthRaycast(scene, cam, k, cfg, &r2);
+    ASSERT_EQ(a.depth.size(), b.depth.size());
+    for (std::size_t i = 0; i < a.depth.size(); ++i) {
+      ++compared;
+      if (std::abs(a.depth[i] - b.depth[i]) > 1e-3) ++differing;  // pixels exactly on an edge may differ
+    }
+  }
+  EXPECT_LT(differing, compared / 200) << differing << " of " << compared;
+}
+
+}  // namespace
+}  // namespace uavm::sim
