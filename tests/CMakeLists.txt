@@ -43,6 +43,39 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_sim_tests PRIVATE uavm_sim uavm_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_sim_tests DISCOVERY_TIMEOUT 60)
 
+  # Scripted test missions through `uavm sim`, checked on its JSON summary.
+  set(MISSIONS ${PROJECT_SOURCE_DIR}/tests/missions)
+  set(WORLDS ${PROJECT_SOURCE_DIR}/examples/worlds)
+  function(uavm_mission_test name)
+    cmake_parse_arguments(T "" "" "ARGS;CHECKS" ${ARGN})
+    string(REPLACE ";" "|" args "${T_ARGS}")  # '|' separates the arguments on the way through
+    add_test(NAME mission_${name}
+             COMMAND ${CMAKE_COMMAND} -DUAVM=$<TARGET_FILE:uavm> "-DARGS=sim|${args}" ${T_CHECKS}
+                     -P ${MISSIONS}/check_sim.cmake)
+  endfunction()
+  foreach(seed 1 2 3)
+    uavm_mission_test(flythrough_mbzirc_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
+           --param x=-2.5 --param y=-12 --param z=2.2 --param heading=1.5708
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+    uavm_mission_test(flythrough_university_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
+           --param x=0 --param y=-5 --param z=3.7 --param heading=1.5708
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
+  uavm_mission_test(error_midflight_hovers
+    ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)
+  uavm_mission_test(endless_loop_stopped
+    ARGS ${MISSIONS}/endless_loop.lua --world ${WORLDS}/desert_hut.lua --time-limit 4 --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=50 -DMAX_WALL_S=20)
+  uavm_mission_test(memory_bomb_stopped
+    ARGS ${MISSIONS}/memory_bomb.lua --world ${WORLDS}/desert_hut.lua --time-limit 4 --lua-memory-mb 16 --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=50 -DMAX_WALL_S=30)
+  add_test(NAME uavm_bad_input_exit_code
+           COMMAND uavm sim ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/no_such_world.lua)
+  set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
+
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
   set_tests_properties(demo_synthetic_approach PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
 endif()

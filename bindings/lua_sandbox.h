@@ -1,0 +1,58 @@
+// lua_sandbox.h — A Lua 5.4 state that mission code cannot use to hurt the engine.
+//
+// Only safe libraries are opened (no io, os.execute, io.popen, dofile, loadfile, load of
+// binary chunks, C modules); `require` resolves Lua files under the mission directory only.
+// Memory is capped through the allocator; CPU time per call is capped by a deadline
+// watchdog: a count hook every 1000 instructions compares the clock with the deadline
+// only while a call is running, which costs a few percent, unlike a per-instruction hook.
+// The collector runs in generational mode and is stepped by the host between ticks.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+struct lua_State;
+struct lua_Debug;
+
+namespace uavm::lua {
+
+struct SandboxLimits {
+  std::size_t memory_bytes = 64u << 20;  // allocator cap
+  double call_budget_s = 0.005;          // CPU budget of one protected call (tick)
+};
+
+class Sandbox {
+ public:
+  // `require "a.b"` looks for a/b.lua under each of `roots` in turn (the mission's own
+  // directory first, then the mission libraries).
+  Sandbox(const std::vector<std::string>& roots, const SandboxLimits& limits = {});
+  ~Sandbox();
+  Sandbox(const Sandbox&) = delete;
+  Sandbox& operator=(const Sandbox&) = delete;
+
+  lua_State* L() const { return L_; }
+
+  // Calls the function below `nargs` arguments on the stack with a traceback handler and
+  // the CPU budget armed. Returns true on success (results on the stack); false with the
+  // message and traceback in *error, the stack cleaned.
+  bool Call(int nargs, int nresults, std::string* error);
+
+  std::size_t memory_used() const { return used_; }
+  bool memory_exhausted() const { return exhausted_; }
+  const SandboxLimits& limits() const { return limits_; }
+
+ private:
+  static void* Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize);
+  static void Hook(lua_State* L, lua_Debug* ar);
+
+  lua_State* L_ = nullptr;
+  SandboxLimits limits_;
+  std::size_t used_ = 0;
+  bool exhausted_ = false;
+  std::chrono::steady_clock::time_point deadline_;
+  bool armed_ = false;
+};
+
+}  // namespace uavm::lua

@@ -1,0 +1,328 @@
+// mission_host.cc — Loading a mission, the ctx table, the cmd object, failure isolation.
+#include "bindings/mission_host.h"
+
+#include <lua5.4/lua.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/common/angles.h"
+
+namespace uavm::lua {
+
+namespace {
+
+constexpr const char* kCommandMeta = "uavm.Command";
+
+void SetNumber(lua_State* L, int table, const char* key, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, table, key);
+}
+
+// t[key] as a table (created once), left on the stack.
+void SubTable(lua_State* L, int table, const char* key) {
+  if (lua_getfield(L, table, key) != LUA_TTABLE) {
+    lua_pop(L, 1);
+    lua_newtable(L);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, table, key);
+  }
+}
+
+double OptNumberField(lua_State* L, int idx, const char* key, double def, bool* present = nullptr) {
+  lua_getfield(L, idx, key);
+  double v = def;
+  if (present) *present = false;
+  if (!lua_isnil(L, -1)) {
+    if (lua_type(L, -1) != LUA_TNUMBER) {
+      luaL_error(L, "option '%s' must be a number, got %s", key, luaL_typename(L, -1));
+    }
+    v = lua_tonumber(L, -1);
+    if (present) *present = true;
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+}  // namespace
+
+MissionHost::MissionHost(const std::string& mission_path, const std::vector<std::string>& library_dirs,
+                         const SandboxLimits& limits)
+    : path_(mission_path) {
+  std::string dir = ".";
+  const std::size_t slash = mission_path.find_last_of('/');
+  if (slash != std::string::npos) dir = mission_path.substr(0, slash);
+  std::vector<std::string> roots = {dir};
+  roots.insert(roots.end(), library_dirs.begin(), library_dirs.end());
+  sandbox_ = std::make_unique<Sandbox>(roots, limits);
+  lua_State* L = sandbox_->L();
+  OpenUavmLibrary(L);
+  // The cmd object.
+  luaL_newmetatable(L, kCommandMeta);
+  static const luaL_Reg methods[] = {{"line", CmdLine},          {"hover", CmdHover},   {"lidar_mode", CmdLidarMode},
+                                     {"set_inside", CmdSetInside}, {"use_window", CmdUseWindow},
+                                     {"finish", CmdFinish},      {"log", CmdLog},       {nullptr, nullptr}};
+  luaL_newlib(L, methods);
+  lua_setfield(L, -2, "__index");
+  lua_pushstring(L, "uavm command");
+  lua_setfield(L, -2, "__name");
+  lua_pop(L, 1);
+  auto** ud = static_cast<MissionHost**>(lua_newuserdatauv(L, sizeof(MissionHost*), 0));
+  *ud = this;
+  luaL_setmetatable(L, kCommandMeta);
+  cmd_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_newtable(L);
+  ctx_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+}
+
+MissionHost* MissionHost::Self(lua_State* L) {
+  return *static_cast<MissionHost**>(luaL_checkudata(L, 1, kCommandMeta));
+}
+
+bool MissionHost::Load(const std::vector<std::pair<std::string, std::string>>& params, const MissionInput& first,
+                       std::string* error) {
+  lua_State* L = sandbox_->L();
+  if (luaL_loadfilex(L, path_.c_str(), "t") != LUA_OK) {
+    *error = lua_tostring(L, -1);
+    lua_pop(L, 1);
+    return false;
+  }
+  if (!sandbox_->Call(0, 1, error)) return false;
+  if (!lua_istable(L, -1)) {
+    *error = path_ + ": a mission must return a table with a tick(ctx, cmd) function, it returned " +
+             luaL_typename(L, -1);
+    lua_pop(L, 1);
+    return false;
+  }
+  lua_getfield(L, -1, "tick");
+  const bool has_tick = lua_isfunction(L, -1);
+  lua_pop(L, 1);
+  if (!has_tick) {
+    *error = path_ + ": the mission table has no tick(ctx, cmd) function";
+    lua_pop(L, 1);
+    return false;
+  }
+  mission_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+  UpdateContext(first);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
+  lua_getfield(L, -1, "init");
+  lua_remove(L, -2);
+  if (lua_isfunction(L, -1)) {
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+    lua_newtable(L);  // params: numbers where they parse as numbers, else strings
+    for (const auto& [k, v] : params) {
+      char* end = nullptr;
+      const double num = std::strtod(v.c_str(), &end);
+      if (!v.empty() && end && *end == '\0') lua_pushnumber(L, num);
+      else if (v == "true" || v == "false") lua_pushboolean(L, v == "true");
+      else lua_pushstring(L, v.c_str());
+      lua_setfield(L, -2, k.c_str());
+    }
+    if (!sandbox_->Call(2, 0, error)) return false;
+  } else {
+    lua_pop(L, 1);
+  }
+  return true;
+}
+
+void MissionHost::UpdateContext(const MissionInput& in) {
+  lua_State* L = sandbox_->L();
+  now_ = in.t;
+  lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+  const int ctx = lua_gettop(L);
+  SetNumber(L, ctx, "t", in.t);
+  SetNumber(L, ctx, "altitude", in.altitude);
+  lua_pushboolean(L, in.inside);
+  lua_setfield(L, ctx, "inside");
+  lua_pushstring(L, in.lidar_mode);
+  lua_setfield(L, ctx, "lidar_mode");
+  SubTable(L, ctx, "pose");
+  const int pose = lua_gettop(L);
+  SetNumber(L, pose, "x", in.pose.position.x());
+  SetNumber(L, pose, "y", in.pose.position.y());
+  SetNumber(L, pose, "z", in.pose.position.z());
+  SetNumber(L, pose, "yaw", in.pose.yaw);
+  SetNumber(L, pose, "roll", in.pose.roll);
+  SetNumber(L, pose, "pitch", in.pose.pitch);
+  lua_pop(L, 1);
+  SubTable(L, ctx, "velocity");
+  SetNumber(L, lua_gettop(L), "x", in.velocity.x());
+  SetNumber(L, lua_gettop(L), "y", in.velocity.y());
+  SetNumber(L, lua_gettop(L), "z", in.velocity.z());
+  lua_pop(L, 1);
+  SubTable(L, ctx, "windows");
+  const int windows = lua_gettop(L);
+  const int n = in.windows ? static_cast<int>(in.windows->size()) : 0;
+  lua_pushnil(L);
+  lua_setfield(L, ctx, "best");
+  for (int i = 0; i < n; ++i) {
+    const WindowEstimate& e = (*in.windows)[i];
+    if (lua_rawgeti(L, windows, i + 1) != LUA_TTABLE) {
+      lua_pop(L, 1);
+      lua_newtable(L);
+      lua_pushvalue(L, -1);
+      lua_rawseti(L, windows, i + 1);
+    }
+    const int w = lua_gettop(L);
+    lua_pushinteger(L, e.id);
+    lua_setfield(L, w, "id");
+    SetNumber(L, w, "x", e.x[kCx]);
+    SetNumber(L, w, "y", e.x[kCy]);
+    SetNumber(L, w, "z", e.x[kCz]);
+    SetNumber(L, w, "yaw", e.x[kPhi]);
+    SetNumber(L, w, "width", e.x[kWidth]);
+    SetNumber(L, w, "height", e.x[kHeight]);
+    SetNumber(L, w, "var_x", e.P(kCx, kCx));
+    SetNumber(L, w, "var_y", e.P(kCy, kCy));
+    SetNumber(L, w, "updated", e.last_correction_time);
+    lua_pushinteger(L, e.detections);
+    lua_setfield(L, w, "detections");
+    lua_pushboolean(L, e.safe);
+    lua_setfield(L, w, "safe");
+    if (e.id == in.best_id) {
+      lua_pushvalue(L, w);
+      lua_setfield(L, ctx, "best");
+    }
+    lua_pop(L, 1);
+  }
+  // Drop entries beyond n so that #ctx.windows is the number of live estimates.
+  for (int i = n + 1;; ++i) {
+    if (lua_rawgeti(L, windows, i) == LUA_TNIL) {
+      lua_pop(L, 1);
+      break;
+    }
+    lua_pop(L, 1);
+    lua_pushnil(L);
+    lua_rawseti(L, windows, i);
+  }
+  lua_pop(L, 2);  // windows, ctx
+}
+
+const MissionCommand& MissionHost::Tick(const MissionInput& in) {
+  command_.Reset();
+  lua_State* L = sandbox_->L();
+  UpdateContext(in);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
+  lua_getfield(L, -1, "tick");
+  lua_remove(L, -2);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, cmd_ref_);
+  std::string error;
+  if (!sandbox_->Call(2, 0, &error)) {
+    ++errors_;
+    last_error_ = error;
+    if (errors_ <= 20 || errors_ % 500 == 0)  // rate-limited: the error repeats every tick
+      std::fprintf(stderr, "[MissionHost]: t=%.2f s: %s (hovering)\n", in.t, error.c_str());
+    if (sandbox_->memory_exhausted()) lua_gc(L, LUA_GCCOLLECT);
+    command_.Reset();
+    command_.kind = MissionCommand::Kind::kHover;
+  }
+  // Collection in small steps between ticks: bounded pauses.
+  lua_gc(L, LUA_GCSTEP, 0);
+  return command_;
+}
+
+int MissionHost::CmdLine(lua_State* L) {
+  MissionHost* self = Self(L);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  Eigen::Vector3d goal;
+  const char* axes[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    lua_getfield(L, 2, axes[i]);
+    if (lua_type(L, -1) != LUA_TNUMBER) return luaL_argerror(L, 2, lua_pushfstring(L, "goal.%s must be a number", axes[i]));
+    goal[i] = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+  }
+  LineTrajectoryParams p;
+  HeadingRule heading = HeadingRule::Fixed(0.0);
+  bool has_heading = false;
+  if (!lua_isnoneornil(L, 3)) {
+    luaL_checktype(L, 3, LUA_TTABLE);
+    // Unknown option keys are mistakes.
+    lua_pushnil(L);
+    while (lua_next(L, 3)) {
+      lua_pop(L, 1);
+      const char* k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "?";
+      const std::string key = k;
+      if (key != "speed" && key != "heading" && key != "face" && key != "altitude" && key != "dt")
+        return luaL_argerror(L, 3, lua_pushfstring(L, "unknown option '%s' (speed, heading, face, altitude, dt)", k));
+    }
+    p.v_des = OptNumberField(L, 3, "speed", p.v_des);
+    p.dt = OptNumberField(L, 3, "dt", p.dt);
+    bool present = false;
+    const double h = OptNumberField(L, 3, "heading", 0.0, &present);
+    if (present) {
+      heading = HeadingRule::Fixed(h);
+      has_heading = true;
+    }
+    lua_getfield(L, 3, "face");
+    if (lua_istable(L, -1)) {
+      const int f = lua_gettop(L);
+      heading = HeadingRule::Facing({OptNumberField(L, f, "x", 0.0), OptNumberField(L, f, "y", 0.0)});
+      has_heading = true;
+    }
+    lua_pop(L, 1);
+    const double alt = OptNumberField(L, 3, "altitude", 0.0, &present);
+    if (present) p.constant_altitude = alt;
+  }
+  // Current pose from ctx.
+  lua_rawgeti(L, LUA_REGISTRYINDEX, self->ctx_ref_);
+  lua_getfield(L, -1, "pose");
+  const int pose = lua_gettop(L);
+  const Eigen::Vector3d from(OptNumberField(L, pose, "x", 0), OptNumberField(L, pose, "y", 0),
+                             OptNumberField(L, pose, "z", 0));
+  if (!has_heading) heading = HeadingRule::Fixed(OptNumberField(L, pose, "yaw", 0));
+  lua_pop(L, 2);
+  if (!SampleLineTrajectory(from, goal, heading, p, &self->command_.trajectory))
+    return luaL_error(L, "cmd:line: goal, speed, dt and heading must be finite, speed and dt > 0");
+  self->command_.kind = MissionCommand::Kind::kTrajectory;
+  return 0;
+}
+
+int MissionHost::CmdHover(lua_State* L) {
+  MissionHost* self = Self(L);
+  self->command_.kind = MissionCommand::Kind::kHover;
+  self->command_.trajectory.Clear();
+  return 0;
+}
+
+int MissionHost::CmdLidarMode(lua_State* L) {
+  MissionHost* self = Self(L);
+  static const char* const modes[] = {"sensitivity", "stability", nullptr};
+  self->command_.lidar_indoor = luaL_checkoption(L, 2, nullptr, modes) == 0;
+  return 0;
+}
+
+int MissionHost::CmdSetInside(lua_State* L) {
+  MissionHost* self = Self(L);
+  luaL_checktype(L, 2, LUA_TBOOLEAN);
+  self->command_.inside = lua_toboolean(L, 2);
+  return 0;
+}
+
+int MissionHost::CmdUseWindow(lua_State* L) {
+  MissionHost* self = Self(L);
+  self->command_.used_window = static_cast<int>(luaL_checkinteger(L, 2));
+  return 0;
+}
+
+int MissionHost::CmdFinish(lua_State* L) {
+  MissionHost* self = Self(L);
+  luaL_checktype(L, 2, LUA_TBOOLEAN);
+  self->command_.finished = true;
+  self->command_.success = lua_toboolean(L, 2);
+  self->command_.message = luaL_optstring(L, 3, "");
+  return 0;
+}
+
+int MissionHost::CmdLog(lua_State* L) {
+  MissionHost* self = Self(L);
+  const char* msg = luaL_checkstring(L, 2);
+  char line[64];
+  std::snprintf(line, sizeof line, "[%8.2f] ", self->now_);
+  if (self->log_.size() < 10000) self->log_.push_back(std::string(line) + msg);
+  return 0;
+}
+
+}  // namespace uavm::lua

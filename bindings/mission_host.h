@@ -1,0 +1,78 @@
+// mission_host.h — Runs a Lua mission: its tick(ctx, cmd) every engine tick, isolated.
+//
+// The mission file returns a table with `tick(ctx, cmd)` and optionally `init(ctx,
+// params)`. The host keeps one `ctx` table and updates it in place each tick (no garbage
+// per tick): time, pose, velocity, window estimates and the best one, altitude, inside.
+// `cmd` is a userdata whose methods fill a MissionCommand. A Lua error, a spent CPU
+// budget or the memory cap ends the tick with a hover and the error (with traceback)
+// kept; the engine keeps ticking. Docs: docs/lua-api.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bindings/lua_sandbox.h"
+#include "bindings/mission_command.h"
+#include "engine/common/pose.h"
+#include "engine/estimation/window_estimator.h"
+
+namespace uavm::lua {
+
+struct MissionInput {
+  double t = 0.0;
+  Pose pose;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  const std::vector<WindowEstimate>* windows = nullptr;
+  int best_id = -1;
+  double altitude = 0.0;
+  bool inside = false;
+  const char* lidar_mode = "stability";
+};
+
+class MissionHost {
+ public:
+  // `library_dirs` are searched by require after the mission's own directory.
+  MissionHost(const std::string& mission_path, const std::vector<std::string>& library_dirs = {},
+              const SandboxLimits& limits = {});
+
+  // Compiles and runs the mission file, then calls init(ctx, params) with the
+  // key=value parameters. False with the error (file:line) when it cannot start.
+  bool Load(const std::vector<std::pair<std::string, std::string>>& params, const MissionInput& first,
+            std::string* error);
+
+  // One tick. On any failure the command is a hover and last_error() says why.
+  const MissionCommand& Tick(const MissionInput& in);
+
+  const std::string& last_error() const { return last_error_; }
+  int errors() const { return errors_; }
+  const std::vector<std::string>& log() const { return log_; }
+  Sandbox& sandbox() { return *sandbox_; }
+
+ private:
+  void UpdateContext(const MissionInput& in);
+  static int CmdLine(lua_State* L);
+  static int CmdHover(lua_State* L);
+  static int CmdLidarMode(lua_State* L);
+  static int CmdSetInside(lua_State* L);
+  static int CmdUseWindow(lua_State* L);
+  static int CmdFinish(lua_State* L);
+  static int CmdLog(lua_State* L);
+  static MissionHost* Self(lua_State* L);
+
+  std::string path_;
+  std::unique_ptr<Sandbox> sandbox_;
+  int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2;
+  MissionCommand command_;
+  std::string last_error_;
+  int errors_ = 0;
+  std::vector<std::string> log_;
+  double now_ = 0.0;
+};
+
+// Registers the `uavm` library (geometry helpers shared with stock lua5.4's
+// require "uavm") into the state as the global `uavm`.
+void OpenUavmLibrary(lua_State* L);
+
+}  // namespace uavm::lua

@@ -1,0 +1,311 @@
+// uavm_main.cc — The `uavm` program: wires a driver, the engine pipeline and a Lua mission.
+//
+//   uavm sim MISSION.lua --world WORLD.lua [--seed N] [--mode M] [--report DIR]
+//            [--time-limit S] [--param key=value ...] [--depth-resolution WxH] [--quiet]
+//
+// The simulator, the engine and the mission tick at 50 Hz on simulated time; the run ends
+// when the mission calls cmd:finish or at the time limit. The last line of stdout is a JSON
+// summary; exit 0 = mission succeeded without collision, 1 = ran but failed, 2 = bad input.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "bindings/mission_host.h"
+#include "drivers/sim/simulator.h"
+#include "drivers/sim/world_loader.h"
+#include "engine/engine_pipeline.h"
+
+using namespace uavm;
+
+namespace {
+
+const char* kUsage =
+    "usage: uavm sim MISSION.lua --world WORLD.lua [--seed N] [--mode M] [--report DIR]\n"
+    "                [--time-limit S] [--param key=value ...] [--depth-resolution WxH] [--quiet]\n"
+    "\n"
+    "  --mode M        realsense+lidar | realsense+lidar+apriori | lidar+apriori (default)\n"
+    "  --seed N        fixes every random draw of the simulator (default 1)\n"
+    "  --report DIR    write summary.json and mission.log into DIR\n"
+    "  --time-limit S  simulated seconds before the run is stopped (default 600)\n"
+    "  --param k=v     a mission parameter (numbers, true/false or strings)\n"
+    "  --lua-budget-ms CPU budget of one mission tick (default 5)\n"
+    "  --lua-memory-mb memory cap of the mission's Lua state (default 64)\n"
+    "\n"
+    "example:\n"
+    "  uavm sim missions/flythrough.lua --world examples/worlds/desert_hut.lua --seed 3\n";
+
+int BadInput(const std::string& msg) {
+  std::fprintf(stderr, "uavm: %s\n", msg.c_str());
+  return 2;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (c == '\n') out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
+struct SimOptions {
+  std::string mission, world, report;
+  unsigned long seed = 1;
+  EstimationMode mode = EstimationMode::kLidarApriori;
+  double time_limit = 600.0;
+  std::vector<std::pair<std::string, std::string>> params;
+  int depth_w = 160, depth_h = 90;
+  bool quiet = false;
+  double lua_budget = 0.005;   // [s] CPU per tick
+  double lua_memory_mb = 64;
+};
+
+int RunSim(const SimOptions& o) {
+  sim::World world;
+  try {
+    world = sim::LoadWorldFile(o.world);
+  } catch (const sim::WorldError& e) {
+    return BadInput(e.what());
+  }
+  sim::SimConfig cfg;
+  cfg.depth_enabled = o.mode != EstimationMode::kLidarApriori;
+  cfg.depth.width = o.depth_w;
+  cfg.depth.height = o.depth_h;
+  sim::Simulator simulator(world, cfg, o.seed);
+  EnginePipeline pipeline(o.mode, world.apriori);
+  // Mission libraries: $UAVM_MISSION_PATH (colon-separated), then the project's missions/.
+  std::vector<std::string> libs;
+  if (const char* env = std::getenv("UAVM_MISSION_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':');)
+      if (!d.empty()) libs.push_back(d);
+  }
+  libs.push_back(UAVM_MISSIONS_DIR);
+  lua::SandboxLimits sandbox_limits;
+  sandbox_limits.call_budget_s = o.lua_budget;
+  sandbox_limits.memory_bytes = static_cast<std::size_t>(o.lua_memory_mb * 1024 * 1024);
+  lua::MissionHost host(o.mission, libs, sandbox_limits);
+  CommandLimits limits;
+  limits.fence_min = world.bounds_min;
+  limits.fence_max = world.bounds_max;
+
+  bool inside = false;
+  auto input = [&]() {
+    lua::MissionInput in;
+    in.t = simulator.time();
+    in.pose = simulator.EstimatedPose();
+    in.velocity = simulator.EstimatedVelocity();
+    in.windows = &pipeline.estimator().estimates();
+    in.best_id = pipeline.estimator().best_id();
+    in.altitude = simulator.FilteredAltitude();
+    in.inside = inside;
+    in.lidar_mode = ToString(simulator.lidar_mode());
+    return in;
+  };
+  std::string error;
+  if (!host.Load(o.params, input(), &error)) return BadInput(error);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double tick = 0.02;
+  const int steps_per_tick = std::max(1, static_cast<int>(std::lround(tick / cfg.physics_dt)));
+  int rejected_commands = 0, windows_entered = 0, used_window = -1;
+  std::vector<double> side(simulator.windows().size(), 0.0);
+  auto window_side = [&](const sim::WorldWindow& w, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d n(std::cos(w.geometry.yaw), std::sin(w.geometry.yaw), 0.0);
+    return n.dot(p - w.geometry.center);
+  };
+  for (std::size_t i = 0; i < side.size(); ++i) side[i] = window_side(simulator.windows()[i], simulator.truth().position);
+  WindowEstimate used_estimate;
+  bool finished = false, success = false;
+  std::string message;
+  while (simulator.time() < o.time_limit && !finished) {
+    for (int i = 0; i < steps_per_tick; ++i) {
+      simulator.Step();
+      if (auto s = simulator.TakeScan()) {
+        ApplyRplidarArrayConvention(s->scan);
+        pipeline.OnScan(s->scan, s->pose, inside, std::nullopt);
+      }
+      if (auto f = simulator.TakeDepthFrame()) pipeline.OnDepthFrame(f->image, f->intrinsics, f->camera);
+      // Passages through open windows, from the truth.
+      const Eigen::Vector3d p = simulator.truth().position;
+      for (std::size_t k = 0; k < side.size(); ++k) {
+        const sim::WorldWindow& w = simulator.windows()[k];
+        const double now = window_side(w, p);
+        if (w.state == sim::OpeningState::kOpen && now * side[k] < 0.0 && sim::ApertureDistance(w, p) < 0.5 * std::min(w.geometry.width, w.geometry.height))
+          ++windows_entered;
+        side[k] = now;
+      }
+    }
+    pipeline.Tick(simulator.time(), simulator.EstimatedPose().position);
+    const MissionCommand& cmd = host.Tick(input());
+    if (cmd.lidar_indoor) simulator.SetLidarMode(*cmd.lidar_indoor ? sim::LidarMode::kSensitivity : sim::LidarMode::kStability);
+    if (cmd.inside) {
+      inside = *cmd.inside;
+      simulator.SetInside(inside);
+    }
+    if (cmd.used_window >= 0) {
+      // The estimate as it was when the mission committed to it is the one evaluated.
+      used_window = cmd.used_window;
+      if (const WindowEstimate* e = pipeline.estimator().Find(used_window)) {
+        used_estimate = *e;
+        // Estimates live in the frame of the UAV's localisation; scored in the true frame
+        // they would carry the localisation error (GPS-like outside) as well. Shift by
+        // the localisation error at this moment to score the estimator itself.
+        used_estimate.x.head<3>() -= simulator.EstimatedPose().position - simulator.truth().position;
+      }
+    }
+    if (cmd.kind == MissionCommand::Kind::kTrajectory) {
+      const std::string why = CheckTrajectory(cmd.trajectory, simulator.EstimatedPose().position, limits);
+      if (why.empty()) {
+        simulator.SetReference(cmd.trajectory);
+      } else {
+        ++rejected_commands;
+        if (rejected_commands <= 20) std::fprintf(stderr, "[Engine]: t=%.2f s: trajectory refused: %s (hovering)\n", simulator.time(), why.c_str());
+        simulator.Hover();
+      }
+    } else if (cmd.kind == MissionCommand::Kind::kHover) {
+      simulator.Hover();
+    }
+    if (cmd.finished) {
+      finished = true;
+      success = cmd.success;
+      message = cmd.message;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const int collisions = static_cast<int>(simulator.collisions().size());
+  const bool ok = finished && success && collisions == 0;
+  if (!finished) message = "time limit reached";
+
+  std::ostringstream json;
+  json.precision(6);
+  json << "{\"success\": " << (ok ? "true" : "false") << ", \"collisions\": " << collisions
+       << ", \"min_clearance_m\": " << simulator.min_clearance() << ", \"sim_time_s\": " << simulator.time()
+       << ", \"wall_time_s\": " << wall << ", \"real_time_factor\": " << (wall > 0 ? simulator.time() / wall : 0.0)
+       << ", \"windows_entered\": " << windows_entered << ", \"mode\": \"" << ToString(o.mode) << "\""
+       << ", \"seed\": " << o.seed << ", \"world\": " << JsonString(world.name)
+       << ", \"mission_errors\": " << host.errors() << ", \"commands_refused\": " << rejected_commands
+       << ", \"message\": " << JsonString(message) << ", \"window_errors\": [";
+  if (used_window >= 0) {
+    const sim::WorldWindow* truth = nullptr;
+    double best = 1e9;
+    for (const auto& w : simulator.windows()) {
+      const double d = sim::ApertureDistance(w, used_estimate.x.head<3>());
+      if (d < best) {
+        best = d;
+        truth = &w;
+      }
+    }
+    if (truth) {
+      double yaw = std::abs(AngleDifference(used_estimate.x[kPhi], truth->geometry.yaw));
+      yaw = std::min(yaw, kPi - yaw);
+      json << "{\"window\": " << JsonString(truth->name) << ", \"estimate_id\": " << used_window
+           << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
+           << ", \"width_m\": " << std::abs(used_estimate.x[kWidth] - truth->geometry.width)
+           << ", \"height_m\": " << std::abs(used_estimate.x[kHeight] - truth->geometry.height) << "}";
+    }
+  }
+  json << "]}";
+  if (!o.quiet) {
+    std::printf("uavm sim: %s in %s, mode %s, seed %lu\n", o.mission.c_str(), world.name.c_str(), ToString(o.mode), o.seed);
+    std::printf("  %s after %.1f s (%.0fx real time); %d collisions, min clearance %.2f m; %d windows entered\n",
+                message.c_str(), simulator.time(), wall > 0 ? simulator.time() / wall : 0.0, collisions,
+                simulator.min_clearance(), windows_entered);
+    if (host.errors() > 0) std::printf("  mission errors: %d, last: %s\n", host.errors(), host.last_error().c_str());
+  }
+  if (!o.report.empty()) {
+    mkdir(o.report.c_str(), 0755);
+    std::ofstream(o.report + "/summary.json") << json.str() << "\n";
+    std::ofstream log(o.report + "/mission.log");
+    for (const auto& l : host.log()) log << l << "\n";
+    if (!log) return BadInput("cannot write into " + o.report);
+  }
+  std::printf("%s\n", json.str().c_str());
+  return ok ? 0 : 1;
+}
+
+int SimCommand(int argc, char** argv) {
+  SimOptions o;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      std::exit(0);
+    } else if (a == "--world") {
+      const char* v = value();
+      if (!v) return BadInput("--world needs a file");
+      o.world = v;
+    } else if (a == "--seed") {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (o.seed = std::strtoul(v, &end, 10), *end)) return BadInput("--seed needs a whole number");
+    } else if (a == "--mode") {
+      const char* v = value();
+      const auto m = v ? ParseEstimationMode(v) : std::nullopt;
+      if (!m) return BadInput(std::string("--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori, got '") + (v ? v : "") + "'");
+      o.mode = *m;
+    } else if (a == "--report") {
+      const char* v = value();
+      if (!v) return BadInput("--report needs a directory");
+      o.report = v;
+    } else if (a == "--time-limit") {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (o.time_limit = std::strtod(v, &end), *end) || !(o.time_limit > 0)) return BadInput("--time-limit needs seconds > 0");
+    } else if (a == "--param") {
+      const char* v = value();
+      const char* eq = v ? std::strchr(v, '=') : nullptr;
+      if (!eq || eq == v) return BadInput("--param needs key=value");
+      o.params.push_back({std::string(v, eq), std::string(eq + 1)});
+    } else if (a == "--depth-resolution") {
+      const char* v = value();
+      if (!v || std::sscanf(v, "%dx%d", &o.depth_w, &o.depth_h) != 2 || o.depth_w < 8 || o.depth_h < 8)
+        return BadInput("--depth-resolution needs WxH, e.g. 160x90");
+    } else if (a == "--lua-budget-ms") {
+      const char* v = value();
+      char* end = nullptr;
+      double ms = 0;
+      if (!v || (ms = std::strtod(v, &end), *end) || !(ms > 0)) return BadInput("--lua-budget-ms needs milliseconds > 0");
+      o.lua_budget = ms / 1000.0;
+    } else if (a == "--lua-memory-mb") {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (o.lua_memory_mb = std::strtod(v, &end), *end) || !(o.lua_memory_mb >= 1)) return BadInput("--lua-memory-mb needs megabytes >= 1");
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return BadInput("unknown option '" + a + "'\n" + kUsage);
+    } else if (o.mission.empty()) {
+      o.mission = a;
+    } else {
+      return BadInput("unexpected argument '" + a + "'");
+    }
+  }
+  if (o.mission.empty()) return BadInput(std::string("no mission given\n") + kUsage);
+  if (o.world.empty()) return BadInput("no --world given");
+  struct stat st;
+  if (stat(o.mission.c_str(), &st) != 0) return BadInput(o.mission + ": no such mission file");
+  return RunSim(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::printf("uavm — a Lua-scriptable mission engine for flying through windows\n\n%s", kUsage);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "sim") return SimCommand(argc - 2, argv + 2);
+  return BadInput("unknown command '" + command + "' (sim)");
+}

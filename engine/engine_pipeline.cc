@@ -1,0 +1,45 @@
+// engine_pipeline.cc — Feeding detections to the estimator per estimation mode.
+#include "engine/engine_pipeline.h"
+
+namespace uavm {
+
+EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori,
+                               const EnginePipelineParams& params)
+    : lidar_(params.lidar), depth_(params.depth), estimator_(mode, params.estimator, std::move(apriori)) {
+  lidar_dets_.reserve(32);
+  depth_dets_.reserve(16);
+  linkable_.reserve(static_cast<std::size_t>(std::max(1, params.estimator.max_estimates)));
+}
+
+void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside,
+                            std::optional<double> building_direction) {
+  lidar_dets_.clear();
+  if (!lidar_.ProcessScan(scan)) return;
+  LidarScanContext ctx;
+  ctx.uav = pose;
+  ctx.inside = inside;
+  ctx.building_direction = building_direction;
+  if (UsesApriori(estimator_.mode())) {
+    lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
+  } else {
+    linkable_.clear();
+    for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
+    lidar_.LinkToEstimates(linkable_, ctx, &lidar_dets_);
+  }
+  for (const auto& d : lidar_dets_) estimator_.AddLidarDetection(d);
+}
+
+void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {
+  depth_dets_.clear();
+  if (estimator_.mode() == EstimationMode::kLidarApriori) return;
+  if (!depth_.Detect(image, k, camera, &depth_dets_)) return;
+  for (const auto& d : depth_dets_) estimator_.AddDepthDetection(d);
+}
+
+void EnginePipeline::Tick(double t, const Eigen::Vector3d& uav) {
+  if (t + 1e-9 < next_step_) return;
+  next_step_ = std::max(next_step_ + 1.0 / estimator_.params().rate_hz, t);
+  estimator_.Step(uav, t);
+}
+
+}  // namespace uavm

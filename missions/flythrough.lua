@@ -1,0 +1,196 @@
+-- flythrough.lua — Fly through a window: the state machine of thesis 4.1.1.
+--
+-- idle -> approaching window -> hover in front -> fly through -> flythrough in progress
+-- -> idle, with escaping back to the hover point when a flythrough cannot be finished.
+-- The window estimate lost in approaching / hover / fly through -> idle. Used on its own
+-- (`uavm sim missions/flythrough.lua --world ...`) it flies through the best window once
+-- and finishes; as a library (`require "flythrough"`) a parent mission drives it with
+-- M.request(...).
+local fsm = require "lib.fsm"
+
+local M = {}
+
+M.params = {
+  d_front = 2.0,       -- [m] hover point in front of the window (eq. 4.9)
+  d_beh = 2.0,         -- [m] goal behind the window (eq. 4.13)
+  v_appr = 1.0,        -- [m/s] approaching
+  v_hover = 0.3,       -- [m/s] settling at the hover point
+  v_through = 0.5,     -- [m/s] through the window
+  reach = 0.25,        -- [m] goal reached
+  reach_yaw = 0.15,    -- [rad] heading reached
+  hover_time = 2.0,    -- [s] minimal hovering time in front
+  fresh = 0.5,         -- [s] an estimate corrected this recently is up to date
+  timeout = 25.0,      -- [s] flythrough in progress
+  autostart = true,    -- fly through the best window as soon as there is one
+  finish = true,       -- finish the mission after one passage (standalone use)
+  search_time = 120.0, -- [s] give up when no window was found by then (standalone)
+}
+
+local P = {}
+local machine
+
+local function find(ctx, id)
+  for _, w in ipairs(ctx.windows) do
+    if w.id == id then return w end
+  end
+  return nil
+end
+
+local function reached(ctx, x, y, z, heading, planar)
+  local d = planar and uavm.distance(ctx.pose, { x = x, y = y, z = z }, "xy")
+                    or uavm.distance(ctx.pose, { x = x, y = y, z = z })
+  return d < P.reach and math.abs(uavm.angle_diff(heading, ctx.pose.yaw)) < P.reach_yaw
+end
+
+-- Which side of the window the UAV is on, along the window's normal.
+local function side_of(w, p)
+  return (p.x - w.x) * math.cos(w.yaw) + (p.y - w.y) * math.sin(w.yaw)
+end
+
+local states = {}
+
+states.idle = {
+  enter = function(m, ctx, cmd) cmd:hover() end,
+  tick = function(m, ctx, cmd)
+    cmd:hover()
+    if m.data.request then
+      m.data.target, m.data.request = m.data.request, nil
+      return "approaching"
+    end
+    if P.autostart and ctx.best and not m.data.done then
+      m.data.target = ctx.best.id
+      return "approaching"
+    end
+  end,
+}
+
+-- Flying to the point in front of the window, facing its centre.
+states.approaching = {
+  tick = function(m, ctx, cmd)
+    local w = find(ctx, m.data.target)
+    if not w then cmd:log("approaching: estimate lost"); return "idle" end
+    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+    cmd:line({ x = x, y = y, z = z }, { speed = P.v_appr, face = w })
+    if reached(ctx, x, y, z, h) then return "hover" end
+  end,
+}
+
+-- Hovering in front for a minimal time.
+states.hover = {
+  tick = function(m, ctx, cmd)
+    local w = find(ctx, m.data.target)
+    if not w then cmd:log("hover: estimate lost"); return "idle" end
+    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+    cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
+    if m:age(ctx) >= P.hover_time and reached(ctx, x, y, z, h) then return "fly_through" end
+  end,
+}
+
+-- Waiting for an estimate corrected by a detection since we got here.
+states.fly_through = {
+  tick = function(m, ctx, cmd)
+    local w = find(ctx, m.data.target)
+    if not w then cmd:log("fly through: estimate lost"); return "idle" end
+    local x, y, z = uavm.approach_goal(w, ctx.pose, P.d_front)
+    cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
+    if w.updated > m.since and ctx.t - w.updated < P.fresh then
+      m.data.side = uavm.window_side(w, ctx.pose)
+      m.data.z0 = ctx.pose.z
+      m.data.start_side = side_of(w, ctx.pose)
+      m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+      m.data.passed = false
+      cmd:use_window(w.id)
+      return "in_progress"
+    end
+  end,
+}
+
+-- Through the centre to d_beh behind, at the altitude the manoeuvre started at.
+states.in_progress = {
+  enter = function(m, ctx, cmd)
+    cmd:lidar_mode(ctx.inside and "stability" or "sensitivity")  -- outdoor mode outside only
+  end,
+  tick = function(m, ctx, cmd)
+    local w = find(ctx, m.data.target) or m.data.window  -- a lost estimate: finish on the last
+    if w ~= m.data.window then
+      m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+    end
+    local x, y, z, h = uavm.through_goal(w, m.data.side, P.d_beh, m.data.z0)
+    cmd:line({ x = x, y = y, z = z }, { speed = P.v_through, heading = h, altitude = m.data.z0 })
+    if not m.data.passed and side_of(w, ctx.pose) * m.data.start_side < 0 then
+      m.data.passed = true
+      cmd:set_inside(not ctx.inside)
+      cmd:log("passed the window")
+    end
+    if reached(ctx, x, y, z, h, true) then
+      m.data.done = true
+      if P.finish then cmd:finish(m.data.passed, m.data.passed and "through the window" or "did not pass") end
+      return "idle"
+    end
+    if m:age(ctx) > P.timeout then
+      cmd:log("flythrough timed out")
+      if m.data.passed then m.data.done = true; return "idle" end
+      return "escaping"
+    end
+  end,
+}
+
+-- Back to the hover point at full approach speed.
+states.escaping = {
+  tick = function(m, ctx, cmd)
+    local w = find(ctx, m.data.target) or m.data.window
+    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+    cmd:line({ x = x, y = y, z = z }, { speed = P.v_appr, face = w })
+    if reached(ctx, x, y, z, h) then return "hover" end
+  end,
+}
+
+function M.init(ctx, params)
+  for k, v in pairs(M.params) do P[k] = v end
+  for k, v in pairs(params or {}) do
+    if M.params[k] == nil then error("flythrough: unknown parameter '" .. k .. "'", 2) end
+    if type(v) ~= type(M.params[k]) then
+      error(string.format("flythrough: parameter '%s' must be a %s, got %s", k, type(M.params[k]), type(v)), 2)
+    end
+    P[k] = v
+  end
+  machine = fsm.new(states, "idle")
+end
+
+-- Requests from a parent mission or the REPL: fly through estimate `id`, or cancel.
+-- They take effect at the next tick (thesis 4.1.1: a new goal preempts idle, hover in
+-- front and fly through; a cancel stops those, and escapes from an unfinished flythrough).
+function M.request(what, id)
+  if what == "fly_through" then
+    local s = machine.state
+    if s == "idle" or s == "hover" or s == "fly_through" then
+      machine.data.request = id
+      machine.data.done = false
+      machine.data.pending = "idle"
+    end
+  elseif what == "cancel" then
+    if machine.state == "in_progress" then
+      if not machine.data.passed then machine.data.pending = "escaping" end
+    else
+      machine.data.pending = "idle"
+    end
+  else
+    error("flythrough.request: unknown request '" .. tostring(what) .. "' (fly_through, cancel)", 2)
+  end
+end
+
+function M.state() return machine.state end
+
+function M.tick(ctx, cmd)
+  if machine.data.pending then
+    local to = machine.data.pending
+    machine.data.pending = nil
+    machine:go(to, ctx, cmd)
+  end
+  machine:tick(ctx, cmd)
+  if P.finish and machine.state == "idle" and not machine.data.done and ctx.t > P.search_time then
+    cmd:finish(false, "no window found in " .. P.search_time .. " s")
+  end
+end
+
+return M

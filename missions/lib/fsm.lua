@@ -1,0 +1,47 @@
+-- fsm.lua — A small state machine so that missions read like the thesis' diagrams.
+--
+--   local fsm = require "lib.fsm"
+--   local m = fsm.new({
+--     idle = { tick = function(m, ctx, cmd) if ctx.best then return "approach" end end },
+--     approach = { enter = function(m, ctx, cmd) m.data.goal = ... end,
+--                  tick = function(m, ctx, cmd) ... return "hover" end },
+--   }, "idle")
+--   m:tick(ctx, cmd)        -- runs the current state's tick; a returned name switches state
+--   m.state, m:age(ctx)     -- current state's name, seconds spent in it
+--
+-- A state's tick returns nothing to stay, or the name of the next state (its enter runs
+-- at once, and its tick on the next call). Unknown names are an error naming the state.
+local fsm = {}
+local Machine = {}
+Machine.__index = Machine
+
+function fsm.new(states, initial)
+  assert(type(states) == "table", "fsm.new: states must be a table")
+  assert(states[initial], "fsm.new: unknown initial state '" .. tostring(initial) .. "'")
+  return setmetatable({ states = states, state = initial, since = nil, data = {}, history = {} }, Machine)
+end
+
+function Machine:go(name, ctx, cmd)
+  local s = self.states[name]
+  if not s then error("fsm: unknown state '" .. tostring(name) .. "' (from '" .. tostring(self.state) .. "')", 2) end
+  local from = self.state
+  self.state = name
+  self.since = ctx and ctx.t or 0
+  self.history[#self.history + 1] = name
+  if #self.history > 64 then table.remove(self.history, 1) end
+  if s.enter then s.enter(self, ctx, cmd, from) end
+end
+
+function Machine:age(ctx)
+  return ctx.t - (self.since or ctx.t)
+end
+
+function Machine:tick(ctx, cmd)
+  if self.since == nil then self:go(self.state, ctx, cmd) end
+  local s = self.states[self.state]
+  local next_state = s.tick(self, ctx, cmd)
+  if next_state and next_state ~= self.state then self:go(next_state, ctx, cmd) end
+  return self.state
+end
+
+return fsm
