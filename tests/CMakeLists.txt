@@ -22,6 +22,7 @@ if(UAVM_BUILD_TESTS)
     engine/real_scans_test.cc
     engine/bad_input_test.cc
     engine/docs_test.cc
+    engine/lua_api_docs_test.cc
   )
   target_link_libraries(uavm_engine_tests PRIVATE uavm_engine uavm_synthetic uavm_test_support
                         GTest::gtest GTest::gtest_main)
@@ -75,6 +76,13 @@ if(UAVM_BUILD_TESTS)
   add_test(NAME uavm_bad_input_exit_code
            COMMAND uavm sim ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/no_such_world.lua)
   set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
+
+  find_program(LUA54 lua5.4)
+  if(LUA54)
+    add_test(NAME lua_require_uavm COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/require_uavm.lua)
+    set_tests_properties(lua_require_uavm PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
+                         PASS_REGULAR_EXPRESSION "uavm [0-9.]+ ok")
+  endif()
 
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
   set_tests_properties(demo_synthetic_approach PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
