@@ -118,13 +118,7 @@ bool BoxBvh::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, 
     }
     for (int i = 0; i < n.count; ++i) {
       const int bi = order_[n.first + i];
-      const Local& l = local_[bi];
-      // The ray in the box's own frame: rotate by -yaw about the vertical.
-      const Eigen::Vector3d d0 = origin - l.center;
-      const Eigen::Vector3d o_l(l.c * d0.x() + l.s * d0.y(), -l.s * d0.x() + l.c * d0.y(), d0.z());
-      const Eigen::Vector3d d_l(l.c * dir.x() + l.s * dir.y(), -l.s * dir.x() + l.c * dir.y(), dir.z());
-      const Eigen::Vector3d inv_l(1.0 / d_l.x(), 1.0 / d_l.y(), 1.0 / d_l.z());
-      const double t = SlabEnter(o_l, inv_l, -l.half, l.half, best);
+      const double t = RayBox(bi, origin, dir, best);
       if (t < best) {
         best = t;
         best_box = bi;
@@ -135,6 +129,24 @@ bool BoxBvh::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, 
   hit->t = best;
   hit->box = best_box;
   return true;
+}
+
+double BoxBvh::RayBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
+  const Local& l = local_[b];
+  // The ray in the box's own frame: rotate by -yaw about the vertical.
+  const Eigen::Vector3d d0 = origin - l.center;
+  const Eigen::Vector3d o_l(l.c * d0.x() + l.s * d0.y(), -l.s * d0.x() + l.c * d0.y(), d0.z());
+  const Eigen::Vector3d d_l(l.c * dir.x() + l.s * dir.y(), -l.s * dir.x() + l.c * dir.y(), dir.z());
+  const Eigen::Vector3d inv_l(1.0 / d_l.x(), 1.0 / d_l.y(), 1.0 / d_l.z());
+  return SlabEnter(o_l, inv_l, -l.half, l.half, t_max);
+}
+
+void BoxBvh::BoxCorners(int b, Eigen::Vector3d out[8]) const {
+  const Local& l = local_[b];
+  for (int k = 0; k < 8; ++k) {
+    const double x = (k & 1 ? 1 : -1) * l.half.x(), y = (k & 2 ? 1 : -1) * l.half.y(), z = (k & 4 ? 1 : -1) * l.half.z();
+    out[k] = l.center + Eigen::Vector3d(l.c * x - l.s * y, l.s * x + l.c * y, z);
+  }
 }
 
 namespace {

@@ -50,6 +50,11 @@ class BoxBvh {
     }
   }
 
+  // Entry distance of the ray into box b, or +inf if it misses it before t_max.
+  double RayBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const;
+  // The 8 corners of box b.
+  void BoxCorners(int b, Eigen::Vector3d out[8]) const;
+
   int size() const { return static_cast<int>(local_.size()); }
   int depth() const { return depth_; }
 

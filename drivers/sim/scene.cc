@@ -41,6 +41,41 @@ bool Scene::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, doub
   return found;
 }
 
+bool Scene::CastAmong(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, const int* solids,
+                      int count, SceneHit* hit) const {
+  double best = max_range;
+  int best_box = -1;
+  for (int i = 0; i < count; ++i) {
+    const double t = bvh_.RayBox(solids[i], origin, dir, best);
+    if (t < best) {
+      best = t;
+      best_box = solids[i];
+    }
+  }
+  bool found = false;
+  if (best_box >= 0) {
+    const Box& b = compiled_.solids[best_box];
+    hit->surface = b.surface;
+    hit->sunlit = b.sunlit;
+    hit->ground = false;
+    hit->solid = best_box;
+    found = true;
+  }
+  if (world_.ground && dir.z() < -1e-12) {
+    const double t = (world_.ground_z - origin.z()) / dir.z();
+    if (t >= 0.0 && t < best) {
+      best = t;
+      hit->surface = world_.ground_surface;
+      hit->sunlit = false;
+      hit->ground = true;
+      hit->solid = -1;
+      found = true;
+    }
+  }
+  if (found) hit->range = best;
+  return found;
+}
+
 bool Scene::Sunlit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const SceneHit& hit) const {
   if (hit.sunlit) return true;
   if (!world_.sun) return false;

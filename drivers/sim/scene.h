@@ -35,6 +35,11 @@ class Scene {
   // Nearest solid (or ground) along origin + r * dir, dir a unit vector, r <= max_range.
   bool Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, SceneHit* hit) const;
 
+  // The same against the listed solids only (and the ground): for callers that have
+  // culled the solids a batch of coplanar rays can meet.
+  bool CastAmong(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, const int* solids,
+                 int count, SceneHit* hit) const;
+
   // Whether a surface point seen along `dir` is in direct sunlight: the world has sun and
   // nothing lies above the point (a box marked sunlit always is).
   bool Sunlit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const SceneHit& hit) const;

@@ -1,6 +1,7 @@
 // sensors.cc — Ray-cast sensor models.
 #include "drivers/sim/sensors.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -9,20 +10,33 @@ namespace uavm::sim {
 
 namespace {
 
-// Standard normal quantiles at (i + 0.5) / 4096: a table lookup per draw.
+// Standard normal quantiles at (i + 0.5) / 4096: a table lookup per draw. The inverse
+// CDF is Acklam's rational approximation (relative error < 1.2e-9).
+double InverseNormal(double p) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01,  -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  const double lo = 0.02425;
+  if (p < lo) {
+    const double q = std::sqrt(-2 * std::log(p));
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  if (p > 1 - lo) return -InverseNormal(1 - p);
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+}
+
 struct NormalTable {
   std::array<double, 4096> q;
   NormalTable() {
-    for (int i = 0; i < 4096; ++i) {
-      // Inverse CDF by bisection on erf: done once.
-      const double p = (i + 0.5) / 4096.0;
-      double lo = -6.0, hi = 6.0;
-      for (int it = 0; it < 80; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p) lo = mid; else hi = mid;
-      }
-      q[i] = 0.5 * (lo + hi);
-    }
+    for (int i = 0; i < 4096; ++i) q[i] = InverseNormal((i + 0.5) / 4096.0);
   }
 };
 const NormalTable& Table() {
@@ -74,15 +88,79 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
   FastNoise noise(rng);
   const Eigen::Vector3d origin = position + body_to_world * cfg.offset;
   const Eigen::Vector3d ex = body_to_world.col(0), ey = body_to_world.col(1);
+  // All beams lie in the scan plane: only boxes that cross it can be hit, and each only
+  // by the beams within the arc of bearings its corners span. Bin the boxes by arc (bins
+  // of kBin beams), so that each beam tests a handful of boxes instead of walking the BVH.
+  constexpr int kBin = 16;
+  const int bins = (n + kBin - 1) / kBin;
+  const Eigen::Vector3d ez = body_to_world.col(2);
+  std::vector<std::vector<int>> binned(bins);
+  const BoxBvh& bvh = scene.bvh();
+  Eigen::Vector3d corners[8];
+  for (int b = 0; b < bvh.size(); ++b) {
+    bvh.BoxCorners(b, corners);
+    double wmin = 1e300, wmax = -1e300;
+    double bearing[8];
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p = corners[k] - origin;
+      const double w = ez.dot(p);
+      wmin = std::min(wmin, w);
+      wmax = std::max(wmax, w);
+      // Sensor bearing: body bearing minus pi (beam 0 points back).
+      bearing[k] = WrapAngle(std::atan2(ey.dot(p), ex.dot(p)) - kPi);
+    }
+    if (wmin > 0.0 || wmax < 0.0) continue;  // entirely above or below the scan plane
+    // The arc covering the corner bearings: the complement of their largest gap.
+    std::sort(bearing, bearing + 8);
+    double gap = bearing[0] + kTwoPi - bearing[7];
+    int start = 0;  // arc starts at bearing[start]
+    for (int k = 1; k < 8; ++k) {
+      if (bearing[k] - bearing[k - 1] > gap) {
+        gap = bearing[k] - bearing[k - 1];
+        start = k;
+      }
+    }
+    // Seen from outside its projection, a box spans less than half a turn (the largest
+    // gap exceeds pi); otherwise the sensor is within its projection: all bearings.
+    const bool full = gap <= kPi;
+    const double a0 = bearing[start], span = full ? kTwoPi : kTwoPi - gap;
+    auto beam_of = [&](double a) {
+      double rel = a - scan.angle_min;
+      rel = std::fmod(std::fmod(rel, kTwoPi) + kTwoPi, kTwoPi);
+      return static_cast<int>(rel / scan.angle_increment);
+    };
+    const int i0 = beam_of(a0) - 1;
+    const int count = std::min(n + 2, static_cast<int>(span / scan.angle_increment) + 3);
+    for (int bin = -1, k = 0; k < count; ++k) {
+      const int beam = ((i0 + k) % n + n) % n;
+      const int this_bin = beam / kBin;
+      if (this_bin == bin) continue;
+      bin = this_bin;
+      if (binned[bin].empty() || binned[bin].back() != b) binned[bin].push_back(b);
+    }
+  }
+  // Bearings by a rotation recurrence, re-anchored every 64 beams (one sincos per 64).
+  const double ci = std::cos(scan.angle_increment), si = std::sin(scan.angle_increment);
+  double cb = 1.0, sb = 0.0;
   for (int i = 0; i < n; ++i) {
     // Sensor bearing 0 is the UAV's back: body bearing = sensor bearing + pi.
-    const double b = scan.angle_min + i * scan.angle_increment + kPi;
-    const Eigen::Vector3d dir = std::cos(b) * ex + std::sin(b) * ey;
+    if ((i & 63) == 0) {
+      const double b = scan.angle_min + i * scan.angle_increment + kPi;
+      cb = std::cos(b);
+      sb = std::sin(b);
+    } else {
+      const double c_next = cb * ci - sb * si;
+      sb = sb * ci + cb * si;
+      cb = c_next;
+    }
+    const Eigen::Vector3d dir = cb * ex + sb * ey;
     SceneHit hit;
     // Draw the noise for every beam, hit or not, so that one beam's outcome does not
     // shift the random stream of the others.
     const double e = cfg.noise_sigma * noise.Normal(), u = noise.Uniform();
-    if (!scene.Cast(origin, dir, max_range, &hit)) continue;
+    const std::vector<int>& candidates = binned[i / kBin];
+    if (!scene.CastAmong(origin, dir, max_range, candidates.data(), static_cast<int>(candidates.size()), &hit))
+      continue;
     if (hit.surface == Surface::kBlack && !indoor) continue;       // absorbed in outdoor mode
     if (hit.surface != Surface::kWhite && (!indoor || hit.range > cfg.range_dark_sensitivity)) continue;
     if (indoor && scene.Sunlit(origin, dir, hit)) continue;        // blinded by direct sunlight

@@ -263,3 +263,46 @@ TEST(SimDepth, RasterisedDepthEqualsRayCastDepth) {
 
 }  // namespace
 }  // namespace uavm::sim
+
+namespace uavm::sim {
+namespace {
+
+// RenderLidar only tests the boxes whose bearing arc a beam falls in; the result must be
+// the nearest hit over all boxes, as a plain ray cast through the BVH finds it.
+TEST(SimLidar, BinnedCastEqualsFullRayCast) {
+  World w = LoadWorldFile(std::string(UAVM_SOURCE_DIR) + "/examples/worlds/mbzirc_building.lua");
+  w.smoke.clear();
+  w.sun = false;
+  const Scene scene(w);
+  LidarConfig cfg;
+  cfg.noise_sigma = 0.0;
+  int compared = 0;
+  for (const auto& [pos, rpy] : std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>{
+           {{-2.5, -12.0, 2.2}, {0.0, 0.0, 1.57}}, {{-2.5, -6.0, 2.2}, {0.05, -0.1, 1.2}},
+           {{3.0, 1.0, 7.0}, {-0.2, 0.15, -2.0}}, {{9.5, 5.5, 12.0}, {0.0, 0.3, 0.4}}}) {
+    const Eigen::Matrix3d r = BodyRotation(rpy.x(), rpy.y(), rpy.z());
+    for (LidarMode mode : {LidarMode::kSensitivity, LidarMode::kStability}) {
+      std::mt19937_64 rng(1);
+      const LaserScan s = RenderLidar(scene, pos, r, mode, cfg, &rng);
+      const Eigen::Vector3d origin = pos + r * cfg.offset;
+      for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+        const double b = s.angle_min + i * s.angle_increment + kPi;
+        const Eigen::Vector3d dir = std::cos(b) * r.col(0) + std::sin(b) * r.col(1);
+        SceneHit hit;
+        const bool found = scene.Cast(origin, dir, s.range_max, &hit);
+        const bool visible = found && (hit.surface == Surface::kWhite ||
+                                       (mode == LidarMode::kSensitivity && hit.range <= cfg.range_dark_sensitivity));
+        if (!visible || hit.range < cfg.range_min) {
+          EXPECT_EQ(s.ranges[i], kInf) << i;
+        } else {
+          EXPECT_NEAR(s.ranges[i], hit.range, 1e-6) << i;
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 6000);
+}
+
+}  // namespace
+}  // namespace uavm::sim
