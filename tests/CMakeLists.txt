@@ -78,7 +78,7 @@ if(UAVM_BUILD_TESTS)
   set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
 
   find_program(LUA54 lua5.4)
-  if(LUA54)
+  if(LUA54 AND NOT UAVM_SANITIZE)  # a sanitised module cannot load into a plain lua5.4
     add_test(NAME lua_require_uavm COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/require_uavm.lua)
     set_tests_properties(lua_require_uavm PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
                          PASS_REGULAR_EXPRESSION "uavm [0-9.]+ ok")
