@@ -6,10 +6,14 @@
 #include <lua5.4/lua.hpp>
 
 #include <cmath>
+#include <new>
+#include <optional>
+#include <string>
 
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
 #include "engine/planning/flythrough_goals.h"
+#include "engine/planning/wall_following.h"
 
 namespace uavm::lua {
 
@@ -89,14 +93,168 @@ int AngleDiffL(lua_State* L) {
   return 1;
 }
 
-const luaL_Reg kFunctions[] = {{"window_side", WindowSideL}, {"approach_goal", ApproachGoalL},
+// --- WallFollower objects -------------------------------------------------------------
+
+constexpr const char* kWallFollowerMeta = "uavm.WallFollower";
+constexpr const char* kScanKey = "uavm.planning_scan";
+constexpr const char* kScanPoseKey = "uavm.planning_pose";
+
+struct WallFollowerUd {
+  WallFollowParams params;
+  WallApproach approach;
+  WallFollower follower;
+  RoundCompletion round;
+};
+
+const PreparedScan* PlanningScan(lua_State* L, const Pose** pose) {
+  lua_getfield(L, LUA_REGISTRYINDEX, kScanKey);
+  const auto* scan = static_cast<const PreparedScan*>(lua_touserdata(L, -1));
+  lua_getfield(L, LUA_REGISTRYINDEX, kScanPoseKey);
+  *pose = static_cast<const Pose*>(lua_touserdata(L, -1));
+  lua_pop(L, 2);
+  if (!scan || !*pose) luaL_error(L, "no LiDAR scan yet (wall following plans on the engine's latest scan)");
+  return scan;
+}
+
+// uavm.WallFollower{ d_des = 1.5, phi_des = math.pi / 2, ... } (thesis 4.2)
+int NewWallFollowerL(lua_State* L) {
+  WallFollowParams p;
+  if (!lua_isnoneornil(L, 1)) {
+    luaL_checktype(L, 1, LUA_TTABLE);
+    struct Opt {
+      const char* name;
+      double* value;
+    };
+    const Opt opts[] = {{"d_des", &p.d_des},         {"phi_des", &p.phi_des},     {"d_off", &p.d_off},
+                        {"v_des", &p.v_des},         {"alpha_off", &p.alpha_off}, {"alpha_2", &p.alpha_2},
+                        {"d_p2_max", &p.d_p2_max},   {"lookahead", &p.lookahead}, {"w_seg", &p.w_seg},
+                        {"reach_distance", &p.reach_distance}, {"reach_yaw", &p.reach_yaw},
+                        {"done_radius", &p.done_radius}};
+    lua_pushnil(L);
+    while (lua_next(L, 1)) {
+      const char* key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : nullptr;
+      bool known = false;
+      if (key && std::string(key) == "counter_clockwise") {
+        luaL_argcheck(L, lua_isboolean(L, -1), 1, "counter_clockwise must be true or false");
+        p.counter_clockwise = lua_toboolean(L, -1);
+        known = true;
+      }
+      for (const Opt& o : opts) {
+        if (key && std::string(key) == o.name) {
+          if (lua_type(L, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, -1)))
+            return luaL_argerror(L, 1, lua_pushfstring(L, "option '%s' must be a finite number", key));
+          *o.value = lua_tonumber(L, -1);
+          known = true;
+        }
+      }
+      if (!known) return luaL_argerror(L, 1, lua_pushfstring(L, "unknown option '%s'", key ? key : "?"));
+      lua_pop(L, 1);
+    }
+    luaL_argcheck(L, p.d_des > 0 && p.v_des > 0, 1, "d_des and v_des must be > 0");
+  }
+  auto* ud = static_cast<WallFollowerUd*>(lua_newuserdatauv(L, sizeof(WallFollowerUd), 0));
+  new (ud) WallFollowerUd{p, WallApproach(p), WallFollower(p), RoundCompletion(p.done_radius)};
+  luaL_setmetatable(L, kWallFollowerMeta);
+  return 1;
+}
+
+WallFollowerUd* CheckWallFollower(lua_State* L) {
+  return static_cast<WallFollowerUd*>(luaL_checkudata(L, 1, kWallFollowerMeta));
+}
+
+void PushGoal(lua_State* L, const Goal& g) {
+  lua_pushnumber(L, g.position.x());
+  lua_pushnumber(L, g.position.y());
+  lua_pushnumber(L, g.position.z());
+  lua_pushnumber(L, g.heading);
+}
+
+// wf:approach(ctx) -> x, y, z, heading, reached (eq. 4.17-4.20)
+int WallApproachL(lua_State* L) {
+  WallFollowerUd* wf = CheckWallFollower(L);
+  const Pose* pose = nullptr;
+  const PreparedScan* scan = PlanningScan(L, &pose);
+  const std::optional<Goal> g = wf->approach.Update(*scan, *pose);
+  if (!g) return 0;  // nothing seen: nil
+  PushGoal(L, *g);
+  lua_pushboolean(L, wf->approach.Reached(*pose));
+  return 5;
+}
+
+// wf:follow(ctx) -> x, y, z, heading, d_wall, oncoming (eq. 4.21-4.28)
+int WallFollowL(lua_State* L) {
+  WallFollowerUd* wf = CheckWallFollower(L);
+  const Pose* pose = nullptr;
+  const PreparedScan* scan = PlanningScan(L, &pose);
+  const std::optional<WallFollowStep> s = wf->follower.Update(*scan, *pose);
+  if (!s) return 0;
+  PushGoal(L, s->goal);
+  lua_pushnumber(L, s->d_wall);
+  lua_pushboolean(L, s->oncoming_wall);
+  return 6;
+}
+
+// wf:start_round(ctx) / wf:round_done(ctx) -> bool, turned (end of 4.2.2)
+int StartRoundL(lua_State* L) {
+  WallFollowerUd* wf = CheckWallFollower(L);
+  const Pose* pose = nullptr;
+  PlanningScan(L, &pose);
+  wf->round.Start(*pose);
+  return 0;
+}
+
+int RoundDoneL(lua_State* L) {
+  WallFollowerUd* wf = CheckWallFollower(L);
+  const Pose* pose = nullptr;
+  PlanningScan(L, &pose);
+  lua_pushboolean(L, wf->round.Update(*pose));
+  lua_pushnumber(L, wf->round.turned());
+  return 2;
+}
+
+int WallFollowerGcL(lua_State* L) {
+  CheckWallFollower(L)->~WallFollowerUd();
+  return 0;
+}
+
+int WallFollowerToStringL(lua_State* L) {
+  const WallFollowerUd* wf = CheckWallFollower(L);
+  lua_pushfstring(L, "uavm.WallFollower(d_des=%f, %s)", wf->params.d_des,
+                  wf->params.counter_clockwise ? "counter-clockwise" : "clockwise");
+  return 1;
+}
+
+void RegisterWallFollower(lua_State* L) {
+  if (luaL_newmetatable(L, kWallFollowerMeta)) {
+    static const luaL_Reg methods[] = {{"approach", WallApproachL}, {"follow", WallFollowL},
+                                       {"start_round", StartRoundL}, {"round_done", RoundDoneL},
+                                       {nullptr, nullptr}};
+    luaL_newlib(L, methods);
+    lua_setfield(L, -2, "__index");
+    lua_pushcfunction(L, WallFollowerGcL);
+    lua_setfield(L, -2, "__gc");
+    lua_pushcfunction(L, WallFollowerToStringL);
+    lua_setfield(L, -2, "__tostring");
+  }
+  lua_pop(L, 1);
+}
+
+const luaL_Reg kFunctions[] = {{"WallFollower", NewWallFollowerL},{"window_side", WindowSideL}, {"approach_goal", ApproachGoalL},
                                {"through_goal", ThroughGoalL}, {"distance", DistanceL},
                                {"wrap_angle", WrapAngleL},     {"angle_diff", AngleDiffL},
                                {nullptr, nullptr}};
 
 }  // namespace
 
+void SetPlanningScan(lua_State* L, const PreparedScan* scan, const Pose* pose) {
+  lua_pushlightuserdata(L, const_cast<PreparedScan*>(scan));
+  lua_setfield(L, LUA_REGISTRYINDEX, kScanKey);
+  lua_pushlightuserdata(L, const_cast<Pose*>(pose));
+  lua_setfield(L, LUA_REGISTRYINDEX, kScanPoseKey);
+}
+
 void OpenUavmLibrary(lua_State* L) {
+  RegisterWallFollower(L);
   luaL_newlib(L, kFunctions);
   lua_pushstring(L, "0.1");
   lua_setfield(L, -2, "version");

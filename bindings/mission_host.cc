@@ -203,6 +203,8 @@ const MissionCommand& MissionHost::Tick(const MissionInput& in) {
   command_.Reset();
   lua_State* L = sandbox_->L();
   UpdateContext(in);
+  scan_pose_ = in.scan_pose;
+  SetPlanningScan(L, in.scan, in.scan ? &scan_pose_ : nullptr);
   lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
   lua_getfield(L, -1, "tick");
   lua_remove(L, -2);

@@ -17,6 +17,7 @@
 #include "bindings/mission_command.h"
 #include "engine/common/pose.h"
 #include "engine/estimation/window_estimator.h"
+#include "engine/perception/laser_scan.h"
 
 namespace uavm::lua {
 
@@ -29,6 +30,10 @@ struct MissionInput {
   double altitude = 0.0;
   bool inside = false;
   const char* lidar_mode = "stability";
+  // The latest validated scan (UAV frame) and the pose it was taken at, for the
+  // scan-based planners (wall approach and following); null before the first scan.
+  const PreparedScan* scan = nullptr;
+  Pose scan_pose;
 };
 
 class MissionHost {
@@ -69,10 +74,14 @@ class MissionHost {
   int errors_ = 0;
   std::vector<std::string> log_;
   double now_ = 0.0;
+  Pose scan_pose_;
 };
 
 // Registers the `uavm` library (geometry helpers shared with stock lua5.4's
 // require "uavm") into the state as the global `uavm`.
 void OpenUavmLibrary(lua_State* L);
+
+// Makes `scan` (taken at `pose`) the scan that WallFollower objects plan on; null for none.
+void SetPlanningScan(lua_State* L, const PreparedScan* scan, const Pose* pose);
 
 }  // namespace uavm::lua

@@ -99,6 +99,7 @@ int RunSim(const SimOptions& o) {
   limits.fence_max = world.bounds_max;
 
   bool inside = false;
+  Pose scan_pose;
   auto input = [&]() {
     lua::MissionInput in;
     in.t = simulator.time();
@@ -109,6 +110,10 @@ int RunSim(const SimOptions& o) {
     in.altitude = simulator.FilteredAltitude();
     in.inside = inside;
     in.lidar_mode = ToString(simulator.lidar_mode());
+    if (pipeline.lidar().scan().size() > 0) {
+      in.scan = &pipeline.lidar().scan();
+      in.scan_pose = scan_pose;
+    }
     return in;
   };
   std::string error;
@@ -133,6 +138,7 @@ int RunSim(const SimOptions& o) {
       if (auto s = simulator.TakeScan()) {
         ApplyRplidarArrayConvention(s->scan);
         pipeline.OnScan(s->scan, s->pose, inside, std::nullopt);
+        scan_pose = s->pose;
       }
       if (auto f = simulator.TakeDepthFrame()) pipeline.OnDepthFrame(f->image, f->intrinsics, f->camera);
       // Passages through open windows, from the truth.

@@ -64,6 +64,16 @@ if(UAVM_BUILD_TESTS)
            --param x=0 --param y=-5 --param z=3.7 --param heading=1.5708
       CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
   endforeach()
+  foreach(seed 1 2)
+    uavm_mission_test(wall_follow_room_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/wall_follow.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua
+           --seed ${seed} --quiet
+      CHECKS -DEXPECT_SUCCESS=true)
+  endforeach()
+  uavm_mission_test(wall_follow_room_clockwise
+    ARGS ${PROJECT_SOURCE_DIR}/missions/wall_follow.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua
+         --param counter_clockwise=false --quiet
+    CHECKS -DEXPECT_SUCCESS=true)
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)

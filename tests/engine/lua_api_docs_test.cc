@@ -30,7 +30,9 @@ TEST(Docs, EveryBoundLuaNameIsDocumented) {
     EXPECT_NE(doc.find("`cmd:" + (*it)[1].str()), std::string::npos) << "cmd:" << (*it)[1] << " is not documented";
   const std::string lib = Read(root + "/bindings/lua_uavm.cc");
   for (auto it = std::sregex_iterator(lib.begin(), lib.end(), reg); it != std::sregex_iterator(); ++it, ++names)
-    EXPECT_NE(doc.find("`uavm." + (*it)[1].str()), std::string::npos) << "uavm." << (*it)[1] << " is not documented";
+    EXPECT_TRUE(doc.find("`uavm." + (*it)[1].str()) != std::string::npos ||
+                doc.find("`wf:" + (*it)[1].str()) != std::string::npos)
+        << (*it)[1] << " (uavm library) is not documented";
   // ctx fields: SetNumber(L, idx, "name", ...) and lua_setfield(L, idx, "name").
   const std::regex field("(?:SetNumber\\(L, \\w+, |lua_setfield\\(L, (?:ctx|w|pose), )\"(\\w+)\"");
   for (auto it = std::sregex_iterator(host.begin(), host.end(), field); it != std::sregex_iterator(); ++it, ++names)
