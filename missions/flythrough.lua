@@ -29,9 +29,20 @@ M.params = {
 local P = {}
 local machine
 
-local function find(ctx, id)
+-- The target is an estimate id, or a window table remembered by a parent mission (when
+-- the estimate itself may have been discarded, e.g. after exploring a room): then the
+-- live estimate nearest to it (within 1 m) if any, else the remembered window.
+local function find(ctx, target)
+  if type(target) == "table" then
+    local best, best_d = nil, 1.0
+    for _, w in ipairs(ctx.windows) do
+      local d = uavm.distance(w, target)
+      if d < best_d then best, best_d = w, d end
+    end
+    return best or target
+  end
   for _, w in ipairs(ctx.windows) do
-    if w.id == id then return w end
+    if w.id == target then return w end
   end
   return nil
 end
@@ -93,13 +104,14 @@ states.fly_through = {
     if not w then cmd:log("fly through: estimate lost"); return "idle" end
     local x, y, z = uavm.approach_goal(w, ctx.pose, P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
-    if w.updated > m.since and ctx.t - w.updated < P.fresh then
+    -- A remembered window (no id) has no detections to wait for.
+    if w.id == nil or (w.updated > m.since and ctx.t - w.updated < P.fresh) then
       m.data.side = uavm.window_side(w, ctx.pose)
       m.data.z0 = ctx.pose.z
       m.data.start_side = side_of(w, ctx.pose)
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
       m.data.passed = false
-      cmd:use_window(w.id)
+      if w.id then cmd:use_window(w.id) end
       return "in_progress"
     end
   end,
@@ -124,12 +136,13 @@ states.in_progress = {
     end
     if reached(ctx, x, y, z, h, true) then
       m.data.done = true
+      m.data.last_passed = m.data.passed
       if P.finish then cmd:finish(m.data.passed, m.data.passed and "through the window" or "did not pass") end
       return "idle"
     end
     if m:age(ctx) > P.timeout then
       cmd:log("flythrough timed out")
-      if m.data.passed then m.data.done = true; return "idle" end
+      if m.data.passed then m.data.done = true; m.data.last_passed = true; return "idle" end
       return "escaping"
     end
   end,
@@ -166,6 +179,7 @@ function M.request(what, id)
     if s == "idle" or s == "hover" or s == "fly_through" then
       machine.data.request = id
       machine.data.done = false
+      machine.data.last_passed = nil
       machine.data.pending = "idle"
     end
   elseif what == "cancel" then
@@ -180,6 +194,8 @@ function M.request(what, id)
 end
 
 function M.state() return machine.state end
+-- After a flythrough: whether the UAV passed the window (nil while none finished).
+function M.last_passed() return machine.data.last_passed end
 
 function M.tick(ctx, cmd)
   if machine.data.pending then

@@ -74,6 +74,23 @@ if(UAVM_BUILD_TESTS)
     ARGS ${PROJECT_SOURCE_DIR}/missions/wall_follow.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua
          --param counter_clockwise=false --quiet
     CHECKS -DEXPECT_SUCCESS=true)
+  # The whole thesis task (issue 4's "done when": seeds 1-20 are run by hand, see the notes).
+  foreach(seed 1 2 3)
+    uavm_mission_test(enter_explore_exit_mbzirc_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
+  foreach(mode realsense+lidar realsense+lidar+apriori)
+    uavm_mission_test(enter_explore_exit_mbzirc_${mode}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --mode ${mode} --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
+  foreach(seed 1 2)
+    uavm_mission_test(enter_explore_exit_university_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
+           --param d_des=1.0 --param d_off=0.4 --param search_z=3.7
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)

@@ -201,7 +201,8 @@ void DepthWindowDetector::MergeCoplanarSurfaces() {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     planes_[l].mean = mean;
     planes_[l].normal = es.eigenvectors().col(0);
-    planes_[l].planar = std::sqrt(std::max(0.0, es.eigenvalues()(0))) < params_.max_plane_rms;
+    planes_[l].planar = std::sqrt(std::max(0.0, es.eigenvalues()(0))) <
+                        params_.max_plane_rms + params_.max_plane_rms_quadratic * mean.z() * mean.z();
   }
   parent_.resize(m);
   for (int l = 0; l < m; ++l) parent_[l] = l;
@@ -396,11 +397,12 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
   };
   Eigen::Vector3d mean = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();
   double rms = fit(&mean, &n, std::numeric_limits<double>::infinity());
-  if (rms > params_.max_plane_rms && std::isfinite(rms)) {
+  const double rms_max = params_.max_plane_rms + params_.max_plane_rms_quadratic * mean.z() * mean.z();
+  if (rms > rms_max && std::isfinite(rms)) {
     // A window reveal or a sill leaks into the band: refit without the outliers.
     rms = fit(&mean, &n, std::max(2.0 * rms, 0.03));
   }
-  if (!(rms <= params_.max_plane_rms)) {
+  if (!(rms <= rms_max)) {
     ++stats_.rejected_plane;
     return false;
   }

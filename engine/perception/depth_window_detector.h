@@ -53,7 +53,10 @@ struct DepthDetectorParams {
   double coplanar_tol = 0.1;     // [m] surface pieces this close to one plane are one wall
   int min_hole_pixels = 12;      // [px] at working resolution
   int frame_ring = 2;            // [px] width of the band of wall around a hole used for the plane fit
-  double max_plane_rms = 0.06;   // [m] frame must be this planar
+  // The frame must be planar to max_plane_rms + max_plane_rms_quadratic * depth^2 [m]:
+  // stereo depth noise grows with the square of the distance.
+  double max_plane_rms = 0.04;             // [m]
+  double max_plane_rms_quadratic = 0.003;  // [1/m]
   double behind_margin = 0.25;   // [m] hole pixels lie at least this far behind the wall plane ...
   double min_behind_fraction = 0.85;  // ... this many of them (no data counts as behind)
   double min_fill = 0.8;         // fraction of the fitted rectangle covered by the hole

@@ -1,6 +1,7 @@
 // wall_following.cc — Goal computation for wall approach and wall following.
 #include "engine/planning/wall_following.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -102,7 +103,10 @@ int WallFollower::FindP2(const PreparedScan& scan, int b1) const {
   const double sigma = params_.counter_clockwise ? 1.0 : -1.0;
   const double theta_s = scan.Bearing(b1) + sigma * params_.alpha_off;  // eq. 4.21
   int found = -1;
-  ForEachBeam(scan, theta_s, sigma * params_.alpha_2, [&](int b) {  // eq. 4.22
+  // Eq. 4.22 searches alpha_2; an opening nearer than its own width can fill all of it,
+  // so the search continues (to alpha_2_max) to the wall beyond the opening.
+  const double sweep = std::max(params_.alpha_2, params_.alpha_2_max);
+  ForEachBeam(scan, theta_s, sigma * sweep, [&](int b) {
     if (scan.ranges[b] < params_.d_p2_max) {
       found = b;
       return false;

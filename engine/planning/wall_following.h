@@ -32,6 +32,9 @@ struct WallFollowParams {
   double alpha_1 = DegToRad(110.0);      // [rad] ... spanning this far towards the motion
   double alpha_off = DegToRad(10.0);     // [rad] eq. 4.21
   double alpha_2 = DegToRad(60.0);       // [rad] eq. 4.22
+  // [rad] when a window fills the P2 sector (close to a large opening), the search goes on
+  // up to this far before giving up.
+  double alpha_2_max = DegToRad(150.0);
   double d_p2_max = 6.0;                 // [m] P2 is the first return nearer than this
   double lookahead = 1.0;                // [m] |v| of eq. 4.25, so the distance gain is 1/lookahead
   double w_seg = 1.0;                    // [m] eq. 4.27

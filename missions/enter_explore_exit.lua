@@ -1,0 +1,132 @@
+-- enter_explore_exit.lua — The whole thesis task (chapter 5): find a window, fly in,
+-- explore the room along its walls, leave through the same window, return to the start.
+--
+-- search:  LiDAR in outdoor mode, along the facade nearest the start at d_search (facing
+--          it), or towards a given search point, until the estimator offers a best (safe)
+--          window; the window is remembered.
+-- enter:   the flythrough state machine through it (LiDAR switched to indoor mode as the
+--          flythrough starts, the altitude filter told at the passage).
+-- explore: wall following once round the room.
+-- exit:    the flythrough out through the same window (the live estimate if it is still
+--          there, else the remembered geometry).
+-- home:    back to the start pose outside.
+local flythrough = require "flythrough"
+local wall_follow = require "wall_follow"
+local fsm = require "lib.fsm"
+
+local M = {}
+
+M.params = {
+  -- A search point [m, rad]; when not given, the facade nearest the start is followed.
+  search_x = false, search_y = false, search_z = false, search_heading = false,
+  d_search = 6.0,          -- [m] distance from the facade while searching
+  v_search = 1.0,          -- [m/s]
+  v_home = 1.0,            -- [m/s]
+  d_des = 1.5,             -- [m] wall distance inside (thesis 6.2: 1.5)
+  d_off = 0.5,             -- [m] (thesis 6.2: 0.5)
+  phi_des = math.pi / 2,   -- [rad] facing the room
+  v_wall = 0.5,            -- [m/s]
+  max_time = 900.0,        -- [s]
+}
+
+local P = {}
+local machine
+local start, window
+
+local states = {}
+
+states.search = {
+  enter = function(m, ctx, cmd) cmd:lidar_mode("stability") end,
+  tick = function(m, ctx, cmd)
+    local b = ctx.best
+    if b and b.safe then
+      window = { x = b.x, y = b.y, z = b.z, yaw = b.yaw, width = b.width, height = b.height }
+      cmd:log(string.format("window %d found at (%.2f, %.2f, %.2f), %.2f m wide", b.id, b.x, b.y, b.z, b.width))
+      flythrough.request("fly_through", b.id)
+      return "enter"
+    end
+    if P.search_x then
+      cmd:line({ x = P.search_x, y = P.search_y, z = P.search_z or ctx.pose.z },
+               { speed = P.v_search, heading = P.search_heading or ctx.pose.yaw })
+      return
+    end
+    -- Along the facade, facing it, at the search altitude (default: the start's). Where
+    -- the facade ends (no wall ahead), approach the nearest wall again: round the corner.
+    local x, y, z, heading, reached
+    if m.data.following then
+      x, y, z, heading = m.data.facade:follow(ctx)
+      if not x then m.data.following = false end
+    end
+    if not m.data.following then
+      x, y, z, heading, reached = m.data.facade:approach(ctx)
+      if reached then m.data.following = true end
+    end
+    if not x then cmd:hover(); return end
+    cmd:line({ x = x, y = y, z = P.search_z or start.z }, { speed = P.v_search, heading = heading })
+  end,
+}
+
+states.enter = {
+  tick = function(m, ctx, cmd)
+    flythrough.tick(ctx, cmd)
+    if flythrough.state() == "idle" and flythrough.last_passed() ~= nil then
+      if not flythrough.last_passed() then cmd:finish(false, "could not enter"); return end
+      cmd:log("inside; exploring")
+      return "explore"
+    end
+  end,
+}
+
+states.explore = {
+  enter = function(m, ctx, cmd)
+    wall_follow.init(ctx, { d_des = P.d_des, d_off = P.d_off, phi_des = P.phi_des, v_des = P.v_wall, finish = false })
+  end,
+  tick = function(m, ctx, cmd)
+    wall_follow.tick(ctx, cmd)
+    if wall_follow.done() then
+      cmd:log("room explored; leaving")
+      flythrough.request("fly_through", window)
+      return "exit"
+    end
+  end,
+}
+
+states.exit = {
+  tick = function(m, ctx, cmd)
+    flythrough.tick(ctx, cmd)
+    if flythrough.state() == "idle" and flythrough.last_passed() ~= nil then
+      if not flythrough.last_passed() then cmd:finish(false, "could not leave"); return end
+      cmd:log("outside; returning")
+      return "home"
+    end
+  end,
+}
+
+states.home = {
+  enter = function(m, ctx, cmd) cmd:lidar_mode("stability") end,
+  tick = function(m, ctx, cmd)
+    cmd:line(start, { speed = P.v_home, heading = start.yaw })
+    if uavm.distance(ctx.pose, start) < 0.3 then cmd:finish(true, "entered, explored, left and returned") end
+  end,
+}
+
+function M.init(ctx, params)
+  for k, v in pairs(M.params) do P[k] = v end
+  for k, v in pairs(params or {}) do
+    if M.params[k] == nil then error("enter_explore_exit: unknown parameter '" .. k .. "'", 2) end
+    P[k] = v
+  end
+  start = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z, yaw = ctx.pose.yaw }
+  flythrough.init(ctx, { autostart = false, finish = false })
+  machine = fsm.new(states, "search")
+  -- Facade following outside: the wall on the right, facing it (-90 deg to the motion).
+  machine.data.facade = uavm.WallFollower({ d_des = P.d_search, phi_des = -math.pi / 2, v_des = P.v_search,
+                                            d_off = 1.0, d_p2_max = 2.5 * P.d_search, lookahead = 1.5 })
+end
+
+function M.tick(ctx, cmd)
+  if ctx.t > P.max_time then cmd:finish(false, "out of time in phase " .. machine.state); return end
+  machine:tick(ctx, cmd)
+end
+
+return M
