@@ -29,6 +29,7 @@ struct MissionCommand {
     trajectory.Clear();
     lidar_indoor.reset();
     inside.reset();
+    used_window = -1;
   }
 };
 

@@ -129,7 +129,11 @@ int RunSim(const SimOptions& o) {
     return n.dot(p - w.geometry.center);
   };
   for (std::size_t i = 0; i < side.size(); ++i) side[i] = window_side(simulator.windows()[i], simulator.truth().position);
-  WindowEstimate used_estimate;
+  struct UsedWindow {
+    int id;
+    WindowEstimate estimate;  // as it was when the mission committed to it
+  };
+  std::vector<UsedWindow> used;
   bool finished = false, success = false;
   std::string message;
   while (simulator.time() < o.time_limit && !finished) {
@@ -162,11 +166,12 @@ int RunSim(const SimOptions& o) {
       // The estimate as it was when the mission committed to it is the one evaluated.
       used_window = cmd.used_window;
       if (const WindowEstimate* e = pipeline.estimator().Find(used_window)) {
-        used_estimate = *e;
+        UsedWindow u{used_window, *e};
         // Estimates live in the frame of the UAV's localisation; scored in the true frame
         // they would carry the localisation error (GPS-like outside) as well. Shift by
         // the localisation error at this moment to score the estimator itself.
-        used_estimate.x.head<3>() -= simulator.EstimatedPose().position - simulator.truth().position;
+        u.estimate.x.head<3>() -= simulator.EstimatedPose().position - simulator.truth().position;
+        used.push_back(u);
       }
     }
     if (cmd.kind == MissionCommand::Kind::kTrajectory) {
@@ -201,24 +206,24 @@ int RunSim(const SimOptions& o) {
        << ", \"seed\": " << o.seed << ", \"world\": " << JsonString(world.name)
        << ", \"mission_errors\": " << host.errors() << ", \"commands_refused\": " << rejected_commands
        << ", \"message\": " << JsonString(message) << ", \"window_errors\": [";
-  if (used_window >= 0) {
+  for (std::size_t u = 0; u < used.size(); ++u) {
+    const WindowEstimate& est = used[u].estimate;
     const sim::WorldWindow* truth = nullptr;
     double best = 1e9;
     for (const auto& w : simulator.windows()) {
-      const double d = sim::ApertureDistance(w, used_estimate.x.head<3>());
+      const double d = sim::ApertureDistance(w, est.x.head<3>());
       if (d < best) {
         best = d;
         truth = &w;
       }
     }
-    if (truth) {
-      double yaw = std::abs(AngleDifference(used_estimate.x[kPhi], truth->geometry.yaw));
-      yaw = std::min(yaw, kPi - yaw);
-      json << "{\"window\": " << JsonString(truth->name) << ", \"estimate_id\": " << used_window
-           << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
-           << ", \"width_m\": " << std::abs(used_estimate.x[kWidth] - truth->geometry.width)
-           << ", \"height_m\": " << std::abs(used_estimate.x[kHeight] - truth->geometry.height) << "}";
-    }
+    if (!truth) continue;
+    double yaw = std::abs(AngleDifference(est.x[kPhi], truth->geometry.yaw));
+    yaw = std::min(yaw, kPi - yaw);
+    json << (u ? ", " : "") << "{\"window\": " << JsonString(truth->name) << ", \"estimate_id\": " << used[u].id
+         << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
+         << ", \"width_m\": " << std::abs(est.x[kWidth] - truth->geometry.width)
+         << ", \"height_m\": " << std::abs(est.x[kHeight] - truth->geometry.height) << "}";
   }
   json << "]}";
   if (!o.quiet) {
