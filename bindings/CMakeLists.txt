@@ -2,7 +2,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 add_library(uavm_lua STATIC lua_sandbox.cc mission_host.cc mission_command.cc lua_uavm.cc)
-target_link_libraries(uavm_lua PUBLIC uavm_engine PkgConfig::LUA)
+find_package(Threads REQUIRED)
+target_link_libraries(uavm_lua PUBLIC uavm_engine PkgConfig::LUA Threads::Threads)
 set_target_properties(uavm_lua PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # require "uavm" from stock lua5.4: LUA_CPATH="build/lib/?.so"

@@ -12,7 +12,6 @@ namespace uavm::lua {
 
 namespace {
 
-constexpr int kHookEvery = 1000;  // instructions between clock checks while armed
 
 // require "x.y" -> <mission_dir>/x/y.lua, nothing else.
 int SafeSearcher(lua_State* L) {
@@ -105,11 +104,35 @@ Sandbox::Sandbox(const std::vector<std::string>& roots, const SandboxLimits& lim
   }
   lua_pop(L_, 1);
   lua_gc(L_, LUA_GCGEN, 0, 0);
-  lua_sethook(L_, &Sandbox::Hook, LUA_MASKCOUNT, kHookEvery);
+  watchdog_ = std::thread([this] { Watchdog(); });
 }
 
 Sandbox::~Sandbox() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  watchdog_.join();
   if (L_) lua_close(L_);
+}
+
+void Sandbox::Watchdog() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_) {
+    if (!armed_) {
+      wake_.wait(lock);
+      continue;
+    }
+    const auto deadline = deadline_;
+    if (wake_.wait_until(lock, deadline) == std::cv_status::timeout && armed_ && deadline_ == deadline &&
+        std::chrono::steady_clock::now() >= deadline) {
+      // Still in the same call past its deadline: stop it at the next instruction.
+      fired_ = true;
+      armed_ = false;
+      lua_sethook(L_, &Sandbox::Hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+    }
+  }
 }
 
 void* Sandbox::Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) {
@@ -131,10 +154,8 @@ void* Sandbox::Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) 
 
 void Sandbox::Hook(lua_State* L, lua_Debug*) {
   Sandbox* self = *static_cast<Sandbox**>(lua_getextraspace(L));
-  if (self->armed_ && std::chrono::steady_clock::now() > self->deadline_) {
-    self->armed_ = false;  // let the error handler run
-    luaL_error(L, "CPU budget of %f s for this call exceeded", self->limits_.call_budget_s);
-  }
+  lua_sethook(L, nullptr, 0, 0);  // once: the error handler must run unhooked
+  luaL_error(L, "CPU budget of %f s for this call exceeded", self->limits_.call_budget_s);
 }
 
 bool Sandbox::Call(int nargs, int nresults, std::string* error) {
@@ -142,12 +163,21 @@ bool Sandbox::Call(int nargs, int nresults, std::string* error) {
   lua_pushcfunction(L_, Traceback);
   lua_insert(L_, base);
   exhausted_ = false;
-  deadline_ = std::chrono::steady_clock::now() +
-              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                  std::chrono::duration<double>(limits_.call_budget_s));
-  armed_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(limits_.call_budget_s));
+    armed_ = true;
+    fired_ = false;
+  }
+  wake_.notify_one();
   const int status = lua_pcall(L_, nargs, nresults, base);
-  armed_ = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    armed_ = false;
+    if (fired_) lua_sethook(L_, nullptr, 0, 0);  // fired as the call was ending
+  }
   if (status != LUA_OK) {
     if (error) {
       *error = lua_tostring(L_, -1) ? lua_tostring(L_, -1) : "error object is not a string";

@@ -1,15 +1,20 @@
 // lua_sandbox.h — A Lua 5.4 state that mission code cannot use to hurt the engine.
 //
 // Only safe libraries are opened (no io, os.execute, io.popen, dofile, loadfile, load of
-// binary chunks, C modules); `require` resolves Lua files under the mission directory only.
-// Memory is capped through the allocator; CPU time per call is capped by a deadline
-// watchdog: a count hook every 1000 instructions compares the clock with the deadline
-// only while a call is running, which costs a few percent, unlike a per-instruction hook.
+// binary chunks, C modules); `require` resolves Lua files under the mission directories.
+// Memory is capped through the allocator. CPU time per call is capped by a deadline
+// watchdog: a thread that sleeps until the call's deadline and, only if the call is still
+// running then, installs a hook (lua_sethook may be called asynchronously) that raises
+// the error at the next instruction. A script within its budget runs with no hook at all:
+// in Lua 5.4 any count hook sends every instruction through the slow path (~1.8x).
 // The collector runs in generational mode and is stepped by the host between ticks.
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstddef>
+#include <mutex>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -47,12 +52,18 @@ class Sandbox {
   static void* Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize);
   static void Hook(lua_State* L, lua_Debug* ar);
 
+  void Watchdog();
+
   lua_State* L_ = nullptr;
   SandboxLimits limits_;
   std::size_t used_ = 0;
   bool exhausted_ = false;
+  // Watchdog state, guarded by mutex_.
+  std::mutex mutex_;
+  std::condition_variable wake_;
   std::chrono::steady_clock::time_point deadline_;
-  bool armed_ = false;
+  bool armed_ = false, stop_ = false, fired_ = false;
+  std::thread watchdog_;
 };
 
 }  // namespace uavm::lua

@@ -120,6 +120,8 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_engine_bench bench/engine_bench.cc)
   target_link_libraries(uavm_engine_bench PRIVATE uavm_engine uavm_synthetic uavm_test_support
                         benchmark::benchmark)
+  add_executable(uavm_lua_bench bench/lua_bench.cc)
+  target_link_libraries(uavm_lua_bench PRIVATE uavm_lua uavm_test_support benchmark::benchmark)
   add_executable(uavm_sim_bench bench/sim_bench.cc)
   target_link_libraries(uavm_sim_bench PRIVATE uavm_sim uavm_test_support benchmark::benchmark)
 endif()
