@@ -3,6 +3,8 @@
 
 #include <lua5.4/lua.hpp>
 
+#include <pthread.h>
+
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -117,6 +119,14 @@ Sandbox::~Sandbox() {
   if (L_) lua_close(L_);
 }
 
+namespace {
+double CpuSeconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+}  // namespace
+
 void Sandbox::Watchdog() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
@@ -124,14 +134,21 @@ void Sandbox::Watchdog() {
       wake_.wait(lock);
       continue;
     }
+    const long call = call_id_;
     const auto deadline = deadline_;
-    if (wake_.wait_until(lock, deadline) == std::cv_status::timeout && armed_ && deadline_ == deadline &&
-        std::chrono::steady_clock::now() >= deadline) {
-      // Still in the same call past its deadline: stop it at the next instruction.
-      fired_ = true;
-      armed_ = false;
-      lua_sethook(L_, &Sandbox::Hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+    if (wake_.wait_until(lock, deadline) != std::cv_status::timeout || !armed_ || call_id_ != call) continue;
+    // The wall deadline passed: has the call used its CPU budget, or was it preempted?
+    const double spent = CpuSeconds(cpu_clock_) - cpu_start_;
+    if (spent < limits_.call_budget_s) {
+      deadline_ = std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(limits_.call_budget_s - spent));
+      continue;
     }
+    // Still in the same call past its budget: stop it at the next instruction.
+    fired_ = true;
+    armed_ = false;
+    lua_sethook(L_, &Sandbox::Hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
   }
 }
 
@@ -165,11 +182,14 @@ bool Sandbox::Call(int nargs, int nresults, std::string* error) {
   exhausted_ = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (call_id_ == 0) pthread_getcpuclockid(pthread_self(), &cpu_clock_);  // the calling thread
+    cpu_start_ = CpuSeconds(cpu_clock_);
     deadline_ = std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                     std::chrono::duration<double>(limits_.call_budget_s));
     armed_ = true;
     fired_ = false;
+    ++call_id_;
   }
   wake_.notify_one();
   const int status = lua_pcall(L_, nargs, nresults, base);

@@ -220,7 +220,8 @@ int RunSim(const SimOptions& o) {
     if (!truth) continue;
     double yaw = std::abs(AngleDifference(est.x[kPhi], truth->geometry.yaw));
     yaw = std::min(yaw, kPi - yaw);
-    json << (u ? ", " : "") << "{\"window\": " << JsonString(truth->name) << ", \"estimate_id\": " << used[u].id
+    json << (u ? ", " : "") << "{\"window\": " << JsonString(truth->name) << ", \"state\": \""
+         << sim::ToString(truth->state) << "\", \"estimate_id\": " << used[u].id
          << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
          << ", \"width_m\": " << std::abs(est.x[kWidth] - truth->geometry.width)
          << ", \"height_m\": " << std::abs(est.x[kHeight] - truth->geometry.height) << "}";

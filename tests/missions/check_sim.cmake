@@ -38,6 +38,10 @@ if(DEFINED MAX_POSITION_M)
   foreach(i RANGE ${last})  # every window the mission flew through
     string(JSON pos GET "${summary}" window_errors ${i} position_m)
     string(JSON yaw GET "${summary}" window_errors ${i} yaw_rad)
+    string(JSON state GET "${summary}" window_errors ${i} state)
+    if(NOT state STREQUAL "open")  # a covered or closed window is never to be chosen
+      message(FATAL_ERROR "window ${i} flown through is ${state}")
+    endif()
     # CMake compares numbers as floating point in LESS/GREATER.
     if(pos GREATER MAX_POSITION_M)
       message(FATAL_ERROR "window ${i}: position error ${pos} m > ${MAX_POSITION_M} m")
