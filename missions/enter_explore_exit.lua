@@ -13,6 +13,7 @@
 local flythrough = require "flythrough"
 local wall_follow = require "wall_follow"
 local fsm = require "lib.fsm"
+local params = require "lib.params"
 
 local M = {}
 
@@ -110,12 +111,8 @@ states.home = {
   end,
 }
 
-function M.init(ctx, params)
-  for k, v in pairs(M.params) do P[k] = v end
-  for k, v in pairs(params or {}) do
-    if M.params[k] == nil then error("enter_explore_exit: unknown parameter '" .. k .. "'", 2) end
-    P[k] = v
-  end
+function M.init(ctx, given)
+  P = params.merge(M.params, given, "enter_explore_exit")
   start = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z, yaw = ctx.pose.yaw }
   flythrough.init(ctx, { autostart = false, finish = false })
   machine = fsm.new(states, "search")

@@ -7,6 +7,7 @@
 -- and finishes; as a library (`require "flythrough"`) a parent mission drives it with
 -- M.request(...).
 local fsm = require "lib.fsm"
+local params = require "lib.params"
 
 local M = {}
 
@@ -158,15 +159,8 @@ states.escaping = {
   end,
 }
 
-function M.init(ctx, params)
-  for k, v in pairs(M.params) do P[k] = v end
-  for k, v in pairs(params or {}) do
-    if M.params[k] == nil then error("flythrough: unknown parameter '" .. k .. "'", 2) end
-    if type(v) ~= type(M.params[k]) then
-      error(string.format("flythrough: parameter '%s' must be a %s, got %s", k, type(M.params[k]), type(v)), 2)
-    end
-    P[k] = v
-  end
+function M.init(ctx, given)
+  P = params.merge(M.params, given, "flythrough")
   machine = fsm.new(states, "idle")
 end
 

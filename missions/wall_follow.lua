@@ -5,6 +5,7 @@
 -- obstacles, stepping over windows (eq. 4.21-4.28), until back at the start after a full
 -- turn. Standalone it finishes then; as a library a parent calls M.tick until M.done().
 local fsm = require "lib.fsm"
+local params = require "lib.params"
 
 local M = {}
 
@@ -58,15 +59,8 @@ states.done = {
   end,
 }
 
-function M.init(ctx, params)
-  for k, v in pairs(M.params) do P[k] = v end
-  for k, v in pairs(params or {}) do
-    if M.params[k] == nil then error("wall_follow: unknown parameter '" .. k .. "'", 2) end
-    if type(v) ~= type(M.params[k]) then
-      error(string.format("wall_follow: parameter '%s' must be a %s, got %s", k, type(M.params[k]), type(v)), 2)
-    end
-    P[k] = v
-  end
+function M.init(ctx, given)
+  P = params.merge(M.params, given, "wall_follow")
   wf = uavm.WallFollower({ d_des = P.d_des, d_off = P.d_off, phi_des = P.phi_des, v_des = P.v_des,
                            counter_clockwise = P.counter_clockwise })
   machine = fsm.new(states, "approach")

@@ -13,6 +13,24 @@ Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
     smoke_.push_back({v.box.center, 0.5 * v.box.size, std::cos(v.box.yaw), std::sin(v.box.yaw), v.density});
 }
 
+namespace {
+
+// The ground plane, if it is nearer than `best` along the ray.
+bool GroundHit(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double* best,
+               SceneHit* hit) {
+  if (!world.ground || dir.z() >= -1e-12) return false;
+  const double t = (world.ground_z - origin.z()) / dir.z();
+  if (!(t >= 0.0 && t < *best)) return false;
+  *best = t;
+  hit->surface = world.ground_surface;
+  hit->sunlit = false;
+  hit->ground = true;
+  hit->solid = -1;
+  return true;
+}
+
+}  // namespace
+
 bool Scene::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range, SceneHit* hit) const {
   double best = max_range;
   bool found = false;
@@ -26,17 +44,7 @@ bool Scene::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, doub
     hit->solid = rh.box;
     found = true;
   }
-  if (world_.ground && dir.z() < -1e-12) {
-    const double t = (world_.ground_z - origin.z()) / dir.z();
-    if (t >= 0.0 && t < best) {
-      best = t;
-      hit->surface = world_.ground_surface;
-      hit->sunlit = false;
-      hit->ground = true;
-      hit->solid = -1;
-      found = true;
-    }
-  }
+  found = GroundHit(world_, origin, dir, &best, hit) || found;
   if (found) hit->range = best;
   return found;
 }
@@ -61,17 +69,7 @@ bool Scene::CastAmong(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
     hit->solid = best_box;
     found = true;
   }
-  if (world_.ground && dir.z() < -1e-12) {
-    const double t = (world_.ground_z - origin.z()) / dir.z();
-    if (t >= 0.0 && t < best) {
-      best = t;
-      hit->surface = world_.ground_surface;
-      hit->sunlit = false;
-      hit->ground = true;
-      hit->solid = -1;
-      found = true;
-    }
-  }
+  found = GroundHit(world_, origin, dir, &best, hit) || found;
   if (found) hit->range = best;
   return found;
 }
