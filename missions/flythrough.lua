@@ -188,6 +188,8 @@ function M.request(what, id)
 end
 
 function M.state() return machine.state end
+-- The last states entered, oldest first (at most 64).
+function M.history() return machine.history end
 -- After a flythrough: whether the UAV passed the window (nil while none finished).
 function M.last_passed() return machine.data.last_passed end
 

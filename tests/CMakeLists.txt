@@ -91,6 +91,11 @@ if(UAVM_BUILD_TESTS)
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7
       CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
   endforeach()
+  foreach(state approaching hover fly_through in_progress)
+    uavm_mission_test(cancel_flythrough_in_${state}
+      ARGS ${MISSIONS}/cancel_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --param cancel_in=${state} --quiet
+      CHECKS -DEXPECT_SUCCESS=true)
+  endforeach()
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)
