@@ -124,7 +124,13 @@ states.in_progress = {
     cmd:lidar_mode(ctx.inside and "stability" or "sensitivity")  -- outdoor mode outside only
   end,
   tick = function(m, ctx, cmd)
-    local w = find(ctx, m.data.target) or m.data.window  -- a lost estimate: finish on the last
+    local w = find(ctx, m.data.target)
+    if not w then
+      -- Estimate lost (thesis 4.1.1): finish on the last known window once through,
+      -- otherwise escape back to the hover point.
+      if not m.data.passed then cmd:log("in progress: estimate lost before the window; escaping"); return "escaping" end
+      w = m.data.window
+    end
     if w ~= m.data.window then
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
     end
