@@ -12,10 +12,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
+
+#include <lua5.4/lua.hpp>
 
 #include "bindings/mission_host.h"
 #include "drivers/sim/simulator.h"
@@ -38,8 +42,11 @@ const char* kUsage =
     "  --lua-budget-ms CPU budget of one mission tick (default 5)\n"
     "  --lua-memory-mb memory cap of the mission's Lua state (default 64)\n"
     "\n"
+    "       uavm test MISSION.lua ...   (test missions: each has a `test` table; ends with N passed, N failed)\n"
+    "\n"
     "example:\n"
-    "  uavm sim missions/flythrough.lua --world examples/worlds/desert_hut.lua --seed 3\n";
+    "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --seed 3\n"
+    "  uavm test tests/missions/*_test.lua\n";
 
 int BadInput(const std::string& msg) {
   std::fprintf(stderr, "uavm: %s\n", msg.c_str());
@@ -69,7 +76,16 @@ struct SimOptions {
   double lua_memory_mb = 64;
 };
 
-int RunSim(const SimOptions& o) {
+struct SimResult {
+  bool success = false;
+  int collisions = 0, mission_errors = 0;
+  double max_position_error = 0.0, max_yaw_error = 0.0;
+  int windows_used = 0;
+  bool used_closed_window = false;
+  std::string message, json;
+};
+
+int RunSim(const SimOptions& o, SimResult* result = nullptr) {
   sim::World world;
   try {
     world = sim::LoadWorldFile(o.world);
@@ -206,6 +222,7 @@ int RunSim(const SimOptions& o) {
        << ", \"seed\": " << o.seed << ", \"world\": " << JsonString(world.name)
        << ", \"mission_errors\": " << host.errors() << ", \"commands_refused\": " << rejected_commands
        << ", \"message\": " << JsonString(message) << ", \"window_errors\": [";
+  SimResult res;
   for (std::size_t u = 0; u < used.size(); ++u) {
     const WindowEstimate& est = used[u].estimate;
     const sim::WorldWindow* truth = nullptr;
@@ -220,6 +237,10 @@ int RunSim(const SimOptions& o) {
     if (!truth) continue;
     double yaw = std::abs(AngleDifference(est.x[kPhi], truth->geometry.yaw));
     yaw = std::min(yaw, kPi - yaw);
+    res.max_position_error = std::max(res.max_position_error, best);
+    res.max_yaw_error = std::max(res.max_yaw_error, yaw);
+    res.used_closed_window = res.used_closed_window || truth->state != sim::OpeningState::kOpen;
+    ++res.windows_used;
     json << (u ? ", " : "") << "{\"window\": " << JsonString(truth->name) << ", \"state\": \""
          << sim::ToString(truth->state) << "\", \"estimate_id\": " << used[u].id
          << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
@@ -241,7 +262,15 @@ int RunSim(const SimOptions& o) {
     for (const auto& l : host.log()) log << l << "\n";
     if (!log) return BadInput("cannot write into " + o.report);
   }
-  std::printf("%s\n", json.str().c_str());
+  if (!o.quiet || !result) std::printf("%s\n", json.str().c_str());
+  if (result) {
+    res.success = ok;
+    res.collisions = collisions;
+    res.mission_errors = host.errors();
+    res.message = message;
+    res.json = json.str();
+    *result = res;
+  }
   return ok ? 0 : 1;
 }
 
@@ -310,6 +339,128 @@ int SimCommand(int argc, char** argv) {
   return RunSim(o);
 }
 
+// `uavm test FILES...`: each file is a mission with a `test` table saying where to fly
+// it and what must come out:
+//   M.test = { world = "examples/worlds/mbzirc_building.lua", seed = 1, mode = "lidar+apriori",
+//              time_limit = 300, params = { d_des = 1.5 },
+//              expect = { success = true, max_position_m = 0.1, max_yaw_rad = 0.05,
+//                         min_mission_errors = 0 } }
+// Paths are relative to the current directory, else to the test file's. Ends with a line
+// "N passed, N failed"; exit 0 when none failed.
+bool ReadTestSpec(const std::string& file, SimOptions* o, std::map<std::string, double>* expect,
+                  std::optional<bool>* expect_success, std::string* error) {
+  std::string dir = ".";
+  if (const auto slash = file.find_last_of('/'); slash != std::string::npos) dir = file.substr(0, slash);
+  lua::MissionHost probe(file, {UAVM_MISSIONS_DIR});
+  lua_State* L = probe.sandbox().L();
+  if (luaL_loadfilex(L, file.c_str(), "t") != LUA_OK) {
+    *error = lua_tostring(L, -1);
+    return false;
+  }
+  if (!probe.sandbox().Call(0, 1, error)) return false;
+  if (!lua_istable(L, -1) || lua_getfield(L, -1, "test") != LUA_TTABLE) {
+    *error = file + ": a test mission needs a `test` table (world, params, expect)";
+    return false;
+  }
+  const int t = lua_gettop(L);
+  auto str = [&](const char* key) -> std::optional<std::string> {
+    std::optional<std::string> v;
+    if (lua_getfield(L, t, key) == LUA_TSTRING) v = lua_tostring(L, -1);
+    lua_pop(L, 1);
+    return v;
+  };
+  auto num = [&](int table, const char* key) -> std::optional<double> {
+    std::optional<double> v;
+    if (lua_getfield(L, table, key) == LUA_TNUMBER) v = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+    return v;
+  };
+  struct stat st;
+  const std::optional<std::string> world = str("world");
+  if (!world) {
+    *error = file + ": test.world: missing (a world file)";
+    return false;
+  }
+  o->world = (stat(world->c_str(), &st) == 0) ? *world : dir + "/" + *world;
+  o->mission = file;
+  if (auto m = str("mode")) {
+    const auto mode = ParseEstimationMode(*m);
+    if (!mode) {
+      *error = file + ": test.mode: unknown mode '" + *m + "'";
+      return false;
+    }
+    o->mode = *mode;
+  }
+  if (auto v = num(t, "seed")) o->seed = static_cast<unsigned long>(*v);
+  if (auto v = num(t, "time_limit")) o->time_limit = *v;
+  if (lua_getfield(L, t, "params") == LUA_TTABLE) {
+    lua_pushnil(L);
+    while (lua_next(L, -2)) {
+      lua_pushvalue(L, -2);
+      const std::string key = lua_tostring(L, -1);
+      lua_pop(L, 1);
+      std::string value = lua_isboolean(L, -1) ? (lua_toboolean(L, -1) ? "true" : "false")
+                                               : (lua_tostring(L, -1) ? lua_tostring(L, -1) : "");
+      o->params.push_back({key, value});
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  if (lua_getfield(L, t, "expect") == LUA_TTABLE) {
+    const int e = lua_gettop(L);
+    if (lua_getfield(L, e, "success") == LUA_TBOOLEAN) *expect_success = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    for (const char* k : {"max_position_m", "max_yaw_rad", "min_mission_errors", "max_mission_errors"})
+      if (auto v = num(e, k)) (*expect)[k] = *v;
+  }
+  lua_pop(L, 1);
+  return true;
+}
+
+int TestCommand(int argc, char** argv) {
+  int passed = 0, failed = 0;
+  for (int i = 0; i < argc; ++i) {
+    const std::string file = argv[i];
+    SimOptions o;
+    o.quiet = true;
+    std::map<std::string, double> expect;
+    std::optional<bool> expect_success = true;
+    std::string error;
+    std::vector<std::string> why;
+    if (!ReadTestSpec(file, &o, &expect, &expect_success, &error)) {
+      why.push_back(error);
+    } else {
+      SimResult r;
+      const int rc = RunSim(o, &r);
+      if (rc == 2) why.push_back("bad input");
+      if (expect_success && r.success != *expect_success)
+        why.push_back(std::string("success ") + (r.success ? "true" : "false") + " (" + r.message + ")");
+      if (r.collisions > 0) why.push_back(std::to_string(r.collisions) + " collisions");
+      if (r.used_closed_window) why.push_back("flew at a closed or covered window");
+      if (expect.count("max_position_m") && (r.windows_used == 0 || r.max_position_error > expect["max_position_m"]))
+        why.push_back("window position error " + std::to_string(r.max_position_error) + " m");
+      if (expect.count("max_yaw_rad") && r.max_yaw_error > expect["max_yaw_rad"])
+        why.push_back("window yaw error " + std::to_string(r.max_yaw_error) + " rad");
+      if (expect.count("min_mission_errors") && r.mission_errors < expect["min_mission_errors"])
+        why.push_back(std::to_string(r.mission_errors) + " mission errors, expected at least " +
+                      std::to_string(static_cast<int>(expect["min_mission_errors"])));
+      if (expect.count("max_mission_errors") && r.mission_errors > expect["max_mission_errors"])
+        why.push_back(std::to_string(r.mission_errors) + " mission errors");
+    }
+    if (why.empty()) {
+      ++passed;
+      std::printf("PASS %s\n", file.c_str());
+    } else {
+      ++failed;
+      std::printf("FAIL %s:", file.c_str());
+      for (const auto& w : why) std::printf(" %s;", w.c_str());
+      std::printf("\n");
+    }
+  }
+  std::printf("%d passed, %d failed\n", passed, failed);
+  return failed == 0 && passed > 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -319,5 +470,9 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   if (command == "sim") return SimCommand(argc - 2, argv + 2);
-  return BadInput("unknown command '" + command + "' (sim)");
+  if (command == "test") {
+    if (argc < 3) return BadInput("usage: uavm test MISSION.lua ... (missions with a `test` table)");
+    return TestCommand(argc - 2, argv + 2);
+  }
+  return BadInput("unknown command '" + command + "' (sim, test)");
 }

@@ -96,6 +96,11 @@ if(UAVM_BUILD_TESTS)
       ARGS ${MISSIONS}/cancel_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --param cancel_in=${state} --quiet
       CHECKS -DEXPECT_SUCCESS=true)
   endforeach()
+  # Test missions written as users write them, run by `uavm test`.
+  add_test(NAME uavm_test_missions
+           COMMAND uavm test ${MISSIONS}/whole_mission_mbzirc_test.lua ${MISSIONS}/whole_mission_university_test.lua
+                   ${MISSIONS}/wall_follow_room_test.lua ${MISSIONS}/error_midflight_test.lua)
+  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "4 passed, 0 failed")
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)
