@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sys/stat.h>
 
 #include "engine/common/angles.h"
 
@@ -80,19 +81,38 @@ MissionHost* MissionHost::Self(lua_State* L) {
   return *static_cast<MissionHost**>(luaL_checkudata(L, 1, kCommandMeta));
 }
 
+namespace {
+bool FileStamp(const std::string& path, long* mtime_ns, long* size) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) return false;
+  *mtime_ns = static_cast<long>(st.st_mtim.tv_sec) * 1000000000L + st.st_mtim.tv_nsec;
+  *size = static_cast<long>(st.st_size);
+  return true;
+}
+}  // namespace
+
 bool MissionHost::Load(const std::vector<std::pair<std::string, std::string>>& params, const MissionInput& first,
                        std::string* error) {
+  params_ = params;
+  FileStamp(path_, &mtime_ns_, &size_);
+  return LoadVersion(first, error);
+}
+
+// Compiles and runs the file, calls init, and on success makes it the mission (carrying
+// the old version's data over when there was one).
+bool MissionHost::LoadVersion(const MissionInput& first, std::string* error) {
   lua_State* L = sandbox_->L();
+  const int top = lua_gettop(L);
   if (luaL_loadfilex(L, path_.c_str(), "t") != LUA_OK) {
     *error = lua_tostring(L, -1);
-    lua_pop(L, 1);
+    lua_settop(L, top);
     return false;
   }
   if (!sandbox_->Call(0, 1, error)) return false;
   if (!lua_istable(L, -1)) {
     *error = path_ + ": a mission must return a table with a tick(ctx, cmd) function, it returned " +
              luaL_typename(L, -1);
-    lua_pop(L, 1);
+    lua_settop(L, top);
     return false;
   }
   lua_getfield(L, -1, "tick");
@@ -100,18 +120,16 @@ bool MissionHost::Load(const std::vector<std::pair<std::string, std::string>>& p
   lua_pop(L, 1);
   if (!has_tick) {
     *error = path_ + ": the mission table has no tick(ctx, cmd) function";
-    lua_pop(L, 1);
+    lua_settop(L, top);
     return false;
   }
-  mission_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+  const int fresh = lua_gettop(L);
   UpdateContext(first);
-  lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
-  lua_getfield(L, -1, "init");
-  lua_remove(L, -2);
+  lua_getfield(L, fresh, "init");
   if (lua_isfunction(L, -1)) {
     lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
     lua_newtable(L);  // params: numbers where they parse as numbers, else strings
-    for (const auto& [k, v] : params) {
+    for (const auto& [k, v] : params_) {
       char* end = nullptr;
       const double num = std::strtod(v.c_str(), &end);
       if (!v.empty() && end && *end == '\0') lua_pushnumber(L, num);
@@ -119,10 +137,63 @@ bool MissionHost::Load(const std::vector<std::pair<std::string, std::string>>& p
       else lua_pushstring(L, v.c_str());
       lua_setfield(L, -2, k.c_str());
     }
-    if (!sandbox_->Call(2, 0, error)) return false;
+    if (!sandbox_->Call(2, 0, error)) {
+      lua_settop(L, top);
+      return false;
+    }
   } else {
     lua_pop(L, 1);
   }
+  if (mission_ref_ >= 0) {
+    // Carry the old version's state over.
+    lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
+    const int old = lua_gettop(L);
+    lua_getfield(L, fresh, "on_reload");
+    if (lua_isfunction(L, -1)) {
+      lua_pushvalue(L, old);
+      lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+      if (!sandbox_->Call(2, 0, error)) {
+        lua_settop(L, top);
+        return false;
+      }
+    } else {
+      lua_pop(L, 1);
+      lua_pushnil(L);
+      while (lua_next(L, old)) {
+        if (!lua_isfunction(L, -1)) {
+          lua_pushvalue(L, -2);
+          lua_insert(L, -2);
+          lua_settable(L, fresh);
+        } else {
+          lua_pop(L, 1);
+        }
+      }
+    }
+    lua_settop(L, fresh);
+    luaL_unref(L, LUA_REGISTRYINDEX, mission_ref_);
+  }
+  mission_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_settop(L, top);
+  return true;
+}
+
+bool MissionHost::CheckReload(const MissionInput& in) {
+  long mtime = 0, size = 0;
+  if (!FileStamp(path_, &mtime, &size) || (mtime == mtime_ns_ && size == size_)) return false;
+  mtime_ns_ = mtime;
+  size_ = size;
+  return Reload(in);
+}
+
+bool MissionHost::Reload(const MissionInput& in) {
+  std::string error;
+  if (!LoadVersion(in, &error)) {
+    last_error_ = "reload refused, the running version keeps flying: " + error;
+    std::fprintf(stderr, "[MissionHost]: %s\n", last_error_.c_str());
+    return false;
+  }
+  ++reloads_;
+  std::fprintf(stderr, "[MissionHost]: t=%.2f s: %s reloaded\n", in.t, path_.c_str());
   return true;
 }
 

@@ -50,6 +50,17 @@ class MissionHost {
   // One tick. On any failure the command is a hover and last_error() says why.
   const MissionCommand& Tick(const MissionInput& in);
 
+  // Hot reload: when the mission file changed on disk since it was (re)loaded, compile
+  // and initialise the new version and swap it in at this tick boundary. The old
+  // mission table's data fields (not functions) carry over into the new one, or, when the
+  // new version has on_reload(old, ctx), that decides. A version that does not compile or
+  // initialise is refused, the old one keeps flying, and the error (file:line) is in
+  // last_error(). Returns true when a new version was swapped in.
+  bool CheckReload(const MissionInput& in);
+  // Reload now, whether or not the file changed (the REPL's reload()).
+  bool Reload(const MissionInput& in);
+  int reloads() const { return reloads_; }
+
   const std::string& last_error() const { return last_error_; }
   int errors() const { return errors_; }
   const std::vector<std::string>& log() const { return log_; }
@@ -66,7 +77,12 @@ class MissionHost {
   static int CmdLog(lua_State* L);
   static MissionHost* Self(lua_State* L);
 
+  bool LoadVersion(const MissionInput& in, std::string* error);  // pushes nothing; sets mission_ref_
   std::string path_;
+  std::vector<std::pair<std::string, std::string>> params_;
+  long mtime_ns_ = 0;
+  long size_ = -1;
+  int reloads_ = 0;
   std::unique_ptr<Sandbox> sandbox_;
   int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2;
   MissionCommand command_;

@@ -139,6 +139,7 @@ int RunSim(const SimOptions& o, SimResult* result = nullptr) {
   const double tick = 0.02;
   const int steps_per_tick = std::max(1, static_cast<int>(std::lround(tick / cfg.physics_dt)));
   int rejected_commands = 0, windows_entered = 0, used_window = -1;
+  long tick_count = 0;
   std::vector<double> side(simulator.windows().size(), 0.0);
   auto window_side = [&](const sim::WorldWindow& w, const Eigen::Vector3d& p) {
     const Eigen::Vector3d n(std::cos(w.geometry.yaw), std::sin(w.geometry.yaw), 0.0);
@@ -172,6 +173,9 @@ int RunSim(const SimOptions& o, SimResult* result = nullptr) {
       }
     }
     pipeline.Tick(simulator.time(), simulator.EstimatedPose().position);
+    // Hot reload: an edited mission file is picked up at a tick boundary (checked every
+    // 25 ticks, half a second of mission time).
+    if (++tick_count % 25 == 0) host.CheckReload(input());
     const MissionCommand& cmd = host.Tick(input());
     if (cmd.lidar_indoor) simulator.SetLidarMode(*cmd.lidar_indoor ? sim::LidarMode::kSensitivity : sim::LidarMode::kStability);
     if (cmd.inside) {

@@ -35,6 +35,10 @@ if(UAVM_BUILD_TESTS)
     gtest_discover_tests(uavm_allocation_tests DISCOVERY_TIMEOUT 60)
   endif()
 
+  add_executable(uavm_bindings_tests bindings/mission_host_test.cc)
+  target_link_libraries(uavm_bindings_tests PRIVATE uavm_lua GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_bindings_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(uavm_sim_tests
     sim/world_loader_test.cc
     sim/sim_sensors_test.cc
