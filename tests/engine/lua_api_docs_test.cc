@@ -42,4 +42,22 @@ TEST(Docs, EveryBoundLuaNameIsDocumented) {
   EXPECT_GT(names, 30);
 }
 
+// The LuaLS annotation file declares every bound function and method.
+TEST(Docs, EveryBoundLuaNameIsAnnotated) {
+  const std::string root = UAVM_SOURCE_DIR;
+  const std::string ann = Read(root + "/docs/uavm.lua");
+  ASSERT_FALSE(ann.empty());
+  const std::regex reg("\\{\"(\\w+)\", (Cmd\\w+|\\w+L)\\}");
+  int names = 0;
+  const std::string host = Read(root + "/bindings/mission_host.cc");
+  for (auto it = std::sregex_iterator(host.begin(), host.end(), reg); it != std::sregex_iterator(); ++it, ++names)
+    EXPECT_NE(ann.find("function Command:" + (*it)[1].str() + "("), std::string::npos) << "Command:" << (*it)[1];
+  const std::string lib = Read(root + "/bindings/lua_uavm.cc");
+  for (auto it = std::sregex_iterator(lib.begin(), lib.end(), reg); it != std::sregex_iterator(); ++it, ++names)
+    EXPECT_TRUE(ann.find("function uavm." + (*it)[1].str() + "(") != std::string::npos ||
+                ann.find("function WallFollower:" + (*it)[1].str() + "(") != std::string::npos)
+        << (*it)[1] << " is not annotated in docs/uavm.lua";
+  EXPECT_GT(names, 15);
+}
+
 }  // namespace
