@@ -67,15 +67,18 @@ states.search = {
   end,
 }
 
+-- A flythrough in progress; when it ends, `next_state` if the UAV passed, else failure.
+local function through(ctx, cmd, next_state, failure, note)
+  flythrough.tick(ctx, cmd)
+  if flythrough.state() == "idle" and flythrough.last_passed() ~= nil then
+    if not flythrough.last_passed() then cmd:finish(false, failure); return end
+    cmd:log(note)
+    return next_state
+  end
+end
+
 states.enter = {
-  tick = function(m, ctx, cmd)
-    flythrough.tick(ctx, cmd)
-    if flythrough.state() == "idle" and flythrough.last_passed() ~= nil then
-      if not flythrough.last_passed() then cmd:finish(false, "could not enter"); return end
-      cmd:log("inside; exploring")
-      return "explore"
-    end
-  end,
+  tick = function(m, ctx, cmd) return through(ctx, cmd, "explore", "could not enter", "inside; exploring") end,
 }
 
 states.explore = {
@@ -93,14 +96,7 @@ states.explore = {
 }
 
 states.exit = {
-  tick = function(m, ctx, cmd)
-    flythrough.tick(ctx, cmd)
-    if flythrough.state() == "idle" and flythrough.last_passed() ~= nil then
-      if not flythrough.last_passed() then cmd:finish(false, "could not leave"); return end
-      cmd:log("outside; returning")
-      return "home"
-    end
-  end,
+  tick = function(m, ctx, cmd) return through(ctx, cmd, "home", "could not leave", "outside; returning") end,
 }
 
 states.home = {

@@ -76,25 +76,31 @@ states.idle = {
   end,
 }
 
--- Flying to the point in front of the window, facing its centre.
+-- To the point in front of the window, facing its centre, at `speed`; the goal, or nil
+-- when the estimate is lost.
+local function to_front(m, ctx, cmd, speed, state)
+  local w = find(ctx, m.data.target)
+  if not w then cmd:log(state .. ": estimate lost"); return nil end
+  local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+  cmd:line({ x = x, y = y, z = z }, { speed = speed, face = w })
+  return w, reached(ctx, x, y, z, h)
+end
+
+-- Flying to the point in front of the window.
 states.approaching = {
   tick = function(m, ctx, cmd)
-    local w = find(ctx, m.data.target)
-    if not w then cmd:log("approaching: estimate lost"); return "idle" end
-    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
-    cmd:line({ x = x, y = y, z = z }, { speed = P.v_appr, face = w })
-    if reached(ctx, x, y, z, h) then return "hover" end
+    local w, there = to_front(m, ctx, cmd, P.v_appr, "approaching")
+    if not w then return "idle" end
+    if there then return "hover" end
   end,
 }
 
 -- Hovering in front for a minimal time.
 states.hover = {
   tick = function(m, ctx, cmd)
-    local w = find(ctx, m.data.target)
-    if not w then cmd:log("hover: estimate lost"); return "idle" end
-    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
-    cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
-    if m:age(ctx) >= P.hover_time and reached(ctx, x, y, z, h) then return "fly_through" end
+    local w, there = to_front(m, ctx, cmd, P.v_hover, "hover")
+    if not w then return "idle" end
+    if m:age(ctx) >= P.hover_time and there then return "fly_through" end
   end,
 }
 
