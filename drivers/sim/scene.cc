@@ -2,6 +2,7 @@
 #include "drivers/sim/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,53 @@ Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
   bvh_.Build(compiled_.solids);
   for (const SmokeVolume& v : compiled_.smoke)
     smoke_.push_back({v.box.center, 0.5 * v.box.size, std::cos(v.box.yaw), std::sin(v.box.yaw), v.density});
+  // The roof grid over the solids' footprints.
+  if (!compiled_.solids.empty()) {
+    double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+    Eigen::Vector3d corners[8];
+    std::vector<std::array<double, 4>> boxes2d;  // footprint AABB per solid
+    for (int b = 0; b < bvh_.size(); ++b) {
+      bvh_.BoxCorners(b, corners);
+      std::array<double, 4> a{1e300, -1e300, 1e300, -1e300};
+      for (const auto& c : corners) {
+        a[0] = std::min(a[0], c.x());
+        a[1] = std::max(a[1], c.x());
+        a[2] = std::min(a[2], c.y());
+        a[3] = std::max(a[3], c.y());
+      }
+      boxes2d.push_back(a);
+      x_lo = std::min(x_lo, a[0]);
+      x_hi = std::max(x_hi, a[1]);
+      y_lo = std::min(y_lo, a[2]);
+      y_hi = std::max(y_hi, a[3]);
+    }
+    roof_.x0 = x_lo;
+    roof_.y0 = y_lo;
+    roof_.nx = std::max(1, static_cast<int>(std::ceil((x_hi - x_lo) / roof_.cell)));
+    roof_.ny = std::max(1, static_cast<int>(std::ceil((y_hi - y_lo) / roof_.cell)));
+    roof_.boxes.assign(static_cast<std::size_t>(roof_.nx) * roof_.ny, {});
+    for (int b = 0; b < static_cast<int>(boxes2d.size()); ++b) {
+      const auto& a = boxes2d[b];
+      const int i0 = std::clamp(static_cast<int>((a[0] - x_lo) / roof_.cell), 0, roof_.nx - 1);
+      const int i1 = std::clamp(static_cast<int>((a[1] - x_lo) / roof_.cell), 0, roof_.nx - 1);
+      const int j0 = std::clamp(static_cast<int>((a[2] - y_lo) / roof_.cell), 0, roof_.ny - 1);
+      const int j1 = std::clamp(static_cast<int>((a[3] - y_lo) / roof_.cell), 0, roof_.ny - 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) roof_.boxes[static_cast<std::size_t>(j) * roof_.nx + i].push_back(b);
+    }
+  }
+}
+
+bool Scene::AnythingAbove(const Eigen::Vector3d& p) const {
+  if (roof_.nx == 0) return false;
+  const int i = static_cast<int>(std::floor((p.x() - roof_.x0) / roof_.cell));
+  const int j = static_cast<int>(std::floor((p.y() - roof_.y0) / roof_.cell));
+  if (i < 0 || j < 0 || i >= roof_.nx || j >= roof_.ny) return false;
+  for (int b : roof_.boxes[static_cast<std::size_t>(j) * roof_.nx + i]) {
+    // The vertical ray up from p meets box b when p lies in its footprint below its top.
+    if (bvh_.RayBox(b, p, Eigen::Vector3d::UnitZ(), 1e4) < 1e4) return true;
+  }
+  return false;
 }
 
 namespace {
@@ -78,9 +126,7 @@ bool Scene::Sunlit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, co
   if (hit.sunlit) return true;
   if (!world_.sun) return false;
   // Step back off the surface towards the sensor, then look straight up.
-  const Eigen::Vector3d p = origin + (hit.range - 0.05) * dir;
-  RayHit above;
-  return !bvh_.Raycast(p, Eigen::Vector3d::UnitZ(), 1e4, &above);
+  return !AnythingAbove(origin + (hit.range - 0.05) * dir);
 }
 
 SmokeAlongRay Scene::Smoke(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range) const {

@@ -56,6 +56,15 @@ class Scene {
   const BoxBvh& bvh() const { return bvh_; }
 
  private:
+  // Solids by 2D cell, for "is anything above this point" (the sunlight test): a vertical
+  // ray needs no BVH walk, only the few boxes whose footprint covers its cell.
+  struct RoofGrid {
+    double x0 = 0.0, y0 = 0.0, cell = 2.0;
+    int nx = 0, ny = 0;
+    std::vector<std::vector<int>> boxes;
+  };
+  bool AnythingAbove(const Eigen::Vector3d& p) const;
+
   struct SmokeLocal {  // a smoke volume prepared for ray tests
     Eigen::Vector3d center, half;
     double c, s, density;
@@ -64,6 +73,7 @@ class Scene {
   CompiledWorld compiled_;
   BoxBvh bvh_;
   std::vector<SmokeLocal> smoke_;
+  RoofGrid roof_;
 };
 
 }  // namespace uavm::sim
