@@ -128,26 +128,29 @@ double CpuSeconds(clockid_t clock) {
 }  // namespace
 
 void Sandbox::Watchdog() {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(limits_.call_budget_s));
+  long seen = -1;          // the call that was running at the previous wake
+  double cpu_at_seen = 0;  // the calling thread's CPU time then
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
+    wake_.wait_for(lock, period);
+    if (stop_) break;
     if (!armed_) {
-      wake_.wait(lock);
+      seen = -1;
       continue;
     }
-    const long call = call_id_;
-    const auto deadline = deadline_;
-    if (wake_.wait_until(lock, deadline) != std::cv_status::timeout || !armed_ || call_id_ != call) continue;
-    // The wall deadline passed: has the call used its CPU budget, or was it preempted?
-    const double spent = CpuSeconds(cpu_clock_) - cpu_start_;
-    if (spent < limits_.call_budget_s) {
-      deadline_ = std::chrono::steady_clock::now() +
-                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                      std::chrono::duration<double>(limits_.call_budget_s - spent));
+    if (call_id_ != seen) {  // a call begun since the last wake: start counting its CPU time
+      seen = call_id_;
+      cpu_at_seen = CpuSeconds(cpu_clock_);
       continue;
     }
-    // Still in the same call past its budget: stop it at the next instruction.
+    // CPU time since it was first seen (the watchdog reads the clock, the tick never does).
+    if (CpuSeconds(cpu_clock_) - cpu_at_seen < limits_.call_budget_s) continue;  // preempted, not busy
+    // The same call, its CPU budget spent: stop it at the next instruction.
     fired_ = true;
     armed_ = false;
+    seen = -1;
     lua_sethook(L_, &Sandbox::Hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
   }
 }
@@ -183,15 +186,10 @@ bool Sandbox::Call(int nargs, int nresults, std::string* error) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (call_id_ == 0) pthread_getcpuclockid(pthread_self(), &cpu_clock_);  // the calling thread
-    cpu_start_ = CpuSeconds(cpu_clock_);
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(limits_.call_budget_s));
     armed_ = true;
     fired_ = false;
     ++call_id_;
   }
-  wake_.notify_one();
   const int status = lua_pcall(L_, nargs, nresults, base);
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -2,11 +2,12 @@
 //
 // Only safe libraries are opened (no io, os.execute, io.popen, dofile, loadfile, load of
 // binary chunks, C modules); `require` resolves Lua files under the mission directories.
-// Memory is capped through the allocator. CPU time per call is capped by a deadline
-// watchdog: a thread that sleeps until the call's deadline and, only if the calling
-// thread has by then spent its budget of CPU time (not wall time: a tick preempted on a
-// busy machine is not at fault) and is still in the call, installs a hook (lua_sethook may be called asynchronously) that raises
-// the error at the next instruction. A script within its budget runs with no hook at all:
+// Memory is capped through the allocator. CPU time per call is capped by a watchdog
+// thread that wakes once per budget period and, when the same call is still running and
+// the calling thread has spent its budget of CPU time (not wall time: a tick preempted on
+// a busy machine is not at fault), installs a hook (lua_sethook may be called
+// asynchronously) that raises the error at the next instruction. Arming and disarming a
+// call is an uncontended mutex, no system call: ticks pay nothing for the watchdog. A script within its budget runs with no hook at all:
 // in Lua 5.4 any count hook sends every instruction through the slow path (~1.8x).
 // The collector runs in generational mode and is stepped by the host between ticks.
 #pragma once
@@ -63,11 +64,9 @@ class Sandbox {
   // Watchdog state, guarded by mutex_.
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::chrono::steady_clock::time_point deadline_;
   bool armed_ = false, stop_ = false, fired_ = false;
   long call_id_ = 0;
-  clockid_t cpu_clock_{};   // CPU clock of the thread making the call
-  double cpu_start_ = 0.0;  // [s] its reading when the call began
+  clockid_t cpu_clock_{};   // CPU clock of the thread making the calls
   std::thread watchdog_;
 };
 
