@@ -20,9 +20,7 @@
 #include "drivers/synthetic/depth_scene.h"
 #include "drivers/synthetic/planar_scene.h"
 #include "engine/common/angles.h"
-#include "engine/estimation/window_estimator.h"
-#include "engine/perception/depth_window_detector.h"
-#include "engine/perception/lidar_window_detector.h"
+#include "engine/engine_pipeline.h"
 
 using namespace uavm;
 
@@ -66,6 +64,17 @@ World MakeWorld() {
   back.width = 30.0;
   back.height = 6.0;
   w.scene3d.walls.push_back(back);
+  // The covers, 10 cm inside the facade: a surface to the depth camera (the LiDAR's
+  // outdoor mode does not see them: they are black in the scan plane, see Slice).
+  for (std::size_t k = 0; k < facade.openings.size(); ++k) {
+    if (!w.covered[k]) continue;
+    synthetic::SceneWall cover;
+    cover.center = {0.1, facade.openings[k].offset, facade.openings[k].z_center};
+    cover.yaw = 0.0;
+    cover.width = facade.openings[k].width;
+    cover.height = facade.openings[k].height;
+    w.scene3d.walls.push_back(cover);
+  }
   w.scene3d.ground = true;
   return w;
 }
@@ -73,7 +82,8 @@ World MakeWorld() {
 // The scan plane at altitude z through the 3D scene; covers are black.
 std::vector<synthetic::PlanarSegment> Slice(const World& w, double z) {
   std::vector<synthetic::PlanarSegment> segs;
-  for (std::size_t i = 0; i < w.scene3d.walls.size(); ++i) {
+  // The facade and the back wall; the covers after them are black gaps of the facade here.
+  for (std::size_t i = 0; i < 2; ++i) {
     const synthetic::SceneWall& wall = w.scene3d.walls[i];
     const Eigen::Vector2d left(-std::sin(wall.yaw), std::cos(wall.yaw));
     const Eigen::Vector2d c = wall.center.head<2>();
@@ -136,10 +146,8 @@ int main(int argc, char** argv) {
   const World world = MakeWorld();
   const WindowGeometry truth = world.Facade().Window(1);
   std::vector<AprioriWindow> apriori = {{2.0, 2.0, 2.5}};
-  WindowEstimator estimator(opt.mode, {}, apriori);
-  LidarWindowDetector lidar;
-  DepthDetectorParams dp;
-  DepthWindowDetector depth(dp);
+  EnginePipeline pipeline(opt.mode, apriori);
+  const WindowEstimator& estimator = pipeline.estimator();
   std::mt19937_64 rng(opt.seed);
   synthetic::PlanarScannerModel scanner = synthetic::PlanarScannerModel::Stability();
   scanner.range_noise_sigma = 0.01;
@@ -152,9 +160,6 @@ int main(int argc, char** argv) {
   const double dt = 0.01;
   std::vector<std::string> csv;
   csv.push_back("t,x,y,id,safe,cx,cy,cz,phi,w,h,var_cx,var_cy");
-  std::vector<LidarWindowDetection> lidar_dets;
-  std::vector<DepthWindowDetection> depth_dets;
-  std::vector<EstimateForLinking> linkable;
   int scans = 0, frames = 0, lidar_count = 0, depth_count = 0;
   double next_scan = 0.0, next_frame = 0.0, next_step = 0.0, next_print = 0.0;
   for (double t = 0.0; t <= t2 + 3.0; t += dt) {
@@ -165,35 +170,20 @@ int main(int argc, char** argv) {
       next_scan += 1.0 / 13.0;
       ++scans;
       const LaserScan scan = synthetic::CastPlanarScan(Slice(world, uav.position.z()), uav, scanner, &rng);
-      if (lidar.ProcessScan(scan)) {
-        LidarScanContext ctx;
-        ctx.uav = uav;
-        ctx.building_direction = 0.0;
-        lidar_dets.clear();
-        if (UsesApriori(opt.mode)) {
-          lidar.DetectStandalone(apriori, ctx, &lidar_dets);
-        } else {
-          linkable.clear();
-          for (const WindowEstimate& e : estimator.estimates()) linkable.push_back({e.id, e.Geometry()});
-          lidar.LinkToEstimates(linkable, ctx, &lidar_dets);
-        }
-        for (const auto& d : lidar_dets) estimator.AddLidarDetection(d);
-        lidar_count += static_cast<int>(lidar_dets.size());
-      }
+      pipeline.OnScan(scan, uav, false, 0.0);  // the building is towards +x
+      lidar_count += static_cast<int>(pipeline.last_lidar_detections().size());
     }
     if (opt.mode != EstimationMode::kLidarApriori && t >= next_frame) {
       next_frame += 1.0 / 15.0;
       ++frames;
       const CameraPose cam = CameraPose::FromUav(uav);
       const DepthImage img = synthetic::RenderDepth(world.scene3d, k, img_w, img_h, cam, 10.0, 0.002, &rng);
-      if (depth.Detect(img, k, cam, &depth_dets)) {
-        for (const auto& d : depth_dets) estimator.AddDepthDetection(d);
-        depth_count += static_cast<int>(depth_dets.size());
-      }
+      pipeline.OnDepthFrame(img, k, cam);
+      depth_count += static_cast<int>(pipeline.last_depth_detections().size());
     }
     if (t >= next_step) {
       next_step += 1.0 / estimator.params().rate_hz;
-      estimator.Step(uav.position, t);
+      pipeline.Tick(t, uav.position);
       for (const WindowEstimate& e : estimator.estimates()) {
         char line[256];
         std::snprintf(line, sizeof line, "%.2f,%.3f,%.3f,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f", t,

@@ -127,6 +127,10 @@ if(UAVM_BUILD_TESTS)
 
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
   set_tests_properties(demo_synthetic_approach PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
+  foreach(mode realsense+lidar realsense+lidar+apriori)
+    add_test(NAME demo_synthetic_approach_${mode} COMMAND uavm-demo --quiet --mode ${mode})
+    set_tests_properties(demo_synthetic_approach_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"success\": true")
+  endforeach()
 endif()
 
 if(UAVM_BUILD_BENCHMARKS)

@@ -10,9 +10,7 @@
 
 #include "drivers/sim/simulator.h"
 #include "drivers/sim/world_loader.h"
-#include "engine/estimation/window_estimator.h"
-#include "engine/perception/depth_window_detector.h"
-#include "engine/perception/lidar_window_detector.h"
+#include "engine/engine_pipeline.h"
 
 namespace uavm::sim {
 namespace {
@@ -74,17 +72,12 @@ void BM_SimThreeMinuteFlight(benchmark::State& state) {
     SimConfig cfg;
     cfg.depth_enabled = depth;
     Simulator sim(Mbzirc(), cfg, 2);
-    LidarWindowDetector lidar;
-    DepthWindowDetector depth_det;
-    WindowEstimator est(depth ? EstimationMode::kRealsenseLidarApriori : EstimationMode::kLidarApriori, {},
-                        Mbzirc().apriori);
-    std::vector<LidarWindowDetection> dets;
-    std::vector<DepthWindowDetection> ddets;
+    EnginePipeline pipeline(depth ? EstimationMode::kRealsenseLidarApriori : EstimationMode::kLidarApriori,
+                            Mbzirc().apriori);
     TrajectoryReference ref;
     LineTrajectoryParams lp;
     const Eigen::Vector3d waypoints[] = {{-12, -12, 2.2}, {12, -12, 2.2}, {12, -14, 7.2}, {-12, -14, 7.2}};
     int wp = 0;
-    double next_step = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     while (sim.time() < 180.0) {
       if ((sim.EstimatedPose().position - waypoints[wp]).norm() < 0.3) wp = (wp + 1) % 4;
@@ -94,26 +87,14 @@ void BM_SimThreeMinuteFlight(benchmark::State& state) {
         sim.Step();
         if (auto s = sim.TakeScan()) {
           ApplyRplidarArrayConvention(s->scan);
-          if (lidar.ProcessScan(s->scan)) {
-            LidarScanContext ctx;
-            ctx.uav = s->pose;
-            dets.clear();
-            lidar.DetectStandalone(est.apriori(), ctx, &dets);
-            for (const auto& d : dets) est.AddLidarDetection(d);
-          }
+          pipeline.OnScan(s->scan, s->pose, false, std::nullopt);
         }
-        if (auto f = sim.TakeDepthFrame()) {
-          if (depth_det.Detect(f->image, f->intrinsics, f->camera, &ddets))
-            for (const auto& d : ddets) est.AddDepthDetection(d);
-        }
-        if (sim.time() >= next_step) {
-          next_step += 0.05;
-          est.Step(sim.EstimatedPose().position, sim.time());
-        }
+        if (auto f = sim.TakeDepthFrame()) pipeline.OnDepthFrame(f->image, f->intrinsics, f->camera);
+        pipeline.Tick(sim.time(), sim.EstimatedPose().position);
       }
     }
     rtf = 180.0 / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    benchmark::DoNotOptimize(est.estimates().data());
+    benchmark::DoNotOptimize(pipeline.estimator().estimates().data());
   }
   state.counters["real_time_factor"] = rtf;
   state.SetLabel(depth ? "with depth camera" : "LiDAR only");

@@ -4,6 +4,8 @@
 // headers as text, so a new field without a line in the table fails here.
 #include <gtest/gtest.h>
 
+#include "tests/support/read_file.h"
+
 #include <dirent.h>
 
 #include <cstdio>
@@ -17,12 +19,8 @@
 
 namespace {
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using uavm::testing::ReadFile;
+std::string Read(const std::string& path) { return ReadFile(path); }
 
 void Headers(const std::string& dir, std::vector<std::string>* out) {
   DIR* d = opendir(dir.c_str());

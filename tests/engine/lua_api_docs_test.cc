@@ -4,6 +4,8 @@
 // the ctx fields the host sets, must each appear in backticks in the API doc.
 #include <gtest/gtest.h>
 
+#include "tests/support/read_file.h"
+
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -11,12 +13,8 @@
 
 namespace {
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using uavm::testing::ReadFile;
+std::string Read(const std::string& path) { return ReadFile(path); }
 
 TEST(Docs, EveryBoundLuaNameIsDocumented) {
   const std::string root = UAVM_SOURCE_DIR;

@@ -4,8 +4,7 @@
 
 #include "drivers/sim/simulator.h"
 #include "drivers/sim/world_loader.h"
-#include "engine/estimation/window_estimator.h"
-#include "engine/perception/lidar_window_detector.h"
+#include "engine/engine_pipeline.h"
 #include "engine/planning/trajectory.h"
 
 namespace uavm::sim {
@@ -17,16 +16,14 @@ TEST(SimEstimation, MbzircFacadeOpenWindowWithinFiveCentimetresNoCoveredWindowSa
   cfg.depth_enabled = false;
   cfg.localisation.exact = true;  // the test is about the estimator; GPS error is a bias of the frame
   Simulator sim(world, cfg, 5);
-  LidarWindowDetector lidar;
-  WindowEstimator est(EstimationMode::kLidarApriori, {}, world.apriori);
+  EnginePipeline pipeline(EstimationMode::kLidarApriori, world.apriori);
+  const WindowEstimator& est = pipeline.estimator();
   // Along the south facade 6 m out at the ground floor's window altitude, west to east.
   const double y = -6.0 - 6.0;
   TrajectoryReference ref;
   LineTrajectoryParams lp;
   lp.v_des = 1.0;
   lp.max_points = TrajectoryReference::kMaxPoints;
-  std::vector<LidarWindowDetection> dets;
-  double next_step = 0.0;
   auto fly = [&](const Eigen::Vector3d& goal) {
     while ((sim.EstimatedPose().position - goal).norm() > 0.2 && sim.time() < 300) {
       SampleLineTrajectory(sim.EstimatedPose().position, goal, HeadingRule::Fixed(0.5 * M_PI), lp, &ref);
@@ -35,19 +32,9 @@ TEST(SimEstimation, MbzircFacadeOpenWindowWithinFiveCentimetresNoCoveredWindowSa
         sim.Step();
         if (auto s = sim.TakeScan()) {
           ApplyRplidarArrayConvention(s->scan);
-          if (lidar.ProcessScan(s->scan)) {
-            LidarScanContext ctx;
-            ctx.uav = s->pose;
-            ctx.building_direction = 0.5 * M_PI;
-            dets.clear();
-            lidar.DetectStandalone(est.apriori(), ctx, &dets);
-            for (const auto& d : dets) est.AddLidarDetection(d);
-          }
+          pipeline.OnScan(s->scan, s->pose, false, 0.5 * M_PI);
         }
-        if (sim.time() >= next_step) {
-          next_step += 1.0 / est.params().rate_hz;
-          est.Step(sim.EstimatedPose().position, sim.time());
-        }
+        pipeline.Tick(sim.time(), sim.EstimatedPose().position);
       }
     }
   };
