@@ -177,6 +177,17 @@ bool MissionHost::LoadVersion(const MissionInput& first, std::string* error) {
   return true;
 }
 
+void MissionHost::KeepError(const std::string& error) {
+  last_error_ = error;
+  // Only when it differs from the last one: an error repeating every tick is kept once.
+  if (!recent_errors_.empty() && recent_errors_.back() == error) return;
+  if (recent_errors_.size() >= 10) recent_errors_.erase(recent_errors_.begin());
+  recent_errors_.push_back(error);
+}
+
+void MissionHost::PushMission() const { lua_rawgeti(sandbox_->L(), LUA_REGISTRYINDEX, mission_ref_); }
+void MissionHost::PushContext() const { lua_rawgeti(sandbox_->L(), LUA_REGISTRYINDEX, ctx_ref_); }
+
 bool MissionHost::CheckReload(const MissionInput& in) {
   long mtime = 0, size = 0;
   if (!FileStamp(path_, &mtime, &size) || (mtime == mtime_ns_ && size == size_)) return false;
@@ -188,7 +199,7 @@ bool MissionHost::CheckReload(const MissionInput& in) {
 bool MissionHost::Reload(const MissionInput& in) {
   std::string error;
   if (!LoadVersion(in, &error)) {
-    last_error_ = "reload refused, the running version keeps flying: " + error;
+    KeepError("reload refused, the running version keeps flying: " + error);
     std::fprintf(stderr, "[MissionHost]: %s\n", last_error_.c_str());
     return false;
   }
@@ -284,7 +295,7 @@ const MissionCommand& MissionHost::Tick(const MissionInput& in) {
   std::string error;
   if (!sandbox_->Call(2, 0, &error)) {
     ++errors_;
-    last_error_ = error;
+    KeepError(error);
     if (errors_ <= 20 || errors_ % 500 == 0)  // rate-limited: the error repeats every tick
       std::fprintf(stderr, "[MissionHost]: t=%.2f s: %s (hovering)\n", in.t, error.c_str());
     if (sandbox_->memory_exhausted()) lua_gc(L, LUA_GCCOLLECT);

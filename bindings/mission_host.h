@@ -63,6 +63,12 @@ class MissionHost {
 
   const std::string& last_error() const { return last_error_; }
   int errors() const { return errors_; }
+  // The last few errors (with tracebacks), oldest first, for the REPL.
+  const std::vector<std::string>& recent_errors() const { return recent_errors_; }
+  // Pushes the mission table / the ctx table onto the state's stack.
+  void PushMission() const;
+  void PushContext() const;
+  const std::string& path() const { return path_; }
   const std::vector<std::string>& log() const { return log_; }
   Sandbox& sandbox() { return *sandbox_; }
 
@@ -86,7 +92,9 @@ class MissionHost {
   std::unique_ptr<Sandbox> sandbox_;
   int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2;
   MissionCommand command_;
+  void KeepError(const std::string& error);
   std::string last_error_;
+  std::vector<std::string> recent_errors_;
   int errors_ = 0;
   std::vector<std::string> log_;
   double now_ = 0.0;

@@ -6,7 +6,12 @@
 // The simulator, the engine and the mission tick at 50 Hz on simulated time; the run ends
 // when the mission calls cmd:finish or at the time limit. The last line of stdout is a JSON
 // summary; exit 0 = mission succeeded without collision, 1 = ran but failed, 2 = bad input.
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <memory>
+#include <thread>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +27,11 @@
 #include <lua5.4/lua.hpp>
 
 #include "bindings/mission_host.h"
+#include "bindings/repl_client.h"
+#include "bindings/repl_evaluator.h"
+#include "bindings/repl_server.h"
+#include "bindings/sim_mission.h"
+#include "bindings/tick_clock.h"
 #include "drivers/sim/simulator.h"
 #include "drivers/sim/world_loader.h"
 #include "engine/engine_pipeline.h"
@@ -32,73 +42,104 @@ namespace {
 
 const char* kUsage =
     "usage: uavm sim MISSION.lua --world WORLD.lua [--seed N] [--mode M] [--report DIR]\n"
-    "                [--time-limit S] [--param key=value ...] [--depth-resolution WxH] [--quiet]\n"
+    "                [--time-limit S] [--param key=value ...] [--realtime | --speed X]\n"
+    "                [--socket PATH | --listen HOST:PORT --token-file F] [--quiet]\n"
     "\n"
     "  --mode M        realsense+lidar | realsense+lidar+apriori | lidar+apriori (default)\n"
     "  --seed N        fixes every random draw of the simulator (default 1)\n"
     "  --report DIR    write summary.json and mission.log into DIR\n"
     "  --time-limit S  simulated seconds before the run is stopped (default 600)\n"
     "  --param k=v     a mission parameter (numbers, true/false or strings)\n"
+    "  --realtime      pace the ticks to real time (and serve the REPL socket)\n"
+    "  --speed X       pace to X times real time (default: as fast as possible)\n"
+    "  --socket PATH   serve the REPL on this Unix socket (mode 0600; with --realtime the\n"
+    "                  default is $XDG_RUNTIME_DIR or /tmp /uavm-PID.sock)\n"
+    "  --listen H:P    serve the REPL on TCP instead; clients must present the token in\n"
+    "                  --token-file F (at least 16 characters, file readable by you only)\n"
+    "  --no-bumper     do not cut trajectories at LiDAR returns (tests of the missions' own margins)\n"
+    "  --depth-resolution WxH  depth frames the detector gets (default 160x90)\n"
     "  --lua-budget-ms CPU budget of one mission tick (default 5)\n"
     "  --lua-memory-mb memory cap of the mission's Lua state (default 64)\n"
     "\n"
+    "       uavm repl --world WORLD.lua [MISSION.lua] [sim options]   (interactive prompt)\n"
+    "       uavm attach SOCKET | HOST:PORT [--token-file F]          (prompt into a running engine)\n"
     "       uavm test MISSION.lua ...   (test missions: each has a `test` table; ends with N passed, N failed)\n"
     "\n"
-    "example:\n"
+    "examples:\n"
     "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --seed 3\n"
+    "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --realtime --socket /tmp/u.sock\n"
+    "  uavm attach /tmp/u.sock\n"
+    "  uavm repl --world examples/worlds/mbzirc_building.lua\n"
     "  uavm test tests/missions/*_test.lua\n";
+
+const char* kReplUsage =
+    "usage: uavm repl --world WORLD.lua [MISSION.lua] [--seed N] [--mode M] [--speed X] [--param k=v ...]\n"
+    "\n"
+    "Starts the engine on the simulator in real time (or X times faster) with a Lua prompt\n"
+    "into the mission's state. The default mission, missions/interactive.lua, holds position\n"
+    "and does what it is asked: request(\"fly_through\", id), request(\"wall_follow\"),\n"
+    "request(\"goto\", x, y, z), request(\"cancel\"). help() at the prompt lists the rest.\n"
+    "\n"
+    "example:\n"
+    "  uavm repl --world examples/worlds/mbzirc_building.lua --speed 5\n"
+    "  uavm> ctx.best\n"
+    "  uavm> request(\"fly_through\", ctx.best.id)\n";
+
+const char* kAttachUsage =
+    "usage: uavm attach SOCKET | HOST:PORT [--token-file F]\n"
+    "\n"
+    "A Lua prompt into a running engine (uavm sim --realtime, uavm repl). Input is evaluated\n"
+    "in the engine thread between ticks; piped input is evaluated line by line and the exit\n"
+    "code is 1 when the last chunk raised an error.\n"
+    "\n"
+    "examples:\n"
+    "  uavm attach /run/user/1000/uavm-4242.sock\n"
+    "  echo 'status()' | uavm attach /tmp/u.sock\n"
+    "  uavm attach 127.0.0.1:7070 --token-file ~/.uavm_token\n";
+
+// The token of a TCP attach socket: the file's first line, which must not be readable by
+// others (it is a password).
+bool ReadToken(const std::string& file, std::string* token, std::string* error) {
+  struct stat st;
+  if (stat(file.c_str(), &st) != 0) {
+    *error = file + ": no such token file";
+    return false;
+  }
+  if (st.st_mode & 077) {
+    *error = file + ": the token file must be readable by its owner only (chmod 600)";
+    return false;
+  }
+  std::ifstream in(file);
+  std::getline(in, *token);
+  while (!token->empty() && (token->back() == '\r' || token->back() == ' ')) token->pop_back();
+  if (token->size() < 16) {
+    *error = file + ": the token must be at least 16 characters";
+    return false;
+  }
+  return true;
+}
 
 int BadInput(const std::string& msg) {
   std::fprintf(stderr, "uavm: %s\n", msg.c_str());
   return 2;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
-
 struct SimOptions {
-  std::string mission, world, report;
-  unsigned long seed = 1;
-  EstimationMode mode = EstimationMode::kLidarApriori;
-  double time_limit = 600.0;
-  std::vector<std::pair<std::string, std::string>> params;
-  int depth_w = 160, depth_h = 90;
+  SimMissionOptions mission;
+  std::string report;
   bool quiet = false;
-  double lua_budget = 0.005;   // [s] CPU per tick
-  double lua_memory_mb = 64;
+  double speed = 0.0;                  // 0 = as fast as possible; 1 = real time
+  bool attach_socket = false;          // serve the REPL on a socket while flying
+  ReplListenOptions listen;
 };
 
 struct SimResult {
-  bool success = false;
-  int collisions = 0, mission_errors = 0;
-  double max_position_error = 0.0, max_yaw_error = 0.0;
-  int windows_used = 0;
-  bool used_closed_window = false;
-  std::string message, json;
+  SimSummary summary;
+  std::string json;
 };
 
-int RunSim(const SimOptions& o, SimResult* result = nullptr) {
-  sim::World world;
-  try {
-    world = sim::LoadWorldFile(o.world);
-  } catch (const sim::WorldError& e) {
-    return BadInput(e.what());
-  }
-  sim::SimConfig cfg;
-  cfg.depth_enabled = o.mode != EstimationMode::kLidarApriori;
-  cfg.depth.width = o.depth_w;
-  cfg.depth.height = o.depth_h;
-  sim::Simulator simulator(world, cfg, o.seed);
-  EnginePipeline pipeline(o.mode, world.apriori);
-  // Mission libraries: $UAVM_MISSION_PATH (colon-separated), then the project's missions/.
+std::vector<std::string> MissionLibraryDirs() {
+  // $UAVM_MISSION_PATH (colon-separated), then the project's missions/.
   std::vector<std::string> libs;
   if (const char* env = std::getenv("UAVM_MISSION_PATH")) {
     std::stringstream ss(env);
@@ -106,241 +147,229 @@ int RunSim(const SimOptions& o, SimResult* result = nullptr) {
       if (!d.empty()) libs.push_back(d);
   }
   libs.push_back(UAVM_MISSIONS_DIR);
-  lua::SandboxLimits sandbox_limits;
-  sandbox_limits.call_budget_s = o.lua_budget;
-  sandbox_limits.memory_bytes = static_cast<std::size_t>(o.lua_memory_mb * 1024 * 1024);
-  lua::MissionHost host(o.mission, libs, sandbox_limits);
-  CommandLimits limits;
-  limits.fence_min = world.bounds_min;
-  limits.fence_max = world.bounds_max;
+  return libs;
+}
 
-  bool inside = false;
-  Pose scan_pose;
-  auto input = [&]() {
-    lua::MissionInput in;
-    in.t = simulator.time();
-    in.pose = simulator.EstimatedPose();
-    in.velocity = simulator.EstimatedVelocity();
-    in.windows = &pipeline.estimator().estimates();
-    in.best_id = pipeline.estimator().best_id();
-    in.altitude = simulator.FilteredAltitude();
-    in.inside = inside;
-    in.lidar_mode = ToString(simulator.lidar_mode());
-    if (pipeline.lidar().scan().size() > 0) {
-      in.scan = &pipeline.lidar().scan();
-      in.scan_pose = scan_pose;
-    }
-    return in;
-  };
+// A private directory for the default attach socket: $XDG_RUNTIME_DIR, else /tmp.
+std::string DefaultSocketPath() {
+  const char* runtime = std::getenv("XDG_RUNTIME_DIR");
+  std::string dir = runtime && *runtime ? runtime : "/tmp";
+  return dir + "/uavm-" + std::to_string(getpid()) + ".sock";
+}
+
+std::atomic<bool> g_interrupted{false};
+
+int RunSim(SimOptions o, SimResult* result = nullptr) {
+  o.mission.library_dirs = MissionLibraryDirs();
+  std::unique_ptr<SimMission> sim;
+  try {
+    sim = std::make_unique<SimMission>(o.mission);
+  } catch (const sim::WorldError& e) {
+    return BadInput(e.what());
+  }
   std::string error;
-  if (!host.Load(o.params, input(), &error)) return BadInput(error);
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double tick = 0.02;
-  const int steps_per_tick = std::max(1, static_cast<int>(std::lround(tick / cfg.physics_dt)));
-  int rejected_commands = 0, windows_entered = 0, used_window = -1;
-  long tick_count = 0;
-  std::vector<double> side(simulator.windows().size(), 0.0);
-  auto window_side = [&](const sim::WorldWindow& w, const Eigen::Vector3d& p) {
-    const Eigen::Vector3d n(std::cos(w.geometry.yaw), std::sin(w.geometry.yaw), 0.0);
-    return n.dot(p - w.geometry.center);
-  };
-  for (std::size_t i = 0; i < side.size(); ++i) side[i] = window_side(simulator.windows()[i], simulator.truth().position);
-  struct UsedWindow {
-    int id;
-    WindowEstimate estimate;  // as it was when the mission committed to it
-  };
-  std::vector<UsedWindow> used;
-  bool finished = false, success = false;
-  std::string message;
-  while (simulator.time() < o.time_limit && !finished) {
-    for (int i = 0; i < steps_per_tick; ++i) {
-      simulator.Step();
-      if (auto s = simulator.TakeScan()) {
-        ApplyRplidarArrayConvention(s->scan);
-        pipeline.OnScan(s->scan, s->pose, inside, std::nullopt);
-        scan_pose = s->pose;
-      }
-      if (auto f = simulator.TakeDepthFrame()) pipeline.OnDepthFrame(f->image, f->intrinsics, f->camera);
-      // Passages through open windows, from the truth.
-      const Eigen::Vector3d p = simulator.truth().position;
-      for (std::size_t k = 0; k < side.size(); ++k) {
-        const sim::WorldWindow& w = simulator.windows()[k];
-        const double now = window_side(w, p);
-        if (w.state == sim::OpeningState::kOpen && now * side[k] < 0.0 && sim::ApertureDistance(w, p) < 0.5 * std::min(w.geometry.width, w.geometry.height))
-          ++windows_entered;
-        side[k] = now;
-      }
-    }
-    pipeline.Tick(simulator.time(), simulator.EstimatedPose().position);
-    // Hot reload: an edited mission file is picked up at a tick boundary (checked every
-    // 25 ticks, half a second of mission time).
-    if (++tick_count % 25 == 0) host.CheckReload(input());
-    const MissionCommand& cmd = host.Tick(input());
-    if (cmd.lidar_indoor) simulator.SetLidarMode(*cmd.lidar_indoor ? sim::LidarMode::kSensitivity : sim::LidarMode::kStability);
-    if (cmd.inside) {
-      inside = *cmd.inside;
-      simulator.SetInside(inside);
-    }
-    if (cmd.used_window >= 0) {
-      // The estimate as it was when the mission committed to it is the one evaluated.
-      used_window = cmd.used_window;
-      if (const WindowEstimate* e = pipeline.estimator().Find(used_window)) {
-        UsedWindow u{used_window, *e};
-        // Estimates live in the frame of the UAV's localisation; scored in the true frame
-        // they would carry the localisation error (GPS-like outside) as well. Shift by
-        // the localisation error at this moment to score the estimator itself.
-        u.estimate.x.head<3>() -= simulator.EstimatedPose().position - simulator.truth().position;
-        used.push_back(u);
-      }
-    }
-    if (cmd.kind == MissionCommand::Kind::kTrajectory) {
-      const std::string why = CheckTrajectory(cmd.trajectory, simulator.EstimatedPose().position, limits);
-      if (why.empty()) {
-        simulator.SetReference(cmd.trajectory);
-      } else {
-        ++rejected_commands;
-        if (rejected_commands <= 20) std::fprintf(stderr, "[Engine]: t=%.2f s: trajectory refused: %s (hovering)\n", simulator.time(), why.c_str());
-        simulator.Hover();
-      }
-    } else if (cmd.kind == MissionCommand::Kind::kHover) {
-      simulator.Hover();
-    }
-    if (cmd.finished) {
-      finished = true;
-      success = cmd.success;
-      message = cmd.message;
-    }
+  if (!sim->Start(&error)) return BadInput(error);
+  std::unique_ptr<ReplServer> server;
+  std::unique_ptr<ReplEvaluator> evaluator;
+  if (o.attach_socket) {
+    server = std::make_unique<ReplServer>();
+    if (!server->Listen(o.listen, &error)) return BadInput(error);
+    evaluator = std::make_unique<ReplEvaluator>(&sim->loop());
+    std::fprintf(stderr, "[uavm]: attach with: uavm attach %s\n", server->address().c_str());
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const int collisions = static_cast<int>(simulator.collisions().size());
-  const bool ok = finished && success && collisions == 0;
-  if (!finished) message = "time limit reached";
-
-  std::ostringstream json;
-  json.precision(6);
-  json << "{\"success\": " << (ok ? "true" : "false") << ", \"collisions\": " << collisions
-       << ", \"min_clearance_m\": " << simulator.min_clearance() << ", \"sim_time_s\": " << simulator.time()
-       << ", \"wall_time_s\": " << wall << ", \"real_time_factor\": " << (wall > 0 ? simulator.time() / wall : 0.0)
-       << ", \"windows_entered\": " << windows_entered << ", \"mode\": \"" << ToString(o.mode) << "\""
-       << ", \"seed\": " << o.seed << ", \"world\": " << JsonString(world.name)
-       << ", \"mission_errors\": " << host.errors() << ", \"commands_refused\": " << rejected_commands
-       << ", \"message\": " << JsonString(message) << ", \"window_errors\": [";
-  SimResult res;
-  for (std::size_t u = 0; u < used.size(); ++u) {
-    const WindowEstimate& est = used[u].estimate;
-    const sim::WorldWindow* truth = nullptr;
-    double best = 1e9;
-    for (const auto& w : simulator.windows()) {
-      const double d = sim::ApertureDistance(w, est.x.head<3>());
-      if (d < best) {
-        best = d;
-        truth = &w;
-      }
-    }
-    if (!truth) continue;
-    double yaw = std::abs(AngleDifference(est.x[kPhi], truth->geometry.yaw));
-    yaw = std::min(yaw, kPi - yaw);
-    res.max_position_error = std::max(res.max_position_error, best);
-    res.max_yaw_error = std::max(res.max_yaw_error, yaw);
-    res.used_closed_window = res.used_closed_window || truth->state != sim::OpeningState::kOpen;
-    ++res.windows_used;
-    json << (u ? ", " : "") << "{\"window\": " << JsonString(truth->name) << ", \"state\": \""
-         << sim::ToString(truth->state) << "\", \"estimate_id\": " << used[u].id
-         << ", \"position_m\": " << best << ", \"yaw_rad\": " << yaw
-         << ", \"width_m\": " << std::abs(est.x[kWidth] - truth->geometry.width)
-         << ", \"height_m\": " << std::abs(est.x[kHeight] - truth->geometry.height) << "}";
+  std::optional<TickClock> clock;
+  if (o.speed > 0) clock.emplace(SimMission::kTick, o.speed);
+  while (sim->Tick() && !g_interrupted) {
+    if (server) server->Serve(evaluator.get(), 0.005);
+    if (clock) clock->WaitNext();
   }
-  json << "]}";
+  if (g_interrupted) std::fprintf(stderr, "[uavm]: interrupted\n");
+  if (server) server->Stop();
+  const SimSummary r = sim->Summary();
+  const std::string json = r.Json(sim->world().name, o.mission.mode, o.mission.seed);
+  const lua::MissionHost& host = sim->loop().host();
   if (!o.quiet) {
-    std::printf("uavm sim: %s in %s, mode %s, seed %lu\n", o.mission.c_str(), world.name.c_str(), ToString(o.mode), o.seed);
+    std::printf("uavm sim: %s in %s, mode %s, seed %lu\n", o.mission.mission.c_str(), sim->world().name.c_str(),
+                ToString(o.mission.mode), o.mission.seed);
     std::printf("  %s after %.1f s (%.0fx real time); %d collisions, min clearance %.2f m; %d windows entered\n",
-                message.c_str(), simulator.time(), wall > 0 ? simulator.time() / wall : 0.0, collisions,
-                simulator.min_clearance(), windows_entered);
+                r.message.c_str(), r.sim_time_s, r.real_time_factor, r.collisions, r.min_clearance_m, r.windows_entered);
     if (host.errors() > 0) std::printf("  mission errors: %d, last: %s\n", host.errors(), host.last_error().c_str());
+    if (clock && clock->missed() > 0) std::printf("  %lld tick deadlines missed\n", static_cast<long long>(clock->missed()));
   }
   if (!o.report.empty()) {
     mkdir(o.report.c_str(), 0755);
-    std::ofstream(o.report + "/summary.json") << json.str() << "\n";
+    std::ofstream(o.report + "/summary.json") << json << "\n";
     std::ofstream log(o.report + "/mission.log");
     for (const auto& l : host.log()) log << l << "\n";
     if (!log) return BadInput("cannot write into " + o.report);
   }
-  if (!o.quiet || !result) std::printf("%s\n", json.str().c_str());
+  if (!o.quiet || !result) std::printf("%s\n", json.c_str());
   if (result) {
-    res.success = ok;
-    res.collisions = collisions;
-    res.mission_errors = host.errors();
-    res.message = message;
-    res.json = json.str();
-    *result = res;
+    result->summary = r;
+    result->json = json;
   }
-  return ok ? 0 : 1;
+  return r.success ? 0 : 1;
+}
+
+// Parses the options `uavm sim` and `uavm repl` share. Empty on success, else the error.
+std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o) {
+  SimMissionOptions& m = o->mission;
+  std::string token_file;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    auto number = [&](double* out, const char* what) -> std::string {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (*out = std::strtod(v, &end), *end) || !std::isfinite(*out)) return a + " needs " + what;
+      return "";
+    };
+    std::string err;
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", usage);
+      std::exit(0);
+    } else if (a == "--world") {
+      const char* v = value();
+      if (!v) return "--world needs a file";
+      m.world = v;
+    } else if (a == "--seed") {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (m.seed = std::strtoul(v, &end, 10), *end)) return "--seed needs a whole number";
+    } else if (a == "--mode") {
+      const char* v = value();
+      const auto mode = v ? ParseEstimationMode(v) : std::nullopt;
+      if (!mode) return std::string("--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori, got '") + (v ? v : "") + "'";
+      m.mode = *mode;
+    } else if (a == "--report") {
+      const char* v = value();
+      if (!v) return "--report needs a directory";
+      o->report = v;
+    } else if (a == "--time-limit") {
+      if (!(err = number(&m.time_limit, "seconds > 0")).empty() || !(m.time_limit > 0)) return "--time-limit needs seconds > 0";
+    } else if (a == "--param") {
+      const char* v = value();
+      const char* eq = v ? std::strchr(v, '=') : nullptr;
+      if (!eq || eq == v) return "--param needs key=value";
+      m.params.push_back({std::string(v, eq), std::string(eq + 1)});
+    } else if (a == "--depth-resolution") {
+      const char* v = value();
+      if (!v || std::sscanf(v, "%dx%d", &m.depth_w, &m.depth_h) != 2 || m.depth_w < 8 || m.depth_h < 8)
+        return "--depth-resolution needs WxH, e.g. 160x90";
+    } else if (a == "--lua-budget-ms") {
+      double ms = 0;
+      if (!number(&ms, "milliseconds > 0").empty() || !(ms > 0)) return "--lua-budget-ms needs milliseconds > 0";
+      m.lua_budget = ms / 1000.0;
+    } else if (a == "--lua-memory-mb") {
+      if (!number(&m.lua_memory_mb, "megabytes >= 1").empty() || !(m.lua_memory_mb >= 1)) return "--lua-memory-mb needs megabytes >= 1";
+    } else if (a == "--no-bumper") {
+      m.bumper = false;
+    } else if (a == "--realtime") {
+      o->speed = 1.0;
+    } else if (a == "--speed") {
+      if (!number(&o->speed, "a factor > 0").empty() || !(o->speed > 0)) return "--speed needs a factor > 0 (1 = real time)";
+    } else if (a == "--socket") {
+      const char* v = value();
+      if (!v) return "--socket needs a path";
+      o->listen.unix_path = v;
+      o->attach_socket = true;
+    } else if (a == "--listen") {
+      const char* v = value();
+      if (!v) return "--listen needs HOST:PORT";
+      o->listen.tcp_address = v;
+      o->attach_socket = true;
+    } else if (a == "--token-file") {
+      const char* v = value();
+      if (!v) return "--token-file needs a file";
+      token_file = v;
+    } else if (a == "--quiet") {
+      o->quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return "unknown option '" + a + "'\n" + usage;
+    } else if (m.mission.empty()) {
+      m.mission = a;
+    } else {
+      return "unexpected argument '" + a + "'";
+    }
+  }
+  if (!o->listen.tcp_address.empty()) {
+    if (!o->listen.unix_path.empty()) return "--socket and --listen exclude each other";
+    if (token_file.empty()) return "--listen needs --token-file FILE (the token clients must present)";
+    std::string error;
+    if (!ReadToken(token_file, &o->listen.token, &error)) return error;
+  }
+  if (m.world.empty()) return "no --world given";
+  return "";
 }
 
 int SimCommand(int argc, char** argv) {
   SimOptions o;
+  const std::string error = ParseSimArgs(argc, argv, kUsage, &o);
+  if (!error.empty()) return BadInput(error);
+  if (o.mission.mission.empty()) return BadInput(std::string("no mission given\n") + kUsage);
+  struct stat st;
+  if (stat(o.mission.mission.c_str(), &st) != 0) return BadInput(o.mission.mission + ": no such mission file");
+  // Flying in real time is what one attaches to: a socket by default then.
+  if (o.speed > 0 && !o.attach_socket) {
+    o.attach_socket = true;
+    o.listen.unix_path = DefaultSocketPath();
+  }
+  return RunSim(o);
+}
+
+// `uavm repl --world W [MISSION]`: the engine flies in real time in a thread of its own
+// and serves a private socket; the prompt in this thread attaches to it.
+int ReplCommand(int argc, char** argv) {
+  SimOptions o;
+  const std::string error = ParseSimArgs(argc, argv, kReplUsage, &o);
+  if (!error.empty()) return BadInput(error);
+  if (o.mission.mission.empty()) o.mission.mission = std::string(UAVM_MISSIONS_DIR) + "/interactive.lua";
+  struct stat st;
+  if (stat(o.mission.mission.c_str(), &st) != 0) return BadInput(o.mission.mission + ": no such mission file");
+  if (o.speed <= 0) o.speed = 1.0;
+  if (o.mission.time_limit == 600.0) o.mission.time_limit = 1e9;  // until the prompt is left
+  char dir_template[] = "/tmp/uavm-repl-XXXXXX";
+  const char* dir = mkdtemp(dir_template);  // 0700
+  if (!dir) return BadInput("cannot make a private directory for the socket");
+  o.attach_socket = true;
+  o.listen.unix_path = std::string(dir) + "/engine.sock";
+  o.quiet = true;
+  std::atomic<int> engine_rc{-1};
+  std::thread engine([&] { engine_rc = RunSim(o, nullptr); });
+  // The engine creates the socket once the world and the mission loaded.
+  for (int i = 0; i < 600 && engine_rc < 0; ++i) {
+    if (stat(o.listen.unix_path.c_str(), &st) == 0) break;
+    usleep(10000);
+  }
+  int rc = 2;
+  if (engine_rc < 0 && stat(o.listen.unix_path.c_str(), &st) == 0) rc = RunReplClient(o.listen.unix_path, "");
+  g_interrupted = true;
+  engine.join();
+  rmdir(dir);
+  return engine_rc == 2 ? 2 : rc;
+}
+
+int AttachCommand(int argc, char** argv) {
+  std::string address, token_file;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      std::exit(0);
-    } else if (a == "--world") {
-      const char* v = value();
-      if (!v) return BadInput("--world needs a file");
-      o.world = v;
-    } else if (a == "--seed") {
-      const char* v = value();
-      char* end = nullptr;
-      if (!v || (o.seed = std::strtoul(v, &end, 10), *end)) return BadInput("--seed needs a whole number");
-    } else if (a == "--mode") {
-      const char* v = value();
-      const auto m = v ? ParseEstimationMode(v) : std::nullopt;
-      if (!m) return BadInput(std::string("--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori, got '") + (v ? v : "") + "'");
-      o.mode = *m;
-    } else if (a == "--report") {
-      const char* v = value();
-      if (!v) return BadInput("--report needs a directory");
-      o.report = v;
-    } else if (a == "--time-limit") {
-      const char* v = value();
-      char* end = nullptr;
-      if (!v || (o.time_limit = std::strtod(v, &end), *end) || !(o.time_limit > 0)) return BadInput("--time-limit needs seconds > 0");
-    } else if (a == "--param") {
-      const char* v = value();
-      const char* eq = v ? std::strchr(v, '=') : nullptr;
-      if (!eq || eq == v) return BadInput("--param needs key=value");
-      o.params.push_back({std::string(v, eq), std::string(eq + 1)});
-    } else if (a == "--depth-resolution") {
-      const char* v = value();
-      if (!v || std::sscanf(v, "%dx%d", &o.depth_w, &o.depth_h) != 2 || o.depth_w < 8 || o.depth_h < 8)
-        return BadInput("--depth-resolution needs WxH, e.g. 160x90");
-    } else if (a == "--lua-budget-ms") {
-      const char* v = value();
-      char* end = nullptr;
-      double ms = 0;
-      if (!v || (ms = std::strtod(v, &end), *end) || !(ms > 0)) return BadInput("--lua-budget-ms needs milliseconds > 0");
-      o.lua_budget = ms / 1000.0;
-    } else if (a == "--lua-memory-mb") {
-      const char* v = value();
-      char* end = nullptr;
-      if (!v || (o.lua_memory_mb = std::strtod(v, &end), *end) || !(o.lua_memory_mb >= 1)) return BadInput("--lua-memory-mb needs megabytes >= 1");
-    } else if (a == "--quiet") {
-      o.quiet = true;
+      std::printf("%s", kAttachUsage);
+      return 0;
+    } else if (a == "--token-file" && i + 1 < argc) {
+      token_file = argv[++i];
     } else if (!a.empty() && a[0] == '-') {
-      return BadInput("unknown option '" + a + "'\n" + kUsage);
-    } else if (o.mission.empty()) {
-      o.mission = a;
+      return BadInput("unknown option '" + a + "'\n" + kAttachUsage);
+    } else if (address.empty()) {
+      address = a;
     } else {
       return BadInput("unexpected argument '" + a + "'");
     }
   }
-  if (o.mission.empty()) return BadInput(std::string("no mission given\n") + kUsage);
-  if (o.world.empty()) return BadInput("no --world given");
-  struct stat st;
-  if (stat(o.mission.c_str(), &st) != 0) return BadInput(o.mission + ": no such mission file");
-  return RunSim(o);
+  if (address.empty()) return BadInput(std::string("no socket given\n") + kAttachUsage);
+  std::string token, error;
+  if (!token_file.empty() && !ReadToken(token_file, &token, &error)) return BadInput(error);
+  return RunReplClient(address, token);
 }
 
 // `uavm test FILES...`: each file is a mission with a `test` table saying where to fly
@@ -385,18 +414,18 @@ bool ReadTestSpec(const std::string& file, SimOptions* o, std::map<std::string, 
     *error = file + ": test.world: missing (a world file)";
     return false;
   }
-  o->world = (stat(world->c_str(), &st) == 0) ? *world : dir + "/" + *world;
-  o->mission = file;
+  o->mission.world = (stat(world->c_str(), &st) == 0) ? *world : dir + "/" + *world;
+  o->mission.mission = file;
   if (auto m = str("mode")) {
     const auto mode = ParseEstimationMode(*m);
     if (!mode) {
       *error = file + ": test.mode: unknown mode '" + *m + "'";
       return false;
     }
-    o->mode = *mode;
+    o->mission.mode = *mode;
   }
-  if (auto v = num(t, "seed")) o->seed = static_cast<unsigned long>(*v);
-  if (auto v = num(t, "time_limit")) o->time_limit = *v;
+  if (auto v = num(t, "seed")) o->mission.seed = static_cast<unsigned long>(*v);
+  if (auto v = num(t, "time_limit")) o->mission.time_limit = *v;
   if (lua_getfield(L, t, "params") == LUA_TTABLE) {
     lua_pushnil(L);
     while (lua_next(L, -2)) {
@@ -405,7 +434,7 @@ bool ReadTestSpec(const std::string& file, SimOptions* o, std::map<std::string, 
       lua_pop(L, 1);
       std::string value = lua_isboolean(L, -1) ? (lua_toboolean(L, -1) ? "true" : "false")
                                                : (lua_tostring(L, -1) ? lua_tostring(L, -1) : "");
-      o->params.push_back({key, value});
+      o->mission.params.push_back({key, value});
       lua_pop(L, 1);
     }
   }
@@ -434,14 +463,15 @@ int TestCommand(int argc, char** argv) {
     if (!ReadTestSpec(file, &o, &expect, &expect_success, &error)) {
       why.push_back(error);
     } else {
-      SimResult r;
-      const int rc = RunSim(o, &r);
+      SimResult result;
+      const int rc = RunSim(o, &result);
+      const SimSummary& r = result.summary;
       if (rc == 2) why.push_back("bad input");
       if (expect_success && r.success != *expect_success)
         why.push_back(std::string("success ") + (r.success ? "true" : "false") + " (" + r.message + ")");
       if (r.collisions > 0) why.push_back(std::to_string(r.collisions) + " collisions");
       if (r.used_closed_window) why.push_back("flew at a closed or covered window");
-      if (expect.count("max_position_m") && (r.windows_used == 0 || r.max_position_error > expect["max_position_m"]))
+      if (expect.count("max_position_m") && (r.windows.empty() || r.max_position_error > expect["max_position_m"]))
         why.push_back("window position error " + std::to_string(r.max_position_error) + " m");
       if (expect.count("max_yaw_rad") && r.max_yaw_error > expect["max_yaw_rad"])
         why.push_back("window yaw error " + std::to_string(r.max_yaw_error) + " rad");
@@ -473,10 +503,14 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::string command = argv[1];
+  std::signal(SIGINT, [](int) { g_interrupted = true; });
+  std::signal(SIGTERM, [](int) { g_interrupted = true; });
   if (command == "sim") return SimCommand(argc - 2, argv + 2);
+  if (command == "repl") return ReplCommand(argc - 2, argv + 2);
+  if (command == "attach") return AttachCommand(argc - 2, argv + 2);
   if (command == "test") {
     if (argc < 3) return BadInput("usage: uavm test MISSION.lua ... (missions with a `test` table)");
     return TestCommand(argc - 2, argv + 2);
   }
-  return BadInput("unknown command '" + command + "' (sim, test)");
+  return BadInput("unknown command '" + command + "' (sim, repl, attach, test)");
 }

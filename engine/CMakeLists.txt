@@ -12,6 +12,7 @@ add_library(uavm_engine STATIC
   planning/trajectory.cc
   planning/flythrough_goals.cc
   planning/wall_following.cc
+  planning/bumper.cc
   engine_pipeline.cc
 )
 target_include_directories(uavm_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -66,6 +66,21 @@ function M.init(ctx, given)
   machine = fsm.new(states, "approach")
 end
 
+-- Requests from a parent mission or the REPL: "start" (again, with parameters overriding
+-- the current ones: request("start", { d_des = 1.0 })) or "cancel" (hover, done).
+function M.request(what, given)
+  if what == "start" then
+    local merged = {}
+    for k, v in pairs(P) do merged[k] = v end
+    for k, v in pairs(given or {}) do merged[k] = v end
+    M.init(nil, merged)
+  elseif what == "cancel" then
+    machine.data.pending = "done"
+  else
+    error("wall_follow.request: unknown request '" .. tostring(what) .. "' (start, cancel)", 2)
+  end
+end
+
 function M.done() return machine.state == "done" end
 function M.state() return machine.state end
 
@@ -73,6 +88,11 @@ function M.tick(ctx, cmd)
   if ctx.t > P.max_time and P.finish then
     cmd:finish(false, "no full round in " .. P.max_time .. " s")
     return
+  end
+  if machine.data.pending then
+    local to = machine.data.pending
+    machine.data.pending = nil
+    machine:go(to, ctx, cmd)
   end
   machine:tick(ctx, cmd)
 end

@@ -19,6 +19,7 @@ if(UAVM_BUILD_TESTS)
     engine/altitude_filter_test.cc
     engine/trajectory_test.cc
     engine/wall_following_test.cc
+    engine/bumper_test.cc
     engine/real_scans_test.cc
     engine/bad_input_test.cc
     engine/docs_test.cc
@@ -35,7 +36,7 @@ if(UAVM_BUILD_TESTS)
     gtest_discover_tests(uavm_allocation_tests DISCOVERY_TIMEOUT 60)
   endif()
 
-  add_executable(uavm_bindings_tests bindings/mission_host_test.cc)
+  add_executable(uavm_bindings_tests bindings/mission_host_test.cc bindings/repl_test.cc)
   target_link_libraries(uavm_bindings_tests PRIVATE uavm_lua GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_bindings_tests DISCOVERY_TIMEOUT 60)
 
@@ -100,11 +101,18 @@ if(UAVM_BUILD_TESTS)
       ARGS ${MISSIONS}/cancel_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --param cancel_in=${state} --quiet
       CHECKS -DEXPECT_SUCCESS=true)
   endforeach()
+  uavm_mission_test(bumper_stops_a_flight_into_a_wall
+    ARGS ${MISSIONS}/fly_into_wall.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DMIN_TRAJECTORIES_CUT=50)
+  uavm_mission_test(no_bumper_flight_into_a_wall_collides
+    ARGS ${MISSIONS}/fly_into_wall.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --no-bumper --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DEXPECT_COLLISION=true)
   # Test missions written as users write them, run by `uavm test`.
   add_test(NAME uavm_test_missions
            COMMAND uavm test ${MISSIONS}/whole_mission_mbzirc_test.lua ${MISSIONS}/whole_mission_university_test.lua
-                   ${MISSIONS}/wall_follow_room_test.lua ${MISSIONS}/error_midflight_test.lua)
-  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "4 passed, 0 failed")
+                   ${MISSIONS}/wall_follow_room_test.lua ${MISSIONS}/error_midflight_test.lua
+                   ${MISSIONS}/estimate_lost_flythrough.lua)
+  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "5 passed, 0 failed")
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)

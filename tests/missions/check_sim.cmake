@@ -1,7 +1,7 @@
 # check_sim.cmake — Runs `uavm sim` and checks its JSON summary (the last line of stdout).
 #   cmake -DUAVM=<uavm> -DARGS="sim|mission.lua|--world|w.lua|..." [-DEXPECT_SUCCESS=true|false]
 #         [-DMAX_POSITION_M=0.1] [-DMAX_YAW_RAD=0.0524] [-DMIN_MISSION_ERRORS=1]
-#         [-DMAX_WALL_S=30] -P check_sim.cmake
+#         [-DMAX_WALL_S=30] [-DEXPECT_COLLISION=true] [-DMIN_TRAJECTORIES_CUT=1] -P check_sim.cmake
 string(REPLACE "|" ";" arg_list "${ARGS}")
 execute_process(COMMAND ${UAVM} ${arg_list} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 string(STRIP "${out}" out)
@@ -14,8 +14,18 @@ string(JSON success GET "${summary}" success)
 string(JSON collisions GET "${summary}" collisions)
 string(JSON errors GET "${summary}" mission_errors)
 string(JSON wall GET "${summary}" wall_time_s)
-if(NOT collisions EQUAL 0)
+if(EXPECT_COLLISION)
+  if(collisions EQUAL 0)
+    message(FATAL_ERROR "expected a collision, there was none")
+  endif()
+elseif(NOT collisions EQUAL 0)
   message(FATAL_ERROR "collisions: ${collisions}")
+endif()
+if(DEFINED MIN_TRAJECTORIES_CUT)
+  string(JSON cut GET "${summary}" trajectories_cut)
+  if(cut LESS MIN_TRAJECTORIES_CUT)
+    message(FATAL_ERROR "trajectories_cut ${cut} < ${MIN_TRAJECTORIES_CUT}")
+  endif()
 endif()
 if(DEFINED EXPECT_SUCCESS)
   # string(JSON) gives booleans as ON / OFF.

@@ -1,0 +1,105 @@
+// sim_mission.h — A mission flown in the built-in simulator, one engine tick at a time.
+//
+// Wires the simulator to an EngineLoop: sensor data to the pipeline, the checked command
+// to the simulated tracker, on simulated time (50 Hz ticks, physics at its own step).
+// Keeps what the summary reports: window passages and the estimates the mission flew
+// through scored against the world's truth. `uavm sim`, `uavm repl`, `uavm test` and the
+// Lua `uavm.Sim` object all fly through this class, so they behave the same.
+//
+// Test missions also get a `sim` table in their Lua state (the simulator's test API):
+// sim.truth() -> {x, y, z, yaw}, sim.sensor_fault("lidar" | "depth", seconds) silences a
+// sensor from now on, sim.time().
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bindings/engine_loop.h"
+#include "drivers/sim/simulator.h"
+
+namespace uavm {
+
+struct SimMissionOptions {
+  std::string mission, world;
+  unsigned long seed = 1;
+  EstimationMode mode = EstimationMode::kLidarApriori;
+  double time_limit = 600.0;                 // [s] simulated
+  std::vector<std::pair<std::string, std::string>> params;
+  int depth_w = 160, depth_h = 90;
+  double lua_budget = 0.005;                 // [s] CPU per tick
+  double lua_memory_mb = 64;
+  bool bumper = true;
+  std::vector<std::string> library_dirs;     // after the mission's own directory
+};
+
+// One window the mission flew through, scored against the nearest true window.
+struct WindowScore {
+  int estimate_id = -1;
+  std::string window, state;                 // the true window's name and open/covered/closed
+  double position_m = 0, yaw_rad = 0, width_m = 0, height_m = 0;
+};
+
+struct SimSummary {
+  bool success = false, finished = false;
+  std::string message;
+  int collisions = 0, mission_errors = 0, commands_refused = 0, trajectories_cut = 0, windows_entered = 0;
+  double min_clearance_m = 0, sim_time_s = 0, wall_time_s = 0, real_time_factor = 0;
+  std::vector<WindowScore> windows;
+  double max_position_error = 0, max_yaw_error = 0;
+  bool used_closed_window = false;
+  std::string Json(const std::string& world, EstimationMode mode, unsigned long seed) const;
+};
+
+class SimMission {
+ public:
+  // Loads the world; throws sim::WorldError (with the file and key path) when it is bad.
+  explicit SimMission(const SimMissionOptions& options);
+
+  // Loads the mission. False with file:line when it cannot start.
+  bool Start(std::string* error);
+  // One 20 ms engine tick. False once the mission finished or the time limit is reached.
+  bool Tick();
+  bool done() const { return finished_ || simulator_->time() >= options_.time_limit; }
+  SimSummary Summary() const;
+
+  sim::Simulator& simulator() { return *simulator_; }
+  const sim::Simulator& simulator() const { return *simulator_; }
+  EngineLoop& loop() { return *loop_; }
+  const EngineLoop& loop() const { return *loop_; }
+  const sim::World& world() const { return world_; }
+  const SimMissionOptions& options() const { return options_; }
+  const MissionCommand& last_command() const { return last_command_; }
+  TickInput Now() const;
+
+  // Silences a sensor ("lidar" or "depth") for `seconds` of simulated time from now.
+  bool SensorFault(const std::string& sensor, double seconds);
+
+  static constexpr double kTick = 0.02;  // [s]
+
+ private:
+  void RegisterTestApi();
+  double WindowSide(const sim::WorldWindow& w, const Eigen::Vector3d& p) const;
+  SimMissionOptions options_;
+  sim::World world_;
+  sim::SimConfig config_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  std::unique_ptr<EngineLoop> loop_;
+  int steps_per_tick_ = 2;
+  std::vector<double> side_;
+  int windows_entered_ = 0;
+  struct Used {
+    int id;
+    WindowEstimate estimate;  // as it was when the mission committed to it
+  };
+  std::vector<Used> used_;
+  bool finished_ = false, success_ = false;
+  std::string message_;
+  MissionCommand last_command_;
+  double lidar_silent_until_ = -1, depth_silent_until_ = -1;
+  std::chrono::steady_clock::time_point wall0_;
+  double wall_s_ = 0;
+};
+
+}  // namespace uavm

@@ -1,0 +1,53 @@
+// bumper.h — Cutting a trajectory short before it passes too close to a LiDAR return.
+//
+// The last line of defence between a mission's plan and the tracker, like the MRS
+// bumper: the reference is checked against the latest scan, and where it would bring the
+// UAV's centre within `radius` of a return it is cut before that point, so the UAV stops
+// short and holds there. The scan is planar, so only points near its plane are checked
+// (within `vertical_band` of the height it was taken at); what lies above or below it the
+// scan cannot vouch for either way.
+//
+// A point is only a violation when it is also closer to the returns than the UAV is now:
+// a UAV already inside the radius (squeezing through a window, or pushed by wind) may
+// still fly away from or along the obstacle, just not further into it.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/common/pose.h"
+#include "engine/perception/laser_scan.h"
+#include "engine/planning/trajectory.h"
+
+namespace uavm {
+
+struct BumperParams {
+  // [m] from the UAV's centre to a return: the simulated 0.8 m frame's half-diagonal
+  // (0.57 m, the UAV may be turned any way) plus a little tracking error. Windows need
+  // to be wider than twice this to be flown through with the bumper on.
+  double radius = 0.6;
+  double vertical_band = 0.5;  // [m] points further from the scan plane are not checked
+};
+
+struct BumperResult {
+  int kept = 0;             // points left; 0 = the UAV should hold where it is
+  int first_violation = -1; // index of the first point cut, -1 when nothing was cut
+  double clearance = 0.0;   // [m] planar distance from that point to the nearest return
+};
+
+class Bumper {
+ public:
+  explicit Bumper(const BumperParams& params = {}) : params_(params) {}
+  // Cuts `ref` in place. `scan` is in the UAV frame of `scan_pose`; `uav` is the UAV's
+  // position now. One pass over the scan, then only the returns inside the trajectory's
+  // bounding box are compared with its points; allocation-free once warm.
+  BumperResult Cut(const PreparedScan& scan, const Pose& scan_pose, const Eigen::Vector3d& uav,
+                   TrajectoryReference* ref);
+  const BumperParams& params() const { return params_; }
+
+ private:
+  BumperParams params_;
+  std::vector<Eigen::Vector2d> near_;  // world-frame returns inside the box (scratch)
+};
+
+}  // namespace uavm
