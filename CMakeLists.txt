@@ -26,6 +26,12 @@ if(UAVM_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Lua: libraries use the headers only; programs link the library (PkgConfig::LUA). The
+# `uavm` module loaded by stock lua5.4 must not bring a second Lua runtime of its own.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+add_library(uavm_lua_headers INTERFACE)
+target_include_directories(uavm_lua_headers INTERFACE ${LUA_INCLUDE_DIRS})
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

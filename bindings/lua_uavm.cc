@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "bindings/lua_engine_objects.h"
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
 #include "engine/planning/flythrough_goals.h"
@@ -256,16 +257,10 @@ void SetPlanningScan(lua_State* L, const PreparedScan* scan, const Pose* pose) {
 void OpenUavmLibrary(lua_State* L) {
   RegisterWallFollower(L);
   luaL_newlib(L, kFunctions);
+  RegisterEngineObjects(L);
   lua_pushstring(L, "0.1");
   lua_setfield(L, -2, "version");
   lua_setglobal(L, "uavm");
 }
 
 }  // namespace uavm::lua
-
-// require "uavm" from stock lua5.4 (LUA_CPATH pointing at the build).
-extern "C" int luaopen_uavm(lua_State* L) {
-  uavm::lua::OpenUavmLibrary(L);
-  lua_getglobal(L, "uavm");
-  return 1;
-}

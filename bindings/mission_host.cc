@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <sys/stat.h>
 
+#include "bindings/lua_engine_objects.h"
 #include "engine/common/angles.h"
 
 namespace uavm::lua {
@@ -247,21 +248,7 @@ void MissionHost::UpdateContext(const MissionInput& in) {
       lua_rawseti(L, windows, i + 1);
     }
     const int w = lua_gettop(L);
-    lua_pushinteger(L, e.id);
-    lua_setfield(L, w, "id");
-    SetNumber(L, w, "x", e.x[kCx]);
-    SetNumber(L, w, "y", e.x[kCy]);
-    SetNumber(L, w, "z", e.x[kCz]);
-    SetNumber(L, w, "yaw", e.x[kPhi]);
-    SetNumber(L, w, "width", e.x[kWidth]);
-    SetNumber(L, w, "height", e.x[kHeight]);
-    SetNumber(L, w, "var_x", e.P(kCx, kCx));
-    SetNumber(L, w, "var_y", e.P(kCy, kCy));
-    SetNumber(L, w, "updated", e.last_correction_time);
-    lua_pushinteger(L, e.detections);
-    lua_setfield(L, w, "detections");
-    lua_pushboolean(L, e.safe);
-    lua_setfield(L, w, "safe");
+    SetEstimateFields(L, w, e);
     if (e.id == in.best_id) {
       lua_pushvalue(L, w);
       lua_setfield(L, ctx, "best");
@@ -278,7 +265,27 @@ void MissionHost::UpdateContext(const MissionInput& in) {
     lua_pushnil(L);
     lua_rawseti(L, windows, i);
   }
-  lua_pop(L, 2);  // windows, ctx
+  lua_pop(L, 1);  // windows
+  // The latest scan (UAV frame) and the pose it was taken at; nil before the first.
+  if (in.scan) {
+    if (scan_ref_ < 0) {
+      PushNewScan(L);
+      scan_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+    }
+    lua_rawgeti(L, LUA_REGISTRYINDEX, scan_ref_);
+    LaserScan* s = static_cast<LaserScan*>(lua_touserdata(L, -1));
+    s->angle_min = in.scan->angle_min;
+    s->angle_increment = in.scan->angle_increment;
+    s->ranges.assign(in.scan->ranges.begin(), in.scan->ranges.end());  // capacity reused
+    lua_setfield(L, ctx, "scan");
+    SubTable(L, ctx, "scan_pose");
+    SetNumber(L, lua_gettop(L), "x", in.scan_pose.position.x());
+    SetNumber(L, lua_gettop(L), "y", in.scan_pose.position.y());
+    SetNumber(L, lua_gettop(L), "z", in.scan_pose.position.z());
+    SetNumber(L, lua_gettop(L), "yaw", in.scan_pose.yaw);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);  // ctx
 }
 
 const MissionCommand& MissionHost::Tick(const MissionInput& in) {

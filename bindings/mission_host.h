@@ -90,7 +90,7 @@ class MissionHost {
   long size_ = -1;
   int reloads_ = 0;
   std::unique_ptr<Sandbox> sandbox_;
-  int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2;
+  int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2, scan_ref_ = -2;
   MissionCommand command_;
   void KeepError(const std::string& error);
   std::string last_error_;

@@ -130,6 +130,7 @@ struct SimOptions {
   bool quiet = false;
   double speed = 0.0;                  // 0 = as fast as possible; 1 = real time
   bool attach_socket = false;          // serve the REPL on a socket while flying
+  bool embedded = false;               // run by `uavm repl`: no announcements, no summary
   ReplListenOptions listen;
 };
 
@@ -175,7 +176,7 @@ int RunSim(SimOptions o, SimResult* result = nullptr) {
     server = std::make_unique<ReplServer>();
     if (!server->Listen(o.listen, &error)) return BadInput(error);
     evaluator = std::make_unique<ReplEvaluator>(&sim->loop());
-    std::fprintf(stderr, "[uavm]: attach with: uavm attach %s\n", server->address().c_str());
+    if (!o.embedded) std::fprintf(stderr, "[uavm]: attach with: uavm attach %s\n", server->address().c_str());
   }
   std::optional<TickClock> clock;
   if (o.speed > 0) clock.emplace(SimMission::kTick, o.speed);
@@ -183,7 +184,7 @@ int RunSim(SimOptions o, SimResult* result = nullptr) {
     if (server) server->Serve(evaluator.get(), 0.005);
     if (clock) clock->WaitNext();
   }
-  if (g_interrupted) std::fprintf(stderr, "[uavm]: interrupted\n");
+  if (g_interrupted && !o.embedded) std::fprintf(stderr, "[uavm]: interrupted\n");
   if (server) server->Stop();
   const SimSummary r = sim->Summary();
   const std::string json = r.Json(sim->world().name, o.mission.mode, o.mission.seed);
@@ -203,7 +204,7 @@ int RunSim(SimOptions o, SimResult* result = nullptr) {
     for (const auto& l : host.log()) log << l << "\n";
     if (!log) return BadInput("cannot write into " + o.report);
   }
-  if (!o.quiet || !result) std::printf("%s\n", json.c_str());
+  if (!o.embedded && (!o.quiet || !result)) std::printf("%s\n", json.c_str());
   if (result) {
     result->summary = r;
     result->json = json;
@@ -334,6 +335,7 @@ int ReplCommand(int argc, char** argv) {
   o.attach_socket = true;
   o.listen.unix_path = std::string(dir) + "/engine.sock";
   o.quiet = true;
+  o.embedded = true;
   std::atomic<int> engine_rc{-1};
   std::thread engine([&] { engine_rc = RunSim(o, nullptr); });
   // The engine creates the socket once the world and the mission loaded.

@@ -39,6 +39,8 @@
 ---@field altitude number
 ---@field inside boolean
 ---@field lidar_mode "stability"|"sensitivity"
+---@field scan uavm.Scan|nil     @the latest scan (UAV frame)
+---@field scan_pose uavm.Pose|nil @where it was taken
 
 ---@class uavm.LineOptions
 ---@field speed? number    @[m/s], default 0.5
@@ -113,3 +115,163 @@ function uavm.angle_diff(to, from) end
 ---@param opts? table
 ---@return uavm.WallFollower
 function uavm.WallFollower(opts) end
+
+-- Engine objects -----------------------------------------------------------------------
+
+---@class uavm.Scan
+local Scan = {}
+---@return integer
+function Scan:size() end
+---@param i integer 1-based beam
+---@return number range [m], math.huge = no return
+function Scan:range(i) end
+---@param i integer
+---@return number bearing [rad] in the UAV frame
+function Scan:bearing(i) end
+---@return number|nil range, number|nil bearing
+function Scan:nearest() end
+
+---@class uavm.LidarDetection
+---@field x1 number @edge 1 [m], world frame
+---@field y1 number
+---@field x2 number @edge 2
+---@field y2 number
+---@field x number  @centre
+---@field y number
+---@field z number
+---@field yaw number
+---@field width number
+---@field scan_z number
+---@field estimate_id integer @Alg. 3 link, -1 = none
+---@field apriori integer     @Alg. 4 a-priori window (1-based), 0 = none
+
+---@class uavm.LidarDetector
+local LidarDetector = {}
+---@param scan uavm.Scan
+---@param pose uavm.Pose
+---@param opts? {inside?: boolean, estimates?: uavm.Window[]}
+---@return uavm.LidarDetection[]|nil detections, string|nil reason
+function LidarDetector:detect(scan, pose, opts) end
+---@return integer
+function LidarDetector:candidates() end
+
+---@class uavm.DepthDetection
+---@field x number
+---@field y number
+---@field z number
+---@field nx number
+---@field ny number
+---@field nz number
+---@field width number
+---@field height number
+---@field distance number
+---@field valid {top: boolean, left: boolean, right: boolean, bottom: boolean}
+
+---@class uavm.DepthDetector
+local DepthDetector = {}
+---@param image {width: integer, height: integer, depth: number[]}
+---@param intrinsics {fx: number, fy: number, cx: number, cy: number}
+---@param pose uavm.Pose
+---@return uavm.DepthDetection[]|nil detections, string|nil reason
+function DepthDetector:detect(image, intrinsics, pose) end
+
+---@class uavm.WindowEstimator
+local WindowEstimator = {}
+---@param detections (uavm.LidarDetection|uavm.DepthDetection)[]
+function WindowEstimator:add(detections) end
+---@param uav uavm.Point
+---@param t number [s]
+function WindowEstimator:step(uav, t) end
+---@return uavm.Window[]
+function WindowEstimator:estimates() end
+---@return uavm.Window|nil
+function WindowEstimator:best() end
+
+---@class uavm.AltitudeFilter
+local AltitudeFilter = {}
+---@param lower number|nil [m]
+---@param upper? number|nil [m]
+---@param roll? number [rad]
+---@param pitch? number [rad]
+---@return number|nil altitude
+function AltitudeFilter:update(lower, upper, roll, pitch) end
+---@param inside boolean
+function AltitudeFilter:set_inside(inside) end
+---@return number|nil
+function AltitudeFilter:output() end
+
+---@param opts {ranges: number[], angle_min: number, angle_increment: number, range_min?: number, range_max?: number}
+---@return uavm.Scan
+function uavm.Scan(opts) end
+---@param opts? table LidarDetectorParams keys and apriori = {{width, height, altitude}}
+---@return uavm.LidarDetector
+function uavm.LidarDetector(opts) end
+---@param opts? table DepthDetectorParams keys
+---@return uavm.DepthDetector
+function uavm.DepthDetector(opts) end
+---@param opts? table mode, apriori and WindowEstimatorParams keys
+---@return uavm.WindowEstimator
+function uavm.WindowEstimator(opts) end
+---@param opts? table AltitudeFilterParams keys
+---@return uavm.AltitudeFilter
+function uavm.AltitudeFilter(opts) end
+---@param from uavm.Pose
+---@param to uavm.Point
+---@param opts? uavm.LineOptions
+---@return {dt: number, [integer]: {x: number, y: number, z: number, heading: number}}
+function uavm.line(from, to, opts) end
+
+-- uavm.Sim (stock lua5.4 only) ----------------------------------------------------------
+
+---@class uavm.Summary
+---@field success boolean
+---@field finished boolean
+---@field message string
+---@field collisions integer
+---@field min_clearance_m number
+---@field sim_time_s number
+---@field wall_time_s number
+---@field real_time_factor number
+---@field windows_entered integer
+---@field mission_errors integer
+---@field commands_refused integer
+---@field trajectories_cut integer
+---@field window_errors {window: string, state: string, estimate_id: integer, position_m: number, yaw_rad: number, width_m: number, height_m: number}[]
+
+---@class uavm.Sim
+local Sim = {}
+---@return boolean running
+function Sim:tick() end
+---@return uavm.Summary
+function Sim:run() end
+---@return uavm.Summary
+function Sim:summary() end
+---@return uavm.Pose
+function Sim:truth() end
+---@return number
+function Sim:time() end
+---@return boolean
+function Sim:done() end
+---@return {name: string, state: string, x: number, y: number, z: number, yaw: number, width: number, height: number}[]
+function Sim:windows() end
+---@return uavm.Window[]
+function Sim:estimates() end
+---@param sensor "lidar"|"depth"
+---@param seconds number
+function Sim:sensor_fault(sensor, seconds) end
+
+---@param opts {world: string, mission: string, seed?: integer, mode?: string, time_limit?: number, params?: table, bumper?: boolean}
+---@return uavm.Sim
+function uavm.Sim(opts) end
+
+-- The simulator's test API (missions flown in the simulator) ----------------------------
+
+---@class uavm.SimTestApi
+sim = {}
+---@return uavm.Pose
+function sim.truth() end
+---@return number
+function sim.time() end
+---@param sensor "lidar"|"depth"
+---@param seconds number
+function sim.sensor_fault(sensor, seconds) end

@@ -37,7 +37,7 @@ if(UAVM_BUILD_TESTS)
   endif()
 
   add_executable(uavm_bindings_tests bindings/mission_host_test.cc bindings/repl_test.cc)
-  target_link_libraries(uavm_bindings_tests PRIVATE uavm_lua GTest::gtest GTest::gtest_main)
+  target_link_libraries(uavm_bindings_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_bindings_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(uavm_sim_tests
@@ -46,7 +46,7 @@ if(UAVM_BUILD_TESTS)
     sim/sim_flight_test.cc
     sim/sim_estimation_test.cc
   )
-  target_link_libraries(uavm_sim_tests PRIVATE uavm_sim uavm_test_support GTest::gtest GTest::gtest_main)
+  target_link_libraries(uavm_sim_tests PRIVATE uavm_sim uavm_test_support PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_sim_tests DISCOVERY_TIMEOUT 60)
 
   # Scripted test missions through `uavm sim`, checked on its JSON summary.
@@ -122,6 +122,8 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(memory_bomb_stopped
     ARGS ${MISSIONS}/memory_bomb.lua --world ${WORLDS}/desert_hut.lua --time-limit 4 --lua-memory-mb 16 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=50 -DMAX_WALL_S=30)
+  add_test(NAME uavm_attach_repl COMMAND ${MISSIONS}/attach_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(uavm_attach_repl PROPERTIES PASS_REGULAR_EXPRESSION "attach ok" TIMEOUT 120)
   add_test(NAME uavm_bad_input_exit_code
            COMMAND uavm sim ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/no_such_world.lua)
   set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
@@ -131,6 +133,12 @@ if(UAVM_BUILD_TESTS)
     add_test(NAME lua_require_uavm COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/require_uavm.lua)
     set_tests_properties(lua_require_uavm PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
                          PASS_REGULAR_EXPRESSION "uavm [0-9.]+ ok")
+    add_test(NAME lua_engine_objects COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/engine_objects.lua)
+    set_tests_properties(lua_engine_objects PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
+                         PASS_REGULAR_EXPRESSION "engine objects ok")
+    add_test(NAME lua_sim COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/sim.lua ${PROJECT_SOURCE_DIR})
+    set_tests_properties(lua_sim PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
+                         PASS_REGULAR_EXPRESSION "sim ok")
   endif()
 
   add_test(NAME demo_synthetic_approach COMMAND uavm-demo --quiet)
@@ -147,7 +155,7 @@ if(UAVM_BUILD_BENCHMARKS)
   target_link_libraries(uavm_engine_bench PRIVATE uavm_engine uavm_synthetic uavm_test_support
                         benchmark::benchmark)
   add_executable(uavm_lua_bench bench/lua_bench.cc)
-  target_link_libraries(uavm_lua_bench PRIVATE uavm_lua uavm_test_support benchmark::benchmark)
+  target_link_libraries(uavm_lua_bench PRIVATE uavm_lua uavm_test_support PkgConfig::LUA benchmark::benchmark)
   add_executable(uavm_sim_bench bench/sim_bench.cc)
-  target_link_libraries(uavm_sim_bench PRIVATE uavm_sim uavm_test_support benchmark::benchmark)
+  target_link_libraries(uavm_sim_bench PRIVATE uavm_sim uavm_test_support PkgConfig::LUA benchmark::benchmark)
 endif()

@@ -1,6 +1,4 @@
 # The built-in simulator: worlds (Lua files), UAV dynamics, sensor models, collisions.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 add_library(uavm_sim STATIC
   world.cc
   world_loader.cc
@@ -10,4 +8,5 @@ add_library(uavm_sim STATIC
   uav_model.cc
   simulator.cc
 )
-target_link_libraries(uavm_sim PUBLIC uavm_engine PRIVATE PkgConfig::LUA)
+target_link_libraries(uavm_sim PUBLIC uavm_engine PRIVATE uavm_lua_headers)
+set_target_properties(uavm_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,680 @@
+// lua_engine_objects.cc — Scan, detectors, estimator, altitude filter and lines in Lua.
+#include "bindings/lua_engine_objects.h"
+
+#include <lua5.4/lua.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "engine/estimation/altitude_filter.h"
+#include "engine/estimation/window_estimator.h"
+#include "engine/perception/depth_window_detector.h"
+#include "engine/perception/lidar_window_detector.h"
+#include "engine/planning/trajectory.h"
+
+namespace uavm::lua {
+
+namespace {
+
+// --- options tables -------------------------------------------------------------------
+
+struct Opt {
+  const char* name;
+  enum Type { kNumber, kInteger, kBoolean } type;
+  void* target;
+};
+Opt Num(const char* n, double* p) { return {n, Opt::kNumber, p}; }
+Opt Int(const char* n, int* p) { return {n, Opt::kInteger, p}; }
+Opt Bool(const char* n, bool* p) { return {n, Opt::kBoolean, p}; }
+
+// Reads the options table at `arg` (absent = defaults) into `opts`; `extra` names keys the
+// caller reads itself. Any other key is refused, listing the known ones.
+void ReadOptions(lua_State* L, int arg, const std::vector<Opt>& opts, const std::vector<const char*>& extra = {}) {
+  if (lua_isnoneornil(L, arg)) return;
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_pushnil(L);
+  while (lua_next(L, arg)) {
+    if (lua_type(L, -2) != LUA_TSTRING) luaL_argerror(L, arg, "option names must be strings");
+    const char* key = lua_tostring(L, -2);
+    bool known = false;
+    for (const char* e : extra) known = known || std::strcmp(e, key) == 0;
+    for (const Opt& o : opts) {
+      if (std::strcmp(o.name, key) != 0) continue;
+      known = true;
+      if (o.type == Opt::kBoolean) {
+        if (!lua_isboolean(L, -1)) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s' must be a boolean, got %s", key, luaL_typename(L, -1)));
+        *static_cast<bool*>(o.target) = lua_toboolean(L, -1);
+      } else if (o.type == Opt::kInteger) {
+        if (!lua_isinteger(L, -1)) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s' must be an integer, got %s", key, luaL_typename(L, -1)));
+        *static_cast<int*>(o.target) = static_cast<int>(lua_tointeger(L, -1));
+      } else {
+        if (lua_type(L, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, -1)))
+          luaL_argerror(L, arg, lua_pushfstring(L, "option '%s' must be a finite number, got %s", key, luaL_typename(L, -1)));
+        *static_cast<double*>(o.target) = lua_tonumber(L, -1);
+      }
+    }
+    if (!known) {
+      std::string names;
+      for (const Opt& o : opts) names += (names.empty() ? "" : ", ") + std::string(o.name);
+      for (const char* e : extra) names += (names.empty() ? "" : ", ") + std::string(e);
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (%s)", key, names.c_str()));
+    }
+    lua_pop(L, 1);
+  }
+}
+
+double NumberField(lua_State* L, int idx, const char* key, int arg, std::optional<double> def = std::nullopt) {
+  lua_getfield(L, idx, key);
+  double v = 0;
+  if (lua_isnil(L, -1) && def) {
+    v = *def;
+  } else if (lua_type(L, -1) != LUA_TNUMBER) {
+    luaL_argerror(L, arg, lua_pushfstring(L, "field '%s' must be a number, got %s", key, luaL_typename(L, -1)));
+  } else {
+    v = lua_tonumber(L, -1);
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
+Pose PoseArg(lua_State* L, int arg) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  Pose p;
+  p.position = {NumberField(L, arg, "x", arg), NumberField(L, arg, "y", arg), NumberField(L, arg, "z", arg)};
+  p.yaw = NumberField(L, arg, "yaw", arg, 0.0);
+  p.roll = NumberField(L, arg, "roll", arg, 0.0);
+  p.pitch = NumberField(L, arg, "pitch", arg, 0.0);
+  return p;
+}
+
+// {{width =, height =, altitude =}, ...} in the options table at `arg`.
+std::vector<AprioriWindow> AprioriField(lua_State* L, int arg) {
+  std::vector<AprioriWindow> out;
+  if (lua_isnoneornil(L, arg)) return out;
+  if (lua_getfield(L, arg, "apriori") == LUA_TTABLE) {
+    const int t = lua_gettop(L);
+    for (lua_Integer i = 1; lua_rawgeti(L, t, i) == LUA_TTABLE; ++i) {
+      const int w = lua_gettop(L);
+      out.push_back({NumberField(L, w, "width", arg), NumberField(L, w, "height", arg), NumberField(L, w, "altitude", arg)});
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+  } else if (!lua_isnil(L, -1)) {
+    luaL_argerror(L, arg, "option 'apriori' must be a list of {width, height, altitude}");
+  }
+  lua_pop(L, 1);
+  return out;
+}
+
+template <typename T>
+T* NewObject(lua_State* L, const char* meta) {
+  void* mem = lua_newuserdatauv(L, sizeof(T), 0);
+  T* obj = new (mem) T();
+  luaL_setmetatable(L, meta);
+  return obj;
+}
+
+template <typename T>
+int Gc(lua_State* L) {
+  static_cast<T*>(lua_touserdata(L, 1))->~T();
+  return 0;
+}
+
+void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,
+                 lua_CFunction len = nullptr) {
+  if (!luaL_newmetatable(L, meta)) {
+    lua_pop(L, 1);
+    return;
+  }
+  lua_newtable(L);  // (luaL_newlib needs an array, not a pointer)
+  luaL_setfuncs(L, methods, 0);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pushcfunction(L, tostring);
+  lua_setfield(L, -2, "__tostring");
+  if (len) {
+    lua_pushcfunction(L, len);
+    lua_setfield(L, -2, "__len");
+  }
+  lua_pop(L, 1);
+}
+
+void SetNumber(lua_State* L, int t, const char* key, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, t, key);
+}
+
+// --- Scan -----------------------------------------------------------------------------
+
+constexpr const char* kScanMeta = "uavm.Scan";
+
+int NewScanL(lua_State* L) {
+  luaL_checktype(L, 1, LUA_TTABLE);
+  LaserScan s;
+  ReadOptions(L, 1, {Num("angle_min", &s.angle_min), Num("angle_increment", &s.angle_increment),
+                     Num("range_min", &s.range_min), Num("range_max", &s.range_max)},
+              {"ranges"});
+  if (lua_getfield(L, 1, "ranges") != LUA_TTABLE) return luaL_argerror(L, 1, "field 'ranges' must be a list of numbers");
+  const lua_Integer n = luaL_len(L, -1);
+  if (n < 1) return luaL_argerror(L, 1, "field 'ranges' is empty");
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, -1, i);
+    if (lua_type(L, -1) != LUA_TNUMBER)
+      return luaL_argerror(L, 1, lua_pushfstring(L, "ranges[%d] must be a number (math.huge for no return)", static_cast<int>(i)));
+    s.ranges.push_back(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  if (!(s.angle_increment > 0)) return luaL_argerror(L, 1, "field 'angle_increment' must be > 0");
+  *NewObject<LaserScan>(L, kScanMeta) = std::move(s);
+  return 1;
+}
+
+const LaserScan& CheckScan(lua_State* L, int arg) { return *static_cast<LaserScan*>(luaL_checkudata(L, arg, kScanMeta)); }
+
+int BeamArg(lua_State* L, const LaserScan& s) {
+  const lua_Integer i = luaL_checkinteger(L, 2);
+  luaL_argcheck(L, i >= 1 && i <= static_cast<lua_Integer>(s.ranges.size()), 2, "beam index out of range");
+  return static_cast<int>(i - 1);
+}
+
+int ScanSizeL(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(CheckScan(L, 1).ranges.size()));
+  return 1;
+}
+int ScanRangeL(lua_State* L) {
+  const LaserScan& s = CheckScan(L, 1);
+  lua_pushnumber(L, s.ranges[BeamArg(L, s)]);
+  return 1;
+}
+int ScanBearingL(lua_State* L) {
+  const LaserScan& s = CheckScan(L, 1);
+  lua_pushnumber(L, s.angle_min + s.angle_increment * BeamArg(L, s));
+  return 1;
+}
+// scan:nearest() -> range, bearing of the closest return (nil when none)
+int ScanNearestL(lua_State* L) {
+  const LaserScan& s = CheckScan(L, 1);
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(s.ranges.size()); ++i) {
+    const double r = s.ranges[i];
+    if (std::isfinite(r) && r >= s.range_min && r <= s.range_max && (best < 0 || r < s.ranges[best])) best = i;
+  }
+  if (best < 0) return 0;
+  lua_pushnumber(L, s.ranges[best]);
+  lua_pushnumber(L, s.angle_min + s.angle_increment * best);
+  return 2;
+}
+int ScanToStringL(lua_State* L) {
+  const LaserScan& s = CheckScan(L, 1);
+  lua_pushfstring(L, "uavm.Scan(%d beams, %f rad apart)", static_cast<int>(s.ranges.size()), s.angle_increment);
+  return 1;
+}
+
+// --- LidarDetector --------------------------------------------------------------------
+
+constexpr const char* kLidarMeta = "uavm.LidarDetector";
+
+struct LidarDetectorUd {
+  LidarWindowDetector detector;
+  std::vector<AprioriWindow> apriori;
+  std::vector<LidarWindowDetection> out;
+  std::vector<EstimateForLinking> estimates;
+};
+
+int NewLidarDetectorL(lua_State* L) {
+  LidarDetectorParams p;
+  ReadOptions(L, 1,
+              {Num("d_thr_sef", &p.d_thr_sef), Bool("sub_beam_edges", &p.sub_beam_edges), Num("d_thr_iepf", &p.d_thr_iepf),
+               Num("h_tol", &p.h_tol), Num("alpha", &p.alpha), Num("d_cor_max", &p.d_cor_max), Num("w_w_min", &p.w_w_min),
+               Num("w_w_max", &p.w_w_max), Num("f_max", &p.f_max), Num("d_beyond_outside", &p.d_beyond_outside),
+               Num("d_empty", &p.d_empty), Int("l_min", &p.l_min), Num("w_tol", &p.w_tol), Num("fov_min", &p.fov_min),
+               Num("f_min_finite", &p.f_min_finite), Num("d_duplicate", &p.d_duplicate),
+               Num("alignment_weight", &p.alignment_weight), Num("max_misalignment", &p.max_misalignment),
+               Num("max_edge_spacing", &p.max_edge_spacing)},
+              {"apriori"});
+  std::vector<AprioriWindow> apriori = AprioriField(L, 1);
+  LidarDetectorUd* d = NewObject<LidarDetectorUd>(L, kLidarMeta);
+  d->detector = LidarWindowDetector(p);
+  d->apriori = std::move(apriori);
+  return 1;
+}
+
+LidarDetectorUd* CheckLidar(lua_State* L) { return static_cast<LidarDetectorUd*>(luaL_checkudata(L, 1, kLidarMeta)); }
+
+void PushLidarDetection(lua_State* L, const LidarWindowDetection& d) {
+  lua_createtable(L, 0, 12);
+  const int t = lua_gettop(L);
+  const LidarMeasurement m = d.Measurement();
+  SetNumber(L, t, "x1", d.e1.x());
+  SetNumber(L, t, "y1", d.e1.y());
+  SetNumber(L, t, "x2", d.e2.x());
+  SetNumber(L, t, "y2", d.e2.y());
+  SetNumber(L, t, "x", m.cx);
+  SetNumber(L, t, "y", m.cy);
+  SetNumber(L, t, "z", d.z);
+  SetNumber(L, t, "yaw", m.phi);
+  SetNumber(L, t, "width", m.w);
+  SetNumber(L, t, "scan_z", d.scan_z);
+  lua_pushinteger(L, d.estimate_id);
+  lua_setfield(L, t, "estimate_id");
+  lua_pushinteger(L, d.apriori_index + 1);  // Lua index into apriori, 0 = none
+  lua_setfield(L, t, "apriori");
+  SetNumber(L, t, "edge_var1", d.edge_var1);
+  SetNumber(L, t, "edge_var2", d.edge_var2);
+}
+
+// detector:detect(scan, pose [, {inside = false, estimates = ctx.windows}]) -> list
+// With estimates, pairs are linked to them (Alg. 3); with a-priori windows, found
+// standalone (Alg. 4); both when both are given.
+int LidarDetectL(lua_State* L) {
+  LidarDetectorUd* d = CheckLidar(L);
+  const LaserScan& scan = CheckScan(L, 2);
+  LidarScanContext ctx;
+  ctx.uav = PoseArg(L, 3);
+  ReadOptions(L, 4, {Bool("inside", &ctx.inside)}, {"estimates"});
+  d->estimates.clear();
+  if (!lua_isnoneornil(L, 4) && lua_getfield(L, 4, "estimates") == LUA_TTABLE) {
+    const int t = lua_gettop(L);
+    for (lua_Integer i = 1; lua_rawgeti(L, t, i) == LUA_TTABLE; ++i) {
+      const int w = lua_gettop(L);
+      EstimateForLinking e;
+      e.id = static_cast<int>(NumberField(L, w, "id", 4));
+      e.geometry.center = {NumberField(L, w, "x", 4), NumberField(L, w, "y", 4), NumberField(L, w, "z", 4)};
+      e.geometry.yaw = NumberField(L, w, "yaw", 4);
+      e.geometry.width = NumberField(L, w, "width", 4);
+      e.geometry.height = NumberField(L, w, "height", 4);
+      d->estimates.push_back(e);
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 2);
+  }
+  d->out.clear();
+  if (!d->detector.ProcessScan(scan)) {
+    lua_pushnil(L);
+    lua_pushstring(L, ToString(d->detector.stats().last_rejection));
+    return 2;
+  }
+  if (!d->estimates.empty()) d->detector.LinkToEstimates(d->estimates, ctx, &d->out);
+  if (!d->apriori.empty()) d->detector.DetectStandalone(d->apriori, ctx, &d->out);
+  lua_createtable(L, static_cast<int>(d->out.size()), 0);
+  for (std::size_t i = 0; i < d->out.size(); ++i) {
+    PushLidarDetection(L, d->out[i]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  return 1;
+}
+
+// detector:candidates() -> number of edge candidates in the last scan
+int LidarCandidatesL(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(CheckLidar(L)->detector.candidates().size()));
+  return 1;
+}
+
+int LidarToStringL(lua_State* L) {
+  LidarDetectorUd* d = CheckLidar(L);
+  lua_pushfstring(L, "uavm.LidarDetector(%d a-priori windows, %d scans)", static_cast<int>(d->apriori.size()),
+                  static_cast<int>(d->detector.stats().scans));
+  return 1;
+}
+
+// --- DepthDetector --------------------------------------------------------------------
+
+constexpr const char* kDepthMeta = "uavm.DepthDetector";
+
+struct DepthDetectorUd {
+  DepthWindowDetector detector;
+  DepthImage image;
+  std::vector<DepthWindowDetection> out;
+};
+
+int NewDepthDetectorL(lua_State* L) {
+  DepthDetectorParams p;
+  ReadOptions(L, 1,
+              {Int("working_width", &p.working_width), Num("min_depth", &p.min_depth), Num("max_depth", &p.max_depth),
+               Num("continuity_abs", &p.continuity_abs), Num("continuity_rel", &p.continuity_rel),
+               Int("min_surface_pixels", &p.min_surface_pixels), Num("coplanar_tol", &p.coplanar_tol),
+               Int("min_hole_pixels", &p.min_hole_pixels), Int("frame_ring", &p.frame_ring),
+               Num("max_plane_rms", &p.max_plane_rms), Num("max_plane_rms_quadratic", &p.max_plane_rms_quadratic),
+               Num("behind_margin", &p.behind_margin), Num("min_behind_fraction", &p.min_behind_fraction),
+               Num("min_fill", &p.min_fill), Num("min_size", &p.min_size), Int("max_invalid_edges", &p.max_invalid_edges),
+               Num("apriori_tol", &p.apriori_tol), Int("max_detections", &p.max_detections)});
+  NewObject<DepthDetectorUd>(L, kDepthMeta)->detector = DepthWindowDetector(p);
+  return 1;
+}
+
+DepthDetectorUd* CheckDepth(lua_State* L) { return static_cast<DepthDetectorUd*>(luaL_checkudata(L, 1, kDepthMeta)); }
+
+// detector:detect({width, height, depth = {row-major metres, 0 = no data}},
+//                 {fx, fy, cx, cy}, pose) -> list of {x, y, z, nx, ny, nz, width, height, distance, valid = {...}}
+int DepthDetectL(lua_State* L) {
+  DepthDetectorUd* d = CheckDepth(L);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  const double w = NumberField(L, 2, "width", 2), h = NumberField(L, 2, "height", 2);
+  luaL_argcheck(L, w >= 1 && h >= 1 && w == std::floor(w) && h == std::floor(h), 2, "width and height must be whole numbers >= 1");
+  d->image.width = static_cast<int>(w);
+  d->image.height = static_cast<int>(h);
+  if (lua_getfield(L, 2, "depth") != LUA_TTABLE) return luaL_argerror(L, 2, "field 'depth' must be a list of numbers");
+  const lua_Integer n = luaL_len(L, -1);
+  if (n != static_cast<lua_Integer>(w * h))
+    return luaL_argerror(L, 2, lua_pushfstring(L, "depth has %d values, width * height is %d", static_cast<int>(n), static_cast<int>(w * h)));
+  d->image.depth.resize(static_cast<std::size_t>(n));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, -1, i);
+    d->image.depth[static_cast<std::size_t>(i - 1)] = static_cast<float>(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  luaL_checktype(L, 3, LUA_TTABLE);
+  CameraIntrinsics k;
+  k.fx = NumberField(L, 3, "fx", 3);
+  k.fy = NumberField(L, 3, "fy", 3);
+  k.cx = NumberField(L, 3, "cx", 3);
+  k.cy = NumberField(L, 3, "cy", 3);
+  const CameraPose camera = CameraPose::FromUav(PoseArg(L, 4));
+  if (!d->detector.Detect(d->image, k, camera, &d->out)) {
+    lua_pushnil(L);
+    lua_pushstring(L, "frame refused");
+    return 2;
+  }
+  lua_createtable(L, static_cast<int>(d->out.size()), 0);
+  for (std::size_t i = 0; i < d->out.size(); ++i) {
+    const DepthWindowDetection& det = d->out[i];
+    lua_createtable(L, 0, 10);
+    const int t = lua_gettop(L);
+    SetNumber(L, t, "x", det.center.x());
+    SetNumber(L, t, "y", det.center.y());
+    SetNumber(L, t, "z", det.center.z());
+    SetNumber(L, t, "nx", det.normal.x());
+    SetNumber(L, t, "ny", det.normal.y());
+    SetNumber(L, t, "nz", det.normal.z());
+    SetNumber(L, t, "width", det.width);
+    SetNumber(L, t, "height", det.height);
+    SetNumber(L, t, "distance", det.distance);
+    lua_createtable(L, 0, 4);
+    for (const auto& [name, v] : {std::pair<const char*, bool>{"top", det.valid.top}, {"left", det.valid.left},
+                                  {"right", det.valid.right}, {"bottom", det.valid.bottom}}) {
+      lua_pushboolean(L, v);
+      lua_setfield(L, -2, name);
+    }
+    lua_setfield(L, t, "valid");
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  return 1;
+}
+
+int DepthToStringL(lua_State* L) {
+  CheckDepth(L);
+  lua_pushliteral(L, "uavm.DepthDetector");
+  return 1;
+}
+
+// --- WindowEstimator ------------------------------------------------------------------
+
+constexpr const char* kEstimatorMeta = "uavm.WindowEstimator";
+
+struct EstimatorUd {
+  std::optional<WindowEstimator> estimator;
+};
+
+int NewWindowEstimatorL(lua_State* L) {
+  WindowEstimatorParams p;
+  ReadOptions(L, 1,
+              {Num("rate_hz", &p.rate_hz), Bool("lidar_quantisation", &p.lidar_quantisation), Num("w_min", &p.w_min),
+               Num("w_max", &p.w_max), Num("h_min", &p.h_min), Num("h_max", &p.h_max), Num("v_max", &p.v_max),
+               Num("d_depth_thr", &p.d_depth_thr), Num("d_lidar_thr", &p.d_lidar_thr), Num("z_lidar_thr", &p.z_lidar_thr),
+               Num("apriori_size_tol", &p.apriori_size_tol), Num("apriori_altitude_tol", &p.apriori_altitude_tol),
+               Int("k_safe", &p.k_safe), Num("sigma2_max_safe", &p.sigma2_max_safe), Int("n_lost_max", &p.n_lost_max),
+               Num("sigma2_max_best", &p.sigma2_max_best), Int("n_min", &p.n_min), Int("max_estimates", &p.max_estimates),
+               Int("max_queued", &p.max_queued)},
+              {"mode", "apriori"});
+  EstimationMode mode = EstimationMode::kLidarApriori;
+  if (!lua_isnoneornil(L, 1) && lua_getfield(L, 1, "mode") != LUA_TNIL) {
+    const char* name = lua_tostring(L, -1);
+    const auto m = name ? ParseEstimationMode(name) : std::nullopt;
+    if (!m) return luaL_argerror(L, 1, "option 'mode' must be \"realsense+lidar\", \"realsense+lidar+apriori\" or \"lidar+apriori\"");
+    mode = *m;
+    lua_pop(L, 1);
+  }
+  std::vector<AprioriWindow> apriori = AprioriField(L, 1);
+  NewObject<EstimatorUd>(L, kEstimatorMeta)->estimator.emplace(mode, p, std::move(apriori));
+  return 1;
+}
+
+WindowEstimator& CheckEstimator(lua_State* L) {
+  return *static_cast<EstimatorUd*>(luaL_checkudata(L, 1, kEstimatorMeta))->estimator;
+}
+
+// estimator:add(detections): LiDAR detections from LidarDetector:detect (x1, y1, x2, y2,
+// z, scan_z, ...) or depth detections from DepthDetector:detect (nx, ny, nz, valid, ...).
+int EstimatorAddL(lua_State* L) {
+  WindowEstimator& e = CheckEstimator(L);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  for (lua_Integer i = 1; lua_rawgeti(L, 2, i) == LUA_TTABLE; ++i) {
+    const int t = lua_gettop(L);
+    if (lua_getfield(L, t, "x1") != LUA_TNIL) {
+      lua_pop(L, 1);
+      LidarWindowDetection d;
+      d.e1 = {NumberField(L, t, "x1", 2), NumberField(L, t, "y1", 2)};
+      d.e2 = {NumberField(L, t, "x2", 2), NumberField(L, t, "y2", 2)};
+      d.z = NumberField(L, t, "z", 2);
+      d.scan_z = NumberField(L, t, "scan_z", 2, d.z);
+      d.estimate_id = static_cast<int>(NumberField(L, t, "estimate_id", 2, -1.0));
+      d.apriori_index = static_cast<int>(NumberField(L, t, "apriori", 2, 0.0)) - 1;
+      d.edge_var1 = NumberField(L, t, "edge_var1", 2, 0.0);
+      d.edge_var2 = NumberField(L, t, "edge_var2", 2, 0.0);
+      e.AddLidarDetection(d);
+    } else {
+      lua_pop(L, 1);
+      DepthWindowDetection d;
+      d.center = {NumberField(L, t, "x", 2), NumberField(L, t, "y", 2), NumberField(L, t, "z", 2)};
+      d.normal = Eigen::Vector3d(NumberField(L, t, "nx", 2), NumberField(L, t, "ny", 2), NumberField(L, t, "nz", 2)).normalized();
+      d.width = NumberField(L, t, "width", 2);
+      d.height = NumberField(L, t, "height", 2);
+      d.distance = NumberField(L, t, "distance", 2, 0.0);
+      if (lua_getfield(L, t, "valid") == LUA_TTABLE) {
+        const int v = lua_gettop(L);
+        auto flag = [&](const char* k) {
+          lua_getfield(L, v, k);
+          const bool b = lua_toboolean(L, -1);
+          lua_pop(L, 1);
+          return b;
+        };
+        d.valid = {flag("top"), flag("left"), flag("right"), flag("bottom")};
+      } else {
+        d.valid = {true, true, true, true};
+      }
+      lua_pop(L, 1);
+      // Corners from the centre, normal and size (the estimator initialises from them).
+      const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d right = d.normal.cross(up).normalized();
+      const Eigen::Vector3d hw = 0.5 * d.width * right, hh = 0.5 * d.height * up;
+      d.corners = {d.center - hw + hh, d.center + hw + hh, d.center + hw - hh, d.center - hw - hh};
+      e.AddDepthDetection(d);
+    }
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  return 0;
+}
+
+// estimator:step(uav_point, t)
+int EstimatorStepL(lua_State* L) {
+  WindowEstimator& e = CheckEstimator(L);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  const Eigen::Vector3d uav(NumberField(L, 2, "x", 2), NumberField(L, 2, "y", 2), NumberField(L, 2, "z", 2));
+  e.Step(uav, luaL_checknumber(L, 3));
+  return 0;
+}
+
+int EstimatorEstimatesL(lua_State* L) {
+  const WindowEstimator& e = CheckEstimator(L);
+  lua_createtable(L, static_cast<int>(e.estimates().size()), 0);
+  for (std::size_t i = 0; i < e.estimates().size(); ++i) {
+    lua_newtable(L);
+    SetEstimateFields(L, lua_gettop(L), e.estimates()[i]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  return 1;
+}
+
+int EstimatorBestL(lua_State* L) {
+  const WindowEstimate* b = CheckEstimator(L).Best();
+  if (!b) return 0;
+  lua_newtable(L);
+  SetEstimateFields(L, lua_gettop(L), *b);
+  return 1;
+}
+
+int EstimatorToStringL(lua_State* L) {
+  const WindowEstimator& e = CheckEstimator(L);
+  lua_pushfstring(L, "uavm.WindowEstimator(%s, %d estimates)", ToString(e.mode()), static_cast<int>(e.estimates().size()));
+  return 1;
+}
+
+// --- AltitudeFilter -------------------------------------------------------------------
+
+constexpr const char* kAltitudeMeta = "uavm.AltitudeFilter";
+
+int NewAltitudeFilterL(lua_State* L) {
+  AltitudeFilterParams p;
+  ReadOptions(L, 1,
+              {Int("k_edge", &p.k_edge), Num("delta_edge", &p.delta_edge), Int("k_stable", &p.k_stable),
+               Num("delta_stable", &p.delta_stable), Num("d_off_max", &p.d_off_max), Int("k_upper", &p.k_upper),
+               Num("delta_upper", &p.delta_upper), Num("room_height", &p.room_height),
+               Num("room_height_tol", &p.room_height_tol), Num("range_min", &p.range_min), Num("range_max", &p.range_max),
+               Num("max_tilt", &p.max_tilt)});
+  *NewObject<AltitudeFilter>(L, kAltitudeMeta) = AltitudeFilter(p);
+  return 1;
+}
+
+AltitudeFilter& CheckAltitude(lua_State* L) { return *static_cast<AltitudeFilter*>(luaL_checkudata(L, 1, kAltitudeMeta)); }
+
+// filter:update(lower, upper [, roll, pitch]) -> altitude (nil before the first reading)
+int AltitudeUpdateL(lua_State* L) {
+  AltitudeFilter& f = CheckAltitude(L);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double lower = lua_isnil(L, 2) ? nan : luaL_checknumber(L, 2);
+  const double upper = lua_isnoneornil(L, 3) ? nan : luaL_checknumber(L, 3);
+  const double out = f.Update(lower, upper, luaL_optnumber(L, 4, 0.0), luaL_optnumber(L, 5, 0.0));
+  if (std::isnan(out)) return 0;
+  lua_pushnumber(L, out);
+  return 1;
+}
+
+int AltitudeSetInsideL(lua_State* L) {
+  AltitudeFilter& f = CheckAltitude(L);
+  luaL_checktype(L, 2, LUA_TBOOLEAN);
+  f.SetInside(lua_toboolean(L, 2));
+  return 0;
+}
+
+int AltitudeOutputL(lua_State* L) {
+  const double out = CheckAltitude(L).output();
+  if (std::isnan(out)) return 0;
+  lua_pushnumber(L, out);
+  return 1;
+}
+
+int AltitudeToStringL(lua_State* L) {
+  const AltitudeFilter& f = CheckAltitude(L);
+  lua_pushfstring(L, "uavm.AltitudeFilter(%s, output %f m)", f.inside() ? "inside" : "outside", f.output());
+  return 1;
+}
+
+// --- line -----------------------------------------------------------------------------
+
+// uavm.line(from, to [, {speed, dt, heading, face, altitude}]) -> {dt = , {x, y, z, heading}, ...}
+int LineL(lua_State* L) {
+  const Pose from = PoseArg(L, 1);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  const Eigen::Vector3d to(NumberField(L, 2, "x", 2), NumberField(L, 2, "y", 2), NumberField(L, 2, "z", 2));
+  LineTrajectoryParams p;
+  double heading = from.yaw, altitude = 0;
+  bool has_altitude = false;
+  ReadOptions(L, 3, {Num("speed", &p.v_des), Num("dt", &p.dt), Num("heading", &heading), Num("altitude", &altitude)},
+              {"face"});
+  HeadingRule rule = HeadingRule::Fixed(heading);
+  if (!lua_isnoneornil(L, 3)) {
+    lua_getfield(L, 3, "altitude");
+    has_altitude = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (lua_getfield(L, 3, "face") == LUA_TTABLE) {
+      const int f = lua_gettop(L);
+      rule = HeadingRule::Facing({NumberField(L, f, "x", 3), NumberField(L, f, "y", 3)});
+    }
+    lua_pop(L, 1);
+  }
+  if (has_altitude) p.constant_altitude = altitude;
+  TrajectoryReference ref;
+  if (!SampleLineTrajectory(from.position, to, rule, p, &ref))
+    return luaL_error(L, "uavm.line: points, speed and dt must be finite, speed and dt > 0");
+  lua_createtable(L, ref.size, 1);
+  SetNumber(L, lua_gettop(L), "dt", ref.dt);
+  for (int i = 0; i < ref.size; ++i) {
+    lua_createtable(L, 0, 4);
+    const int t = lua_gettop(L);
+    SetNumber(L, t, "x", ref.points[i].x);
+    SetNumber(L, t, "y", ref.points[i].y);
+    SetNumber(L, t, "z", ref.points[i].z);
+    SetNumber(L, t, "heading", ref.points[i].heading);
+    lua_rawseti(L, -2, i + 1);
+  }
+  return 1;
+}
+
+}  // namespace
+
+void SetEstimateFields(lua_State* L, int w, const WindowEstimate& e) {
+  w = lua_absindex(L, w);
+  lua_pushinteger(L, e.id);
+  lua_setfield(L, w, "id");
+  SetNumber(L, w, "x", e.x[kCx]);
+  SetNumber(L, w, "y", e.x[kCy]);
+  SetNumber(L, w, "z", e.x[kCz]);
+  SetNumber(L, w, "yaw", e.x[kPhi]);
+  SetNumber(L, w, "width", e.x[kWidth]);
+  SetNumber(L, w, "height", e.x[kHeight]);
+  SetNumber(L, w, "var_x", e.P(kCx, kCx));
+  SetNumber(L, w, "var_y", e.P(kCy, kCy));
+  SetNumber(L, w, "updated", e.last_correction_time);
+  lua_pushinteger(L, e.detections);
+  lua_setfield(L, w, "detections");
+  lua_pushboolean(L, e.safe);
+  lua_setfield(L, w, "safe");
+}
+
+LaserScan* PushNewScan(lua_State* L) {
+  return NewObject<LaserScan>(L, kScanMeta);
+}
+
+void RegisterEngineObjects(lua_State* L) {
+  static const luaL_Reg scan[] = {{"size", ScanSizeL}, {"range", ScanRangeL}, {"bearing", ScanBearingL},
+                                  {"nearest", ScanNearestL}, {nullptr, nullptr}};
+  DefineClass(L, kScanMeta, scan, Gc<LaserScan>, ScanToStringL, ScanSizeL);
+  static const luaL_Reg lidar[] = {{"detect", LidarDetectL}, {"candidates", LidarCandidatesL}, {nullptr, nullptr}};
+  DefineClass(L, kLidarMeta, lidar, Gc<LidarDetectorUd>, LidarToStringL);
+  static const luaL_Reg depth[] = {{"detect", DepthDetectL}, {nullptr, nullptr}};
+  DefineClass(L, kDepthMeta, depth, Gc<DepthDetectorUd>, DepthToStringL);
+  static const luaL_Reg est[] = {{"add", EstimatorAddL}, {"step", EstimatorStepL}, {"estimates", EstimatorEstimatesL},
+                                 {"best", EstimatorBestL}, {nullptr, nullptr}};
+  DefineClass(L, kEstimatorMeta, est, Gc<EstimatorUd>, EstimatorToStringL);
+  static const luaL_Reg alt[] = {{"update", AltitudeUpdateL}, {"set_inside", AltitudeSetInsideL},
+                                 {"output", AltitudeOutputL}, {nullptr, nullptr}};
+  DefineClass(L, kAltitudeMeta, alt, Gc<AltitudeFilter>, AltitudeToStringL);
+  static const luaL_Reg fns[] = {{"Scan", NewScanL},
+                                 {"LidarDetector", NewLidarDetectorL},
+                                 {"DepthDetector", NewDepthDetectorL},
+                                 {"WindowEstimator", NewWindowEstimatorL},
+                                 {"AltitudeFilter", NewAltitudeFilterL},
+                                 {"line", LineL},
+                                 {nullptr, nullptr}};
+  luaL_setfuncs(L, fns, 0);
+}
+
+}  // namespace uavm::lua
