@@ -21,6 +21,7 @@ lua::MissionInput EngineLoop::Input(const TickInput& uav) const {
   in.altitude = uav.altitude;
   in.inside = inside_;
   in.lidar_mode = uav.lidar_mode;
+  in.dark_gaps = pipeline_.dark_gaps().pending();
   if (pipeline_.lidar().scan().size() > 0) {
     in.scan = &pipeline_.lidar().scan();
     in.scan_pose = scan_pose_;
@@ -33,8 +34,8 @@ bool EngineLoop::Start(const TickInput& uav, std::string* error) {
   return host_->Load(config_.params, Input(uav), error);
 }
 
-void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose) {
-  pipeline_.OnScan(scan, pose, inside_, std::nullopt);
+void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose, bool sensitivity) {
+  pipeline_.OnScan(scan, pose, inside_, std::nullopt, sensitivity);
   scan_pose_ = pose;
 }
 

@@ -55,8 +55,9 @@ class EngineLoop {
   // Loads the mission (init with the parameters). False with file:line when it cannot.
   bool Start(const TickInput& uav, std::string* error);
 
-  // Sensor data, in the UAV frame, with the pose it was taken at.
-  void OnScan(const LaserScan& scan, const Pose& pose);
+  // Sensor data, in the UAV frame, with the pose it was taken at. `sensitivity`: the
+  // LiDAR was in its indoor mode (sees black and through smoke).
+  void OnScan(const LaserScan& scan, const Pose& pose, bool sensitivity = false);
   void OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera);
 
   // One tick; the command to send (hover when the mission's command was refused).

@@ -220,6 +220,8 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   lua_setfield(L, ctx, "inside");
   lua_pushstring(L, in.lidar_mode);
   lua_setfield(L, ctx, "lidar_mode");
+  lua_pushinteger(L, in.dark_gaps);
+  lua_setfield(L, ctx, "dark_gaps");
   SubTable(L, ctx, "pose");
   const int pose = lua_gettop(L);
   SetNumber(L, pose, "x", in.pose.position.x());

@@ -30,6 +30,7 @@ struct MissionInput {
   double altitude = 0.0;
   bool inside = false;
   const char* lidar_mode = "stability";
+  int dark_gaps = 0;  // gaps refused as possibly covered, waiting for a look in the indoor mode
   // The latest validated scan (UAV frame) and the pose it was taken at, for the
   // scan-based planners (wall approach and following); null before the first scan.
   const PreparedScan* scan = nullptr;

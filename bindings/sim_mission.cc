@@ -132,7 +132,7 @@ bool SimMission::Tick() {
     s.Step();
     if (auto scan = s.TakeScan(); scan && s.time() >= lidar_silent_until_) {
       ApplyRplidarArrayConvention(scan->scan);
-      loop_->OnScan(scan->scan, scan->pose);
+      loop_->OnScan(scan->scan, scan->pose, scan->mode == sim::LidarMode::kSensitivity);
     }
     if (auto f = s.TakeDepthFrame(); f && s.time() >= depth_silent_until_)
       loop_->OnDepthFrame(f->image, f->intrinsics, f->camera);

@@ -39,6 +39,7 @@
 ---@field altitude number
 ---@field inside boolean
 ---@field lidar_mode "stability"|"sensitivity"
+---@field dark_gaps integer      @facade gaps waiting for a look in the indoor LiDAR mode
 ---@field scan uavm.Scan|nil     @the latest scan (UAV frame)
 ---@field scan_pose uavm.Pose|nil @where it was taken
 

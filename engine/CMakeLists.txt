@@ -5,6 +5,7 @@ add_library(uavm_engine STATIC
   perception/iterative_end_point_fit.cc
   perception/lidar_window_detector.cc
   perception/depth_window_detector.cc
+  perception/dark_gap_verifier.cc
   estimation/window_kalman_filter.cc
   estimation/window_estimator.cc
   estimation/median_filter.cc

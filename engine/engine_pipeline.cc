@@ -5,22 +5,30 @@ namespace uavm {
 
 EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori,
                                const EnginePipelineParams& params)
-    : lidar_(params.lidar), depth_(params.depth), estimator_(mode, params.estimator, std::move(apriori)) {
+    : lidar_(params.lidar),
+      depth_(params.depth),
+      estimator_(mode, params.estimator, std::move(apriori)),
+      dark_gaps_(params.dark_gaps) {
   lidar_dets_.reserve(32);
   depth_dets_.reserve(16);
   linkable_.reserve(static_cast<std::size_t>(std::max(1, params.estimator.max_estimates)));
 }
 
 void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside,
-                            std::optional<double> building_direction) {
+                            std::optional<double> building_direction, bool sees_black) {
   lidar_dets_.clear();
+  dark_gaps_.NextScan();
   if (!lidar_.ProcessScan(scan)) return;
   LidarScanContext ctx;
   ctx.uav = pose;
   ctx.inside = inside;
   ctx.building_direction = building_direction;
+  ctx.black_invisible = !sees_black;
+  ctx.verified_open = &dark_gaps_.verified_open();
   if (UsesApriori(estimator_.mode())) {
+    if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
+    dark_gaps_.AddCandidates(lidar_.dark_gaps());
   } else {
     linkable_.clear();
     for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/estimation/window_estimator.h"
+#include "engine/perception/dark_gap_verifier.h"
 #include "engine/perception/depth_window_detector.h"
 #include "engine/perception/lidar_window_detector.h"
 
@@ -19,6 +20,7 @@ struct EnginePipelineParams {
   LidarDetectorParams lidar;
   DepthDetectorParams depth;
   WindowEstimatorParams estimator;
+  DarkGapParams dark_gaps;
 };
 
 class EnginePipeline {
@@ -26,7 +28,11 @@ class EnginePipeline {
   EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori, const EnginePipelineParams& params = {});
 
   // A scan in the UAV frame (RPLIDAR convention already applied), taken at `pose`.
-  void OnScan(const LaserScan& scan, const Pose& pose, bool inside, std::optional<double> building_direction);
+  // `sees_black`: taken in the LiDAR's sensitivity (indoor) mode, which sees black covers
+  // and through smoke; outside, such scans look at the dark gaps of the stability-mode
+  // scans (DarkGapVerifier).
+  void OnScan(const LaserScan& scan, const Pose& pose, bool inside, std::optional<double> building_direction,
+              bool sees_black = false);
   // A depth frame; ignored in lidar+apriori mode.
   void OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera);
   // Steps the estimator when its period has elapsed; call every tick.
@@ -35,6 +41,7 @@ class EnginePipeline {
   const WindowEstimator& estimator() const { return estimator_; }
   WindowEstimator& estimator() { return estimator_; }
   const LidarWindowDetector& lidar() const { return lidar_; }
+  const DarkGapVerifier& dark_gaps() const { return dark_gaps_; }
   const DepthWindowDetector& depth() const { return depth_; }
   EstimationMode mode() const { return estimator_.mode(); }
   // Detections of the last scan / frame (for logging and reports).
@@ -45,6 +52,7 @@ class EnginePipeline {
   LidarWindowDetector lidar_;
   DepthWindowDetector depth_;
   WindowEstimator estimator_;
+  DarkGapVerifier dark_gaps_;
   std::vector<LidarWindowDetection> lidar_dets_;
   std::vector<DepthWindowDetection> depth_dets_;
   std::vector<EstimateForLinking> linkable_;

@@ -28,6 +28,13 @@ M.params = {
   phi_des = math.pi / 2,   -- [rad] facing the room
   v_wall = 0.5,            -- [m/s]
   max_time = 900.0,        -- [s]
+  -- Windows onto smoke look like black covers to the LiDAR's outdoor mode. While the
+  -- engine holds such dark gaps (ctx.dark_gaps), look at them in the indoor mode for
+  -- dark_look seconds, at most every dark_period seconds (the indoor mode is blind to
+  -- sunlit walls, so the search plan is not fed its scans meanwhile).
+  dark_check = true,
+  dark_look = 0.4,         -- [s] about five scans
+  dark_period = 2.0,       -- [s]
 }
 
 local P = {}
@@ -36,9 +43,30 @@ local start, window
 
 local states = {}
 
+-- A look at the dark gaps in the indoor mode; true while it lasts (the last reference
+-- keeps flying: the indoor mode's scans are no good for following a sunlit facade).
+local function looking(m, ctx, cmd)
+  if not P.dark_check then return false end
+  local d = m.data
+  if d.look_until then
+    if ctx.t < d.look_until then return true end
+    d.look_until, d.last_look = nil, ctx.t
+    cmd:lidar_mode("stability")
+    return true  -- this tick's scan is still an indoor one
+  end
+  if ctx.dark_gaps > 0 and ctx.t - (d.last_look or -math.huge) > P.dark_period then
+    d.look_until = ctx.t + P.dark_look
+    cmd:lidar_mode("sensitivity")
+    cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
+    return true
+  end
+  return ctx.lidar_mode ~= "stability"
+end
+
 states.search = {
   enter = function(m, ctx, cmd) cmd:lidar_mode("stability") end,
   tick = function(m, ctx, cmd)
+    if looking(m, ctx, cmd) then return end
     local b = ctx.best
     if b and b.safe then
       window = { x = b.x, y = b.y, z = b.z, yaw = b.yaw, width = b.width, height = b.height }

@@ -20,6 +20,7 @@ if(UAVM_BUILD_TESTS)
     engine/trajectory_test.cc
     engine/wall_following_test.cc
     engine/bumper_test.cc
+    engine/dark_gap_verifier_test.cc
     engine/real_scans_test.cc
     engine/bad_input_test.cc
     engine/docs_test.cc
@@ -96,6 +97,18 @@ if(UAVM_BUILD_TESTS)
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7
       CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
   endforeach()
+  # The smoke-filled top floor of the MBZIRC building with lidar+apriori: the open
+  # window looks like a black cover to the outdoor LiDAR mode until looked at indoors.
+  foreach(seed 1 2)
+    uavm_mission_test(smoke_floor_mbzirc_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed}
+           --param search_z=12.2 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
+  uavm_mission_test(smoke_room_university
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
+         --param d_des=1.0 --param d_off=0.4 --param search_z=1.3 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
   foreach(state approaching hover fly_through in_progress)
     uavm_mission_test(cancel_flythrough_in_${state}
       ARGS ${MISSIONS}/cancel_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --param cancel_in=${state} --quiet

@@ -163,6 +163,7 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
   const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
   const int m = static_cast<int>(candidates_.size());
   standalone_.clear();
+  dark_gaps_.clear();
   Eigen::Vector2d building_dir(0.0, 0.0);
   if (ctx.building_direction)
     building_dir = {std::cos(*ctx.building_direction), std::sin(*ctx.building_direction)};
@@ -188,8 +189,9 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
       // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
       if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
+      bool dark = false;
       if (!ctx.inside) {
-        if (double(gap.beams_finite) / gap.beams < params_.f_min_finite) continue;  // line 10
+        dark = ctx.black_invisible && double(gap.beams_finite) / gap.beams < params_.f_min_finite;  // line 10
         if (ctx.building_direction) {                                               // line 12
           const Eigen::Vector2d mid_body = 0.5 * (a.point + b.point);
           const double c = std::cos(ctx.uav.yaw), s = std::sin(ctx.uav.yaw);
@@ -214,6 +216,18 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
           misalignment = std::max(misalignment, std::abs(line.x() * e->wall_direction.y() - line.y() * e->wall_direction.x()));
       }
       if (misalignment > std::sin(params_.max_misalignment)) continue;
+      if (dark) {
+        bool verified = false;
+        if (ctx.verified_open) {
+          const Eigen::Vector2d c = 0.5 * (det.e1 + det.e2);
+          for (const Eigen::Vector3d& v : *ctx.verified_open)
+            verified = verified || ((c - v.head<2>()).norm() < params_.d_verified && std::abs(v.z() - det.z) < 0.5);
+        }
+        if (!verified) {
+          dark_gaps_.push_back(det);
+          continue;
+        }
+      }
       standalone_.push_back({det, match_err + params_.alignment_weight * misalignment});
     }
   }

@@ -58,6 +58,9 @@ struct LidarDetectorParams {
   // [m] edges whose beams fall further apart than this on their wall (far away or at
   // grazing incidence) are too coarse to place a window: such pairs are not reported.
   double max_edge_spacing = 0.2;
+  // [m] a dark gap whose centre is this close to one verified open is a window (the
+  // centres move with the edges' quantisation and the localisation's drift between scans).
+  double d_verified = 0.5;
 
   ScanLimits limits;
 };
@@ -69,6 +72,14 @@ struct LidarScanContext {
   // World-frame direction [rad] from the UAV towards the building, when known: pairs in
   // the opposite half-plane are skipped (Alg. 4, line 11).
   std::optional<double> building_direction;
+  // The scan cannot see black surfaces (the RPLIDAR's stability mode), so a gap without
+  // returns may be a black cover: outside, Alg. 4 line 10 (f_min_finite) refuses it.
+  // False for a scan that sees black (sensitivity mode): covers are then walls.
+  bool black_invisible = true;
+  // Centres (x, y [m, world], window altitude z [m]) of dark gaps that a scan seeing black
+  // found open (a window onto a smoke-filled room: see DarkGapVerifier). A dark gap at one
+  // of them (within d_verified, at that altitude) is reported as a window after all.
+  const std::vector<Eigen::Vector3d>* verified_open = nullptr;
 };
 
 // An existing estimate as Alg. 3 sees it.
@@ -101,6 +112,10 @@ class LidarWindowDetector {
   void DetectStandalone(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
                         std::vector<LidarWindowDetection>* out);
 
+  // Pairs of the last DetectStandalone that passed every test but f_min_finite (and were
+  // not verified open): black covers, or windows onto smoke the scan could not see through.
+  const std::vector<LidarWindowDetection>& dark_gaps() const { return dark_gaps_; }
+
   const std::vector<EdgeCandidate>& candidates() const { return candidates_; }
   const std::vector<ScanSegment>& segments() const { return leaves_; }
   const PreparedScan& scan() const { return scan_; }
@@ -130,6 +145,7 @@ class LidarWindowDetector {
     double score;
   };
   std::vector<Scored> standalone_;
+  std::vector<LidarWindowDetection> dark_gaps_;
   LidarDetectorStats stats_;
 };
 

@@ -1,0 +1,92 @@
+// dark_gap_verifier.cc — Dark gaps looked at through a sensitivity-mode scan.
+#include "engine/perception/dark_gap_verifier.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavm {
+
+DarkGapVerifier::DarkGapVerifier(const DarkGapParams& params) : params_(params) {
+  pending_.reserve(params.max_pending);
+  verified_.reserve(params.max_verified);
+}
+
+void DarkGapVerifier::Reset() {
+  pending_.clear();
+  verified_.clear();
+}
+
+void DarkGapVerifier::AddCandidates(const std::vector<LidarWindowDetection>& gaps) {
+  for (const LidarWindowDetection& g : gaps) {
+    const Eigen::Vector2d c = 0.5 * (g.e1 + g.e2);
+    auto same = [&](const Eigen::Vector2d& other, double z) {
+      return (other - c).norm() < params_.d_same && std::abs(z - g.z) < 0.5;
+    };
+    bool known = false;
+    for (const Eigen::Vector3d& v : verified_) known = known || same(v.head<2>(), v.z());
+    for (Pending& p : pending_) {
+      if (same(0.5 * (p.e1 + p.e2), p.z)) {
+        p = {g.e1, g.e2, g.z, g.scan_z, 0};  // the latest edges, and it waits afresh
+        known = true;
+      }
+    }
+    if (!known && static_cast<int>(pending_.size()) < params_.max_pending)
+      pending_.push_back({g.e1, g.e2, g.z, g.scan_z, 0});
+  }
+}
+
+void DarkGapVerifier::NextScan() {
+  for (Pending& p : pending_) ++p.age;
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [&](const Pending& p) { return p.age > params_.max_age_scans; }),
+                 pending_.end());
+}
+
+void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
+  const Eigen::Vector2d o = pose.position.head<2>();
+  for (std::size_t k = 0; k < pending_.size();) {
+    const Pending& g = pending_[k];
+    if (std::abs(pose.position.z() - g.scan_z) > params_.plane_tol) {
+      ++k;
+      continue;
+    }
+    const Eigen::Vector2d along = g.e2 - g.e1;
+    const double length = along.norm();
+    if (length < 3 * params_.edge_margin) {
+      ++k;
+      continue;
+    }
+    const Eigen::Vector2d t = along / length;
+    int crossing = 0, open = 0;
+    for (int i = 0; i < scan.size(); ++i) {
+      const double a = pose.yaw + scan.Bearing(i);
+      const Eigen::Vector2d d(std::cos(a), std::sin(a));
+      // Ray o + s d against the segment e1 + u t, u in [margin, length - margin].
+      const double den = d.x() * t.y() - d.y() * t.x();
+      if (std::abs(den) < 1e-9) continue;
+      const Eigen::Vector2d w = g.e1 - o;
+      const double s = (w.x() * t.y() - w.y() * t.x()) / den;
+      const double u = (w.x() * d.y() - w.y() * d.x()) / den;
+      if (s <= 0.0 || u < params_.edge_margin || u > length - params_.edge_margin) continue;
+      ++crossing;
+      if (scan.HasReturn(i) && scan.ranges[i] > s + params_.d_behind) ++open;
+    }
+    if (crossing < params_.min_beams) {
+      ++k;
+      continue;
+    }
+    ++stats_.looked_at;
+    if (double(open) / crossing >= params_.min_open_fraction) {
+      ++stats_.verified;
+      if (static_cast<int>(verified_.size()) >= params_.max_verified) verified_.erase(verified_.begin());
+      const Eigen::Vector2d c = 0.5 * (g.e1 + g.e2);
+      verified_.push_back({c.x(), c.y(), g.z});
+      pending_.erase(pending_.begin() + static_cast<long>(k));
+    } else {
+      ++stats_.refused;
+      ++k;  // it may be looked at again (a cover stays closed; a puff of smoke may pass)
+    }
+  }
+}
+
+}  // namespace uavm

@@ -1,0 +1,81 @@
+// dark_gap_verifier.h — Telling a window onto smoke from a black cover, with the other
+// LiDAR mode.
+//
+// Outside, the RPLIDAR's stability mode cannot see black covers, so Alg. 4 refuses gaps
+// without returns (f_min_finite). But a window onto a smoke-filled room is such a gap too:
+// the stability mode loses the room's walls in smoke (thesis 6.4, 6.6 — left open there,
+// with switching the LiDAR to its indoor mode outside as the suggested way). This does
+// that: the detector reports the refused pairs ("dark gaps", world frame); when a scan in
+// the sensitivity mode is taken outside, each recent dark gap is looked at through it.
+// The sensitivity mode sees through smoke and sees black; a beam that crosses the gap and
+// returns from well behind it (from the room) says the gap is open. A black cover returns
+// at the wall line (or, sunlit, not at all), so it is never verified. Verified gaps are
+// then windows for the stability scans that follow (LidarScanContext::verified_open).
+//
+// The mission provides the sensitivity scans: enter_explore_exit.lua switches the LiDAR's
+// mode briefly now and then while it searches a facade (param dark_check).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "engine/common/pose.h"
+#include "engine/perception/laser_scan.h"
+#include "engine/perception/window_detections.h"
+
+namespace uavm {
+
+struct DarkGapParams {
+  int max_age_scans = 40;        // a dark gap waits this many scans (3 s at 13 Hz) for a look
+  double d_same = 0.5;           // [m] dark gaps with closer centres (at one altitude) are one gap
+  // [m] only a scan this close to the plane the gap was seen in looks at it: the same
+  // opening, not the wall above or the window of another floor.
+  double plane_tol = 0.3;
+  double edge_margin = 0.15;     // [m] beams this close to an edge are not counted (the jambs)
+  double d_behind = 0.5;         // [m] a return this far behind the gap's line comes from the room
+  int min_beams = 4;             // beams that must cross the gap for a verdict
+  // Fraction of the crossing beams that must return from behind. Smoke thins returns in
+  // the sensitivity mode too (a 10 m path through density 0.8/m keeps ~2 in 3); a cover
+  // lets none through.
+  double min_open_fraction = 0.3;
+  int max_pending = 16;
+  int max_verified = 16;
+};
+
+struct DarkGapStats {
+  std::uint64_t looked_at = 0;  // gap checks with enough crossing beams
+  std::uint64_t verified = 0;
+  std::uint64_t refused = 0;    // looked at, and closed
+};
+
+class DarkGapVerifier {
+ public:
+  explicit DarkGapVerifier(const DarkGapParams& params = {});
+
+  // Dark gaps from a stability-mode scan (LidarWindowDetector::dark_gaps()).
+  void AddCandidates(const std::vector<LidarWindowDetection>& gaps);
+  // A scan that sees black and through smoke (sensitivity mode), taken outside at `pose`.
+  void Look(const PreparedScan& scan, const Pose& pose);
+  // Called once per scan of either mode: ages the pending gaps.
+  void NextScan();
+
+  // Centres of the gaps verified open: x, y [m, world] and the window altitude z [m].
+  const std::vector<Eigen::Vector3d>& verified_open() const { return verified_; }
+  int pending() const { return static_cast<int>(pending_.size()); }
+  const DarkGapStats& stats() const { return stats_; }
+  void Reset();
+
+ private:
+  struct Pending {
+    Eigen::Vector2d e1, e2;
+    double z, scan_z;  // the window's altitude (a-priori) and the plane it was seen in
+    int age;
+  };
+  DarkGapParams params_;
+  std::vector<Pending> pending_;
+  std::vector<Eigen::Vector3d> verified_;
+  DarkGapStats stats_;
+};
+
+}  // namespace uavm

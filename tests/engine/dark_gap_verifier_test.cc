@@ -1,0 +1,89 @@
+// dark_gap_verifier_test.cc — Windows onto smoke told from black covers by a look in the
+// LiDAR's sensitivity mode.
+#include "engine/perception/dark_gap_verifier.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "engine/common/angles.h"
+
+namespace uavm {
+namespace {
+
+// A gap in a wall y = 5 between x = -1 and 1, seen at altitude 2.
+LidarWindowDetection Gap(double z = 2.0) {
+  LidarWindowDetection d;
+  d.e1 = {1.0, 5.0};
+  d.e2 = {-1.0, 5.0};
+  d.z = z;
+  d.scan_z = z;
+  return d;
+}
+
+// A full-circle scan from the origin: beams towards the gap return at `through` (the room
+// behind, or the cover), others at the wall y = 5 (or none: a sunlit facade).
+PreparedScan Look(double through) {
+  PreparedScan s;
+  const int n = 1067;
+  s.angle_min = -kPi;
+  s.angle_increment = kTwoPi / n;
+  s.circular = true;
+  for (int i = 0; i < n; ++i) {
+    const double a = s.Bearing(i);
+    double r = std::numeric_limits<double>::infinity();
+    if (std::sin(a) > 0.1) {
+      const double x = 5.0 * std::cos(a) / std::sin(a);
+      r = std::abs(x) < 1.0 ? through / std::sin(a) : std::numeric_limits<double>::infinity();
+    }
+    s.ranges.push_back(r);
+    s.points.push_back(std::isfinite(r) ? Eigen::Vector2d(r * std::cos(a), r * std::sin(a)) : Eigen::Vector2d::Zero());
+  }
+  return s;
+}
+
+Pose At(double z) {
+  Pose p;
+  p.position = {0, 0, z};
+  return p;
+}
+
+TEST(DarkGapVerifier, AnOpenWindowOntoSmokeIsVerified) {
+  DarkGapVerifier v;
+  v.AddCandidates({Gap()});
+  EXPECT_EQ(v.pending(), 1);
+  v.Look(Look(9.0), At(2.0));  // the room's back wall 4 m behind the gap
+  ASSERT_EQ(v.verified_open().size(), 1u);
+  EXPECT_NEAR(v.verified_open()[0].x(), 0.0, 1e-9);
+  EXPECT_NEAR(v.verified_open()[0].y(), 5.0, 1e-9);
+  EXPECT_NEAR(v.verified_open()[0].z(), 2.0, 1e-9);
+  EXPECT_EQ(v.pending(), 0);
+  // Seen again in the stability mode, the same gap is no new candidate.
+  v.AddCandidates({Gap()});
+  EXPECT_EQ(v.pending(), 0);
+}
+
+TEST(DarkGapVerifier, ABlackCoverIsNeverVerified) {
+  DarkGapVerifier v;
+  v.AddCandidates({Gap()});
+  v.Look(Look(5.15), At(2.0));  // the cover, in the wall's middle plane
+  v.Look(Look(std::numeric_limits<double>::infinity()), At(2.0));  // a sunlit cover: no return
+  EXPECT_TRUE(v.verified_open().empty());
+  EXPECT_EQ(v.stats().refused, 2u);
+  EXPECT_EQ(v.pending(), 1);  // still waiting (a cover stays closed)
+}
+
+TEST(DarkGapVerifier, OnlyAScanThroughTheSameOpeningLooks) {
+  DarkGapVerifier v;
+  v.AddCandidates({Gap(2.0)});
+  v.Look(Look(9.0), At(7.0));  // another floor's window at the same x, y
+  EXPECT_TRUE(v.verified_open().empty());
+  EXPECT_EQ(v.stats().looked_at, 0u);
+  // Unlooked-at gaps expire.
+  for (int i = 0; i < DarkGapParams().max_age_scans + 1; ++i) v.NextScan();
+  EXPECT_EQ(v.pending(), 0);
+}
+
+}  // namespace
+}  // namespace uavm
