@@ -6,7 +6,9 @@
 --          window; the window is remembered.
 -- enter:   the flythrough state machine through it (LiDAR switched to indoor mode as the
 --          flythrough starts, the altitude filter told at the passage).
--- explore: wall following once round the room.
+-- explore: wall following once round the room; in a room too narrow to hold d_des from
+--          both sides (narrower than 2 d_des + 0.2 m, e.g. a hut), a full turn in place
+--          at the room's centre instead (param explore).
 -- exit:    the flythrough out through the same window (the live estimate if it is still
 --          there, else the remembered geometry).
 -- home:    back to the start pose outside.
@@ -32,6 +34,8 @@ M.params = {
   -- engine holds such dark gaps (ctx.dark_gaps), look at them in the indoor mode for
   -- dark_look seconds, at most every dark_period seconds (the indoor mode is blind to
   -- sunlit walls, so the search plan is not fed its scans meanwhile).
+  -- "walls", "turn" or "auto" (walls where the room is wide enough, else turn).
+  explore = "auto",
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -105,8 +109,68 @@ local function through(ctx, cmd, next_state, failure, note)
   end
 end
 
+-- The room seen in the latest scan: its narrowest width (over opposite beams) and the
+-- centroid of its returns nearer than 8 m.
+local function room_extent(ctx)
+  local scan, pose = ctx.scan, ctx.scan_pose
+  local n = #scan
+  local half = n // 2
+  local narrowest, sx, sy, k = math.huge, 0, 0, 0
+  for i = 1, n do
+    local r = scan:range(i)
+    if r < 8 then
+      local a = pose.yaw + scan:bearing(i)
+      sx, sy, k = sx + pose.x + r * math.cos(a), sy + pose.y + r * math.sin(a), k + 1
+    end
+    if i <= half then
+      local o = scan:range(i + half)
+      if r + o < narrowest then narrowest = r + o end
+    end
+  end
+  if k == 0 then return narrowest, nil end
+  return narrowest, { x = sx / k, y = sy / k }
+end
+
+local function explore_state(ctx, cmd)
+  if P.explore ~= "auto" then return P.explore end
+  local width = room_extent(ctx)
+  local choice = width < 2 * P.d_des + 0.2 and "turn" or "walls"
+  cmd:log(string.format("room %.2f m across at its narrowest: exploring by %s", width,
+                        choice == "turn" and "turning in place" or "following the walls"))
+  return choice
+end
+
 states.enter = {
-  tick = function(m, ctx, cmd) return through(ctx, cmd, "explore", "could not enter", "inside; exploring") end,
+  tick = function(m, ctx, cmd)
+    local next_state = through(ctx, cmd, "explore", "could not enter", "inside; exploring")
+    if next_state and explore_state(ctx, cmd) == "turn" then return "explore_turn" end
+    return next_state
+  end,
+}
+
+-- A full turn at the room's centre (rooms too small to follow the walls in).
+states.explore_turn = {
+  enter = function(m, ctx, cmd)
+    local _, centre = room_extent(ctx)
+    m.data.centre = centre or { x = ctx.pose.x, y = ctx.pose.y }
+    m.data.turned, m.data.last_yaw = 0, ctx.pose.yaw
+  end,
+  tick = function(m, ctx, cmd)
+    local c = { x = m.data.centre.x, y = m.data.centre.y, z = ctx.pose.z }
+    if not m.data.at_centre then
+      cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw })
+      if uavm.distance(ctx.pose, c, "xy") < 0.2 then m.data.at_centre, m.data.last_yaw = true, ctx.pose.yaw end
+      return
+    end
+    m.data.turned = m.data.turned + uavm.angle_diff(ctx.pose.yaw, m.data.last_yaw)
+    m.data.last_yaw = ctx.pose.yaw
+    cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw + 0.6 })  -- keeps turning left
+    if m.data.turned >= 2 * math.pi then
+      cmd:log("room explored by a full turn; leaving")
+      flythrough.request("fly_through", window)
+      return "exit"
+    end
+  end,
 }
 
 states.explore = {

@@ -109,6 +109,18 @@ if(UAVM_BUILD_TESTS)
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
          --param d_des=1.0 --param d_off=0.4 --param search_z=1.3 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  foreach(seed 1 2)
+    uavm_mission_test(enter_explore_exit_hut_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/desert_hut.lua --seed ${seed}
+           --param d_search=3 --param search_z=1.0 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
+  foreach(mode realsense+lidar realsense+lidar+apriori)
+    uavm_mission_test(enter_explore_exit_university_${mode}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --mode ${mode}
+           --param d_des=1.0 --param d_off=0.4 --param search_z=3.7 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+  endforeach()
   foreach(state approaching hover fly_through in_progress)
     uavm_mission_test(cancel_flythrough_in_${state}
       ARGS ${MISSIONS}/cancel_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --param cancel_in=${state} --quiet
@@ -124,8 +136,8 @@ if(UAVM_BUILD_TESTS)
   add_test(NAME uavm_test_missions
            COMMAND uavm test ${MISSIONS}/whole_mission_mbzirc_test.lua ${MISSIONS}/whole_mission_university_test.lua
                    ${MISSIONS}/wall_follow_room_test.lua ${MISSIONS}/error_midflight_test.lua
-                   ${MISSIONS}/estimate_lost_flythrough.lua)
-  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "5 passed, 0 failed")
+                   ${MISSIONS}/estimate_lost_flythrough.lua ${MISSIONS}/whole_mission_hut_test.lua)
+  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "6 passed, 0 failed")
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)
