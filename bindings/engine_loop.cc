@@ -37,6 +37,7 @@ bool EngineLoop::Start(const TickInput& uav, std::string* error) {
 void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose, bool sensitivity) {
   pipeline_.OnScan(scan, pose, inside_, std::nullopt, sensitivity);
   scan_pose_ = pose;
+  if (pipeline_.lidar().scan().size() > 0) bumper_.SetScan(pipeline_.lidar().scan(), pose);
 }
 
 void EngineLoop::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {
@@ -66,9 +67,8 @@ void EngineLoop::Check(const Eigen::Vector3d& uav_position, double t) {
     command_.trajectory.Clear();
     return;
   }
-  const PreparedScan& scan = pipeline_.lidar().scan();
-  if (!config_.bumper_enabled || scan.size() == 0) return;
-  const BumperResult cut = bumper_.Cut(scan, scan_pose_, uav_position, &command_.trajectory);
+  if (!config_.bumper_enabled) return;
+  const BumperResult cut = bumper_.Cut(uav_position, &command_.trajectory);
   if (cut.first_violation < 0) return;
   ++stats_.trajectories_cut;
   if (stats_.trajectories_cut <= 20 || stats_.trajectories_cut % 500 == 0)

@@ -128,14 +128,21 @@ bool SimMission::SensorFault(const std::string& sensor, double seconds) {
 bool SimMission::Tick() {
   if (done()) return false;
   sim::Simulator& s = *simulator_;
+  using Clock = std::chrono::steady_clock;
+  Clock::duration engine{};
   for (int i = 0; i < steps_per_tick_; ++i) {
     s.Step();
     if (auto scan = s.TakeScan(); scan && s.time() >= lidar_silent_until_) {
       ApplyRplidarArrayConvention(scan->scan);
+      const auto t0 = Clock::now();
       loop_->OnScan(scan->scan, scan->pose, scan->mode == sim::LidarMode::kSensitivity);
+      engine += Clock::now() - t0;
     }
-    if (auto f = s.TakeDepthFrame(); f && s.time() >= depth_silent_until_)
+    if (auto f = s.TakeDepthFrame(); f && s.time() >= depth_silent_until_) {
+      const auto t0 = Clock::now();
       loop_->OnDepthFrame(f->image, f->intrinsics, f->camera);
+      engine += Clock::now() - t0;
+    }
     // Passages through open windows, from the truth.
     const Eigen::Vector3d p = s.truth().position;
     for (std::size_t k = 0; k < side_.size(); ++k) {
@@ -147,7 +154,10 @@ bool SimMission::Tick() {
       side_[k] = now;
     }
   }
+  const auto t0 = Clock::now();
   const MissionCommand& cmd = loop_->Tick(Now());
+  engine += Clock::now() - t0;
+  engine_s_ = std::chrono::duration<double>(engine).count();
   if (cmd.lidar_indoor) s.SetLidarMode(*cmd.lidar_indoor ? sim::LidarMode::kSensitivity : sim::LidarMode::kStability);
   if (cmd.inside) s.SetInside(*cmd.inside);
   if (cmd.used_window >= 0) {

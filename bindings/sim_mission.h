@@ -71,6 +71,9 @@ class SimMission {
   const sim::World& world() const { return world_; }
   const SimMissionOptions& options() const { return options_; }
   const MissionCommand& last_command() const { return last_command_; }
+  // Wall time [s] the engine (detectors, estimator, mission, command check; not the
+  // simulator) spent in the last Tick: for the tick-time distribution benchmark.
+  double last_engine_seconds() const { return engine_s_; }
   TickInput Now() const;
 
   // Silences a sensor ("lidar" or "depth") for `seconds` of simulated time from now.
@@ -100,6 +103,7 @@ class SimMission {
   double lidar_silent_until_ = -1, depth_silent_until_ = -1;
   std::chrono::steady_clock::time_point wall0_;
   double wall_s_ = 0;
+  double engine_s_ = 0;
 };
 
 }  // namespace uavm

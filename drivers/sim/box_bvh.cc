@@ -141,6 +141,14 @@ double BoxBvh::RayBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3
   return SlabEnter(o_l, inv_l, -l.half, l.half, t_max);
 }
 
+bool BoxBvh::Above(int b, const Eigen::Vector3d& p) const {
+  const Local& l = local_[b];
+  const Eigen::Vector3d d0 = p - l.center;
+  if (d0.z() >= l.half.z()) return false;
+  const double x = l.c * d0.x() + l.s * d0.y(), y = -l.s * d0.x() + l.c * d0.y();
+  return std::abs(x) <= l.half.x() && std::abs(y) <= l.half.y();
+}
+
 void BoxBvh::BoxCorners(int b, Eigen::Vector3d out[8]) const {
   const Local& l = local_[b];
   for (int k = 0; k < 8; ++k) {

@@ -52,6 +52,9 @@ class BoxBvh {
 
   // Entry distance of the ray into box b, or +inf if it misses it before t_max.
   double RayBox(int b, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const;
+  // Whether box b is straight above p (p in its footprint, below its top): the vertical
+  // ray of RayBox without the slab arithmetic (the sunlight test asks it per return).
+  bool Above(int b, const Eigen::Vector3d& p) const;
   // The 8 corners of box b.
   void BoxCorners(int b, Eigen::Vector3d out[8]) const;
 

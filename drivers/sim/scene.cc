@@ -46,6 +46,30 @@ Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) roof_.boxes[static_cast<std::size_t>(j) * roof_.nx + i].push_back(b);
     }
+    // Largest footprints first: a point under a slab or roof is answered by the first test.
+    for (auto& list : roof_.boxes) {
+      std::sort(list.begin(), list.end(), [&](int a, int b) {
+        const auto area = [&](int k) { return (boxes2d[k][1] - boxes2d[k][0]) * (boxes2d[k][3] - boxes2d[k][2]); };
+        return area(a) > area(b);
+      });
+    }
+    roof_.cover_top.assign(roof_.boxes.size(), -std::numeric_limits<double>::infinity());
+    for (int j = 0; j < roof_.ny; ++j) {
+      for (int i = 0; i < roof_.nx; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * roof_.nx + i;
+        for (int b : roof_.boxes[k]) {
+          bvh_.BoxCorners(b, corners);
+          double top = -1e300;
+          for (const auto& c : corners) top = std::max(top, c.z());
+          bool covers = true;  // all four cell corners in the (convex) footprint
+          for (int c = 0; c < 4 && covers; ++c) {
+            const Eigen::Vector3d q(x_lo + (i + (c & 1)) * roof_.cell, y_lo + (j + (c >> 1)) * roof_.cell, -1e300);
+            covers = bvh_.Above(b, q);
+          }
+          if (covers) roof_.cover_top[k] = std::max(roof_.cover_top[k], top);
+        }
+      }
+    }
   }
 }
 
@@ -54,9 +78,10 @@ bool Scene::AnythingAbove(const Eigen::Vector3d& p) const {
   const int i = static_cast<int>(std::floor((p.x() - roof_.x0) / roof_.cell));
   const int j = static_cast<int>(std::floor((p.y() - roof_.y0) / roof_.cell));
   if (i < 0 || j < 0 || i >= roof_.nx || j >= roof_.ny) return false;
-  for (int b : roof_.boxes[static_cast<std::size_t>(j) * roof_.nx + i]) {
-    // The vertical ray up from p meets box b when p lies in its footprint below its top.
-    if (bvh_.RayBox(b, p, Eigen::Vector3d::UnitZ(), 1e4) < 1e4) return true;
+  const std::size_t k = static_cast<std::size_t>(j) * roof_.nx + i;
+  if (p.z() < roof_.cover_top[k]) return true;
+  for (int b : roof_.boxes[k]) {
+    if (bvh_.Above(b, p)) return true;
   }
   return false;
 }

@@ -62,6 +62,10 @@ class Scene {
     double x0 = 0.0, y0 = 0.0, cell = 2.0;
     int nx = 0, ny = 0;
     std::vector<std::vector<int>> boxes;
+    // Per cell: the highest top of a box whose footprint covers the whole cell (-inf for
+    // none). A point below it has something above for certain: indoors (under a slab)
+    // the sunlight test ends in one comparison.
+    std::vector<double> cover_top;
   };
   bool AnythingAbove(const Eigen::Vector3d& p) const;
 

@@ -71,6 +71,20 @@ Eigen::Matrix3d BodyRotation(double roll, double pitch, double yaw) {
       .toRotationMatrix();
 }
 
+namespace {
+// atan2 to within 1e-5 rad: only used to bin boxes by bearing, with a beam of margin
+// (0.0059 rad) either side, where libm's exact atan2 was 6 % of a whole mission.
+double BinningAtan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / std::max(ax, ay), z2 = z * z;
+  double a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  if (ay > ax) a = 0.5 * kPi - a;
+  if (x < 0.0) a = kPi - a;
+  return y < 0.0 ? -a : a;
+}
+}  // namespace
+
 LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const Eigen::Matrix3d& body_to_world,
                       LidarMode mode, const LidarConfig& cfg, std::mt19937_64* rng) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -107,7 +121,7 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
       wmin = std::min(wmin, w);
       wmax = std::max(wmax, w);
       // Sensor bearing: body bearing minus pi (beam 0 points back).
-      bearing[k] = WrapAngle(std::atan2(ey.dot(p), ex.dot(p)) - kPi);
+      bearing[k] = WrapAngle(BinningAtan2(ey.dot(p), ex.dot(p)) - kPi);
     }
     if (wmin > 0.0 || wmax < 0.0) continue;  // entirely above or below the scan plane
     // The arc covering the corner bearings: the complement of their largest gap.
@@ -125,8 +139,9 @@ LaserScan RenderLidar(const Scene& scene, const Eigen::Vector3d& position, const
     const bool full = gap <= kPi;
     const double a0 = bearing[start], span = full ? kTwoPi : kTwoPi - gap;
     auto beam_of = [&](double a) {
-      double rel = a - scan.angle_min;
-      rel = std::fmod(std::fmod(rel, kTwoPi) + kTwoPi, kTwoPi);
+      double rel = a - scan.angle_min;  // a is wrapped, so one turn either way suffices
+      if (rel < 0.0) rel += kTwoPi;
+      if (rel >= kTwoPi) rel -= kTwoPi;
       return static_cast<int>(rel / scan.angle_increment);
     };
     const int i0 = beam_of(a0) - 1;
@@ -338,10 +353,31 @@ void RenderDepthInto(const Scene& scene, const CameraPose& pose, const CameraInt
   }
   // Smoke is looked up only in the image rectangles its volumes project to (all of the
   // image for a volume reaching behind the camera).
+  // A volume no ray can reach within the camera's range is skipped first: a smoke-filled
+  // floor above the one the UAV is in has corners behind the camera, which would
+  // otherwise send every pixel through the smoke test.
   int sx0 = w, sx1 = -1, sy0 = h, sy1 = -1;
+  const double corner_len = Eigen::Vector3d(std::max(k.cx, w - k.cx) / k.fx, std::max(k.cy, h - k.cy) / k.fy, 1.0).norm();
+  const double smoke_reach = cfg.range_max * corner_len;
+  // A point the camera sees lies at optical depth z <= range_max along a ray (x, y, 1):
+  // its height above the camera is z times the ray's (unnormalised) vertical component,
+  // which over the image is largest and smallest at corners.
+  double up_max = -1e300, up_min = 1e300;
+  for (int corner = 0; corner < 4; ++corner) {
+    const Eigen::Vector3d ray((corner & 1 ? w - k.cx : -k.cx) / k.fx, (corner & 2 ? h - k.cy : -k.cy) / k.fy, 1.0);
+    const double up = pose.rotation.row(2).dot(ray);
+    up_max = std::max(up_max, up);
+    up_min = std::min(up_min, up);
+  }
   for (const SmokeVolume& v : scene.compiled().smoke) {
     const double c = std::cos(v.box.yaw), sn = std::sin(v.box.yaw);
     const Eigen::Vector3d half = 0.5 * v.box.size;
+    const Eigen::Vector3d d0 = cam - v.box.center;
+    const Eigen::Vector3d local(c * d0.x() + sn * d0.y(), -sn * d0.x() + c * d0.y(), d0.z());
+    if ((local.cwiseAbs() - half).cwiseMax(0.0).norm() > smoke_reach) continue;
+    const double below = -half.z() - local.z(), above = local.z() - half.z();  // > 0: outside in z
+    if (below > 0 && below > cfg.range_max * up_max) continue;
+    if (above > 0 && above > -cfg.range_max * up_min) continue;
     bool behind = false;
     for (int corner = 0; corner < 8 && !behind; ++corner) {
       const Eigen::Vector3d l((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),

@@ -136,8 +136,17 @@ void Simulator::Step() {
   ++steps_;
   t_ = steps_ * dt;  // no accumulated rounding: time is steps * dt
   const UavState& s = uav_.state();
-  clearance_ = scene_.Clearance(s.position, config_.body_half, s.yaw, config_.clearance_search);
-  min_clearance_ = std::min(min_clearance_, clearance_);
+  // The exact distance is the most expensive query of a step. Far from everything it
+  // need not be asked every step: no part of the body moves faster than
+  // kBodySpeedBound, so after a clearance c the next check is due only when the body
+  // could have come within kExactBelow of a surface. Clearances below that are exact
+  // (min_clearance is exact when below it), and so is every collision.
+  if (steps_ >= next_clearance_step_) {
+    clearance_ = scene_.Clearance(s.position, config_.body_half, s.yaw, config_.clearance_search);
+    min_clearance_ = std::min(min_clearance_, clearance_);
+    const long skip = static_cast<long>((clearance_ - kExactBelow) / (kBodySpeedBound * dt));
+    next_clearance_step_ = steps_ + std::max(1L, skip);
+  }
   const bool contact = clearance_ <= 0.0;
   if (contact && !in_contact_) collisions_.push_back({t_, s.position});
   in_contact_ = contact;

@@ -109,6 +109,7 @@ class Simulator {
 
   const std::vector<Collision>& collisions() const { return collisions_; }
   double min_clearance() const { return min_clearance_; }
+  // At the last check (every step within 1 m of a surface, less often farther away).
   double clearance() const { return clearance_; }
   const Scene& scene() const { return scene_; }
   const SimConfig& config() const { return config_; }
@@ -138,6 +139,12 @@ class Simulator {
   std::optional<SimRangefinders> range_;
   std::vector<Collision> collisions_;
   bool in_contact_ = false;
+  // [m/s] bound on any body point's speed: 3 m/s flight, wind, and the corners turning
+  // at the 1.5 rad/s yaw limit; [m] clearances below this are checked every step (the
+  // closest passes of the missions are 0.2-0.45 m; indoors at 1.5 m from the walls the
+  // check then runs every 10th step).
+  static constexpr double kBodySpeedBound = 6.0, kExactBelow = 0.5;
+  long next_clearance_step_ = 0;
   double min_clearance_, clearance_;
 };
 

@@ -7,24 +7,41 @@
 
 namespace uavm {
 
+void Bumper::SetScan(const PreparedScan& scan, const Pose& pose) {
+  returns_.clear();
+  scan_z_ = pose.position.z();
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  // A tilted UAV's scan plane is tilted too: a return's height above the scan origin is
+  // -sin(pitch) x + cos(pitch) sin(roll) y in the body frame (the ground ahead of a UAV
+  // pitched forward to accelerate is no obstacle at its altitude).
+  const double kx = -std::sin(pose.pitch), ky = std::cos(pose.pitch) * std::sin(pose.roll);
+  const Eigen::Vector3d o = pose.position;
+  for (int i = 0; i < scan.size(); ++i) {
+    if (!scan.HasReturn(i)) continue;
+    const Eigen::Vector2d& b = scan.points[i];
+    returns_.push_back({o.x() + c * b.x() - s * b.y(), o.y() + s * b.x() + c * b.y(), o.z() + kx * b.x() + ky * b.y()});
+  }
+  has_scan_ = true;
+}
+
 namespace {
 
-double NearestSquared(const std::vector<Eigen::Vector2d>& returns, const Eigen::Vector2d& p) {
+// Squared planar distance from p to the nearest return within `band` of its height.
+double NearestSquared(const std::vector<Eigen::Vector3d>& returns, const Eigen::Vector3d& p, double band) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector2d& q : returns) best = std::min(best, (q - p).squaredNorm());
+  for (const Eigen::Vector3d& q : returns)
+    if (std::abs(q.z() - p.z()) <= band) best = std::min(best, (q.head<2>() - p.head<2>()).squaredNorm());
   return best;
 }
 
 }  // namespace
 
-BumperResult Bumper::Cut(const PreparedScan& scan, const Pose& scan_pose, const Eigen::Vector3d& uav,
-                         TrajectoryReference* ref) {
+BumperResult Bumper::Cut(const Eigen::Vector3d& uav, TrajectoryReference* ref) {
   BumperResult result;
   result.kept = ref->size;
-  if (ref->empty() || scan.size() == 0 || !(params_.radius > 0.0)) return result;
-  const double z_scan = scan_pose.position.z();
-  const double r = params_.radius;
-  auto checked = [&](const TrajectoryPoint& p) { return std::abs(p.z - z_scan) <= params_.vertical_band; };
+  if (ref->empty() || !has_scan_ || !(params_.radius > 0.0)) return result;
+  const double r = params_.radius, band = params_.vertical_band;
+  auto checked = [&](const TrajectoryPoint& p) { return std::abs(p.z - scan_z_) <= band; };
   // Only returns within the radius of a checked point (or of the UAV) matter.
   const Eigen::Vector2d u = uav.head<2>();
   Eigen::Vector2d lo = u, hi = u;
@@ -40,17 +57,14 @@ BumperResult Bumper::Cut(const PreparedScan& scan, const Pose& scan_pose, const 
   lo.array() -= r;
   hi.array() += r;
   near_.clear();
-  for (int i = 0; i < scan.size(); ++i) {
-    if (!scan.HasReturn(i)) continue;
-    const Eigen::Vector2d q = BodyToWorld2D(scan_pose, scan.points[i]);
+  for (const Eigen::Vector3d& q : returns_)
     if (q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y()) near_.push_back(q);
-  }
   if (near_.empty()) return result;
-  const double uav_clearance2 = NearestSquared(near_, u);
+  const double uav_clearance2 = NearestSquared(near_, uav, band);
   for (int k = 0; k < ref->size; ++k) {
     const TrajectoryPoint& p = ref->points[k];
     if (!checked(p)) continue;
-    const double c2 = NearestSquared(near_, Eigen::Vector2d(p.x, p.y));
+    const double c2 = NearestSquared(near_, Eigen::Vector3d(p.x, p.y, p.z), band);
     if (c2 < r * r && c2 < uav_clearance2) {
       result.first_violation = k;
       result.clearance = std::sqrt(c2);

@@ -4,8 +4,9 @@
 // bumper: the reference is checked against the latest scan, and where it would bring the
 // UAV's centre within `radius` of a return it is cut before that point, so the UAV stops
 // short and holds there. The scan is planar, so only points near its plane are checked
-// (within `vertical_band` of the height it was taken at); what lies above or below it the
-// scan cannot vouch for either way.
+// (within `vertical_band` of the height it was taken at), each against the returns within
+// the band of its own height (the plane tilts with the UAV); what lies above or below it
+// the scan cannot vouch for either way.
 //
 // A point is only a violation when it is also closer to the returns than the UAV is now:
 // a UAV already inside the radius (squeezing through a window, or pushed by wind) may
@@ -38,16 +39,21 @@ struct BumperResult {
 class Bumper {
  public:
   explicit Bumper(const BumperParams& params = {}) : params_(params) {}
-  // Cuts `ref` in place. `scan` is in the UAV frame of `scan_pose`; `uav` is the UAV's
-  // position now. One pass over the scan, then only the returns inside the trajectory's
-  // bounding box are compared with its points; allocation-free once warm.
-  BumperResult Cut(const PreparedScan& scan, const Pose& scan_pose, const Eigen::Vector3d& uav,
-                   TrajectoryReference* ref);
+  // The latest scan (UAV frame) and the pose it was taken at: its returns are put in the
+  // world frame once here, not for every trajectory checked against them.
+  void SetScan(const PreparedScan& scan, const Pose& pose);
+  // Cuts `ref` in place; `uav` is the UAV's position now. Only the returns inside the
+  // trajectory's bounding box are compared with its points; allocation-free once warm.
+  // Without a scan nothing is cut.
+  BumperResult Cut(const Eigen::Vector3d& uav, TrajectoryReference* ref);
   const BumperParams& params() const { return params_; }
 
  private:
   BumperParams params_;
-  std::vector<Eigen::Vector2d> near_;  // world-frame returns inside the box (scratch)
+  std::vector<Eigen::Vector3d> returns_;  // world frame, z on the tilted scan plane
+  std::vector<Eigen::Vector3d> near_;     // those inside the box (scratch)
+  double scan_z_ = 0.0;
+  bool has_scan_ = false;
 };
 
 }  // namespace uavm

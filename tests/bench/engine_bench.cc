@@ -14,6 +14,7 @@
 #include "engine/perception/depth_window_detector.h"
 #include "engine/perception/lidar_window_detector.h"
 #include "engine/planning/trajectory.h"
+#include "engine/planning/bumper.h"
 #include "engine/planning/wall_following.h"
 #include "tests/support/carmen_log.h"
 
@@ -152,6 +153,35 @@ void BM_WallFollowerStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(f.Update(scan, uav));
 }
 BENCHMARK(BM_WallFollowerStep);
+
+// The command check's bumper: a 1067-beam scan of a room put in the world frame
+// (SetScan, once per scan) and a 40-point (8 s) line checked against it (Cut, every tick).
+void BM_BumperCut40Points(benchmark::State& state) {
+  std::vector<synthetic::PlanarSegment> room;
+  AddWall(&room, {-4, -4}, {4, -4});
+  AddWall(&room, {4, -4}, {4, 4});
+  AddWall(&room, {4, 4}, {-4, 4});
+  AddWall(&room, {-4, 4}, {-4, -4});
+  Pose uav;
+  uav.position = {0.0, -2.5, 1.5};
+  PreparedScan scan;
+  PrepareScan(synthetic::CastPlanarScan(room, uav, synthetic::PlanarScannerModel::Sensitivity()), {}, &scan, nullptr);
+  Bumper bumper;
+  TrajectoryReference line, ref;
+  LineTrajectoryParams p;
+  SampleLineTrajectory(uav.position, {3.0, -2.5, 1.5}, HeadingRule::Fixed(0.0), p, &line);
+  int kept = 0;
+  bumper.SetScan(scan, uav);
+  for (auto _ : state) {
+    if (state.range(0)) bumper.SetScan(scan, uav);
+    ref = line;
+    kept = bumper.Cut(uav.position, &ref).kept;
+    benchmark::DoNotOptimize(kept);
+  }
+  state.counters["kept"] = kept;
+  state.SetLabel(state.range(0) ? "SetScan + Cut" : "Cut");
+}
+BENCHMARK(BM_BumperCut40Points)->Arg(0)->Arg(1);
 
 void DepthBench(benchmark::State& state, int w, int h) {
   synthetic::DepthScene scene;

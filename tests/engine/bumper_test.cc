@@ -35,13 +35,19 @@ TrajectoryReference Line(Eigen::Vector3d a, Eigen::Vector3d b) {
   return ref;
 }
 
+BumperResult Cut(Bumper& bumper, const PreparedScan& scan, const Pose& at, const Eigen::Vector3d& uav,
+                 TrajectoryReference* ref) {
+  bumper.SetScan(scan, at);
+  return bumper.Cut(uav, ref);
+}
+
 TEST(Bumper, CutsBeforeTheFirstPointInsideTheRadius) {
   const PreparedScan scan = WallScan(3.0);
   Pose at;  // scan taken at the origin, height 0
   Bumper bumper;
   TrajectoryReference ref = Line({0, 0, 0}, {5, 0, 0});
   const int before = ref.size;
-  const BumperResult r = bumper.Cut(scan, at, {0, 0, 0}, &ref);
+  const BumperResult r = Cut(bumper, scan, at, {0, 0, 0}, &ref);
   ASSERT_GE(r.first_violation, 0);
   EXPECT_LT(r.kept, before);
   EXPECT_EQ(ref.size, r.kept);
@@ -57,20 +63,33 @@ TEST(Bumper, LeavesSafeAndUncheckableTrajectoriesAlone) {
   Bumper bumper;
   // Along the wall, 1 m off it.
   TrajectoryReference along = Line({2, -2, 0}, {2, 2, 0});
-  EXPECT_EQ(bumper.Cut(scan, at, {2, -2, 0}, &along).first_violation, -1);
+  EXPECT_EQ(Cut(bumper, scan, at, {2, -2, 0}, &along).first_violation, -1);
   // Through the wall but well above the scan plane: the planar scan cannot vouch for it
   // either way (a window above the wall seen).
   TrajectoryReference above = Line({0, 0, 2}, {5, 0, 2});
   const int n = above.size;
-  EXPECT_EQ(bumper.Cut(scan, at, {0, 0, 2}, &above).first_violation, -1);
+  EXPECT_EQ(Cut(bumper, scan, at, {0, 0, 2}, &above).first_violation, -1);
   EXPECT_EQ(above.size, n);
   // Already inside the radius (pushed by wind): flying away or along is allowed ...
   TrajectoryReference away = Line({2.8, 0, 0}, {1.0, 0, 0});
-  EXPECT_EQ(bumper.Cut(scan, at, {2.8, 0, 0}, &away).first_violation, -1);
+  EXPECT_EQ(Cut(bumper, scan, at, {2.8, 0, 0}, &away).first_violation, -1);
   // ... closer is not, from the first point on: the UAV holds.
   TrajectoryReference closer = Line({2.8, 0, 0}, {2.95, 1.0, 0});
-  const BumperResult r = bumper.Cut(scan, at, {2.8, 0, 0}, &closer);
+  const BumperResult r = Cut(bumper, scan, at, {2.8, 0, 0}, &closer);
   EXPECT_GE(r.first_violation, 0);
+}
+
+TEST(Bumper, ATiltedScanPlaneSeesTheGroundNotAnObstacle) {
+  // Pitched 0.5 rad to accelerate: the returns 3 m ahead lie 1.4 m below the UAV (the
+  // ground), not in its way.
+  const PreparedScan scan = WallScan(3.0);
+  Pose at;
+  at.pitch = 0.5;
+  Bumper bumper;
+  TrajectoryReference ref = Line({0, 0, 0}, {5, 0, 0});
+  EXPECT_EQ(Cut(bumper, scan, at, {0, 0, 0}, &ref).first_violation, -1);
+  at.pitch = 0.05;  // nearly level: the same returns are a wall
+  EXPECT_GE(Cut(bumper, scan, at, {0, 0, 0}, &ref).first_violation, 0);
 }
 
 TEST(Bumper, UsesThePoseTheScanWasTakenAt) {
@@ -81,7 +100,7 @@ TEST(Bumper, UsesThePoseTheScanWasTakenAt) {
   at.yaw = (kPi / 2);
   Bumper bumper;
   TrajectoryReference ref = Line({10, 5, 1.5}, {10, 10, 1.5});
-  const BumperResult r = bumper.Cut(scan, at, {10, 5, 1.5}, &ref);
+  const BumperResult r = Cut(bumper, scan, at, {10, 5, 1.5}, &ref);
   ASSERT_GE(r.first_violation, 0);
   EXPECT_LE(ref.back().y, 8.0 - bumper.params().radius + 1e-9);
 }

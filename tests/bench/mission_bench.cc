@@ -1,0 +1,57 @@
+// mission_bench.cc — Whole missions through SimMission: the real-time factor and the
+// distribution of the engine's tick time (docs/performance.md).
+//
+// The whole thesis task (missions/enter_explore_exit.lua) in the MBZIRC arena, seed 1, as
+// `uavm sim` flies it. Per 20 ms tick, the engine's share (detectors on the scans and
+// frames that arrived, estimator, the Lua mission, command check and bumper; not the
+// simulator's rendering and physics) is timed; its median, p99, p99.9 and maximum are
+// reported with the whole run's real-time factor. Targets (../shared/DESIGN.md): whole
+// mission >= 500x real time LiDAR only, >= 100x with the depth camera rendered.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "bindings/sim_mission.h"
+
+namespace uavm {
+namespace {
+
+void BM_WholeMission(benchmark::State& state) {
+  const bool depth = state.range(0) != 0;
+  std::vector<double> ticks;
+  ticks.reserve(1 << 16);
+  SimSummary summary;
+  for (auto _ : state) {
+    SimMissionOptions o;
+    o.mission = std::string(UAVM_SOURCE_DIR) + "/missions/enter_explore_exit.lua";
+    o.world = std::string(UAVM_SOURCE_DIR) + "/examples/worlds/mbzirc_building.lua";
+    o.mode = depth ? EstimationMode::kRealsenseLidarApriori : EstimationMode::kLidarApriori;
+    o.library_dirs = {std::string(UAVM_SOURCE_DIR) + "/missions"};
+    SimMission sim(o);
+    std::string error;
+    if (!sim.Start(&error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    ticks.clear();
+    while (sim.Tick()) ticks.push_back(sim.last_engine_seconds() * 1e6);
+    summary = sim.Summary();
+  }
+  std::sort(ticks.begin(), ticks.end());
+  auto pct = [&](double p) { return ticks[std::min(ticks.size() - 1, static_cast<std::size_t>(p * ticks.size()))]; };
+  state.counters["real_time_factor"] = summary.real_time_factor;
+  state.counters["sim_s"] = summary.sim_time_s;
+  state.counters["tick_p50_us"] = pct(0.5);
+  state.counters["tick_p99_us"] = pct(0.99);
+  state.counters["tick_p99.9_us"] = pct(0.999);
+  state.counters["tick_max_us"] = ticks.back();
+  state.counters["success"] = summary.success ? 1 : 0;
+  state.SetLabel(depth ? "realsense+lidar+apriori" : "lidar+apriori");
+}
+BENCHMARK(BM_WholeMission)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace uavm
+
+BENCHMARK_MAIN();
