@@ -124,25 +124,6 @@ int Gc(lua_State* L) {
   return 0;
 }
 
-void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,
-                 lua_CFunction len = nullptr) {
-  if (!luaL_newmetatable(L, meta)) {
-    lua_pop(L, 1);
-    return;
-  }
-  lua_newtable(L);  // (luaL_newlib needs an array, not a pointer)
-  luaL_setfuncs(L, methods, 0);
-  lua_setfield(L, -2, "__index");
-  lua_pushcfunction(L, gc);
-  lua_setfield(L, -2, "__gc");
-  lua_pushcfunction(L, tostring);
-  lua_setfield(L, -2, "__tostring");
-  if (len) {
-    lua_pushcfunction(L, len);
-    lua_setfield(L, -2, "__len");
-  }
-  lua_pop(L, 1);
-}
 
 void SetNumber(lua_State* L, int t, const char* key, double v) {
   lua_pushnumber(L, v);
@@ -647,6 +628,35 @@ void SetEstimateFields(lua_State* L, int w, const WindowEstimate& e) {
   lua_setfield(L, w, "detections");
   lua_pushboolean(L, e.safe);
   lua_setfield(L, w, "safe");
+}
+
+void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,
+                 lua_CFunction len) {
+  if (!luaL_newmetatable(L, meta)) {
+    lua_pop(L, 1);
+    return;
+  }
+  lua_newtable(L);  // (luaL_newlib needs an array, not a pointer)
+  luaL_setfuncs(L, methods, 0);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pushcfunction(L, tostring);
+  lua_setfield(L, -2, "__tostring");
+  if (len) {
+    lua_pushcfunction(L, len);
+    lua_setfield(L, -2, "__len");
+  }
+  lua_pop(L, 1);
+}
+
+void PushPose(lua_State* L, const Pose& p) {
+  lua_createtable(L, 0, 4);
+  const int t = lua_gettop(L);
+  SetNumber(L, t, "x", p.position.x());
+  SetNumber(L, t, "y", p.position.y());
+  SetNumber(L, t, "z", p.position.z());
+  SetNumber(L, t, "yaw", p.yaw);
 }
 
 LaserScan* PushNewScan(lua_State* L) {

@@ -17,10 +17,13 @@
 #pragma once
 
 struct lua_State;
+struct luaL_Reg;
+typedef int (*lua_CFunction)(lua_State* L);
 
 namespace uavm {
 struct WindowEstimate;
 struct LaserScan;
+struct Pose;
 }
 
 namespace uavm::lua {
@@ -35,5 +38,13 @@ void SetEstimateFields(lua_State* L, int index, const WindowEstimate& e);
 
 // Pushes a new, empty uavm.Scan and returns it (the host fills ctx.scan through it).
 LaserScan* PushNewScan(lua_State* L);
+
+// Defines the metatable `meta` (once): methods as __index, __gc, __tostring and an
+// optional __len. Leaves the stack as it was.
+void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,
+                 lua_CFunction len = nullptr);
+
+// Pushes {x, y, z, yaw} of a pose.
+void PushPose(lua_State* L, const Pose& pose);
 
 }  // namespace uavm::lua

@@ -175,13 +175,7 @@ int SimSummaryL(lua_State* L) {
 }
 
 int SimTruthL(lua_State* L) {
-  const Pose p = CheckSim(L).simulator().TruePose();
-  lua_createtable(L, 0, 4);
-  for (const auto& [k, v] : {std::pair<const char*, double>{"x", p.position.x()}, {"y", p.position.y()},
-                             {"z", p.position.z()}, {"yaw", p.yaw}}) {
-    lua_pushnumber(L, v);
-    lua_setfield(L, -2, k);
-  }
+  PushPose(L, CheckSim(L).simulator().TruePose());
   return 1;
 }
 
@@ -257,20 +251,11 @@ int SimToStringL(lua_State* L) {
 }  // namespace
 
 void RegisterSim(lua_State* L) {
-  if (luaL_newmetatable(L, kSimMeta)) {
-    static const luaL_Reg methods[] = {{"tick", SimTickL},       {"run", SimRunL},         {"summary", SimSummaryL},
-                                       {"truth", SimTruthL},     {"time", SimTimeL},       {"done", SimDoneL},
-                                       {"windows", SimWindowsL}, {"estimates", SimEstimatesL},
-                                       {"sensor_fault", SimSensorFaultL}, {nullptr, nullptr}};
-    lua_newtable(L);
-    luaL_setfuncs(L, methods, 0);
-    lua_setfield(L, -2, "__index");
-    lua_pushcfunction(L, SimGcL);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, SimToStringL);
-    lua_setfield(L, -2, "__tostring");
-  }
-  lua_pop(L, 1);
+  static const luaL_Reg methods[] = {{"tick", SimTickL},       {"run", SimRunL},         {"summary", SimSummaryL},
+                                     {"truth", SimTruthL},     {"time", SimTimeL},       {"done", SimDoneL},
+                                     {"windows", SimWindowsL}, {"estimates", SimEstimatesL},
+                                     {"sensor_fault", SimSensorFaultL}, {nullptr, nullptr}};
+  DefineClass(L, kSimMeta, methods, SimGcL, SimToStringL);
   lua_pushcfunction(L, NewSimL);
   lua_setfield(L, -2, "Sim");
 }

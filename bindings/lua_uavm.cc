@@ -226,18 +226,10 @@ int WallFollowerToStringL(lua_State* L) {
 }
 
 void RegisterWallFollower(lua_State* L) {
-  if (luaL_newmetatable(L, kWallFollowerMeta)) {
-    static const luaL_Reg methods[] = {{"approach", WallApproachL}, {"follow", WallFollowL},
-                                       {"start_round", StartRoundL}, {"round_done", RoundDoneL},
-                                       {nullptr, nullptr}};
-    luaL_newlib(L, methods);
-    lua_setfield(L, -2, "__index");
-    lua_pushcfunction(L, WallFollowerGcL);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, WallFollowerToStringL);
-    lua_setfield(L, -2, "__tostring");
-  }
-  lua_pop(L, 1);
+  static const luaL_Reg methods[] = {{"approach", WallApproachL}, {"follow", WallFollowL},
+                                     {"start_round", StartRoundL}, {"round_done", RoundDoneL},
+                                     {nullptr, nullptr}};
+  DefineClass(L, kWallFollowerMeta, methods, WallFollowerGcL, WallFollowerToStringL);
 }
 
 const luaL_Reg kFunctions[] = {{"WallFollower", NewWallFollowerL},{"window_side", WindowSideL}, {"approach_goal", ApproachGoalL},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "bindings/lua_engine_objects.h"
 #include "drivers/sim/world_loader.h"
 #include "engine/common/angles.h"
 
@@ -45,16 +46,7 @@ SimMission* TestApiSelf(lua_State* L) {
 }
 
 int SimTruthL(lua_State* L) {
-  const Pose p = TestApiSelf(L)->simulator().TruePose();
-  lua_createtable(L, 0, 4);
-  lua_pushnumber(L, p.position.x());
-  lua_setfield(L, -2, "x");
-  lua_pushnumber(L, p.position.y());
-  lua_setfield(L, -2, "y");
-  lua_pushnumber(L, p.position.z());
-  lua_setfield(L, -2, "z");
-  lua_pushnumber(L, p.yaw);
-  lua_setfield(L, -2, "yaw");
+  lua::PushPose(L, TestApiSelf(L)->simulator().TruePose());
   return 1;
 }
 

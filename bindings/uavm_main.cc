@@ -452,7 +452,29 @@ bool ReadTestSpec(const std::string& file, SimOptions* o, std::map<std::string, 
   return true;
 }
 
+const char* kTestUsage =
+    "usage: uavm test MISSION.lua ...\n"
+    "\n"
+    "Runs test missions in the simulator: each is a mission file whose table has a `test`\n"
+    "field saying where to fly it and what must come out:\n"
+    "  M.test = { world = \"examples/worlds/mbzirc_building.lua\", seed = 1, mode = \"lidar+apriori\",\n"
+    "             time_limit = 300, params = { d_des = 1.5 },\n"
+    "             expect = { success = true, max_position_m = 0.1, max_yaw_rad = 0.05,\n"
+    "                        min_mission_errors = 0, max_mission_errors = 0 } }\n"
+    "Every test also fails on a collision or a flight at a covered or closed window. Paths\n"
+    "are relative to the current directory, else to the test file's. Prints PASS/FAIL per\n"
+    "file and ends with a line \"N passed, N failed\"; exit 0 when none failed.\n"
+    "\n"
+    "example:\n"
+    "  uavm test tests/missions/*_test.lua\n";
+
 int TestCommand(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf("%s", kTestUsage);
+      return 0;
+    }
+  }
   int passed = 0, failed = 0;
   for (int i = 0; i < argc; ++i) {
     const std::string file = argv[i];

@@ -149,6 +149,8 @@ if(UAVM_BUILD_TESTS)
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=50 -DMAX_WALL_S=30)
   add_test(NAME uavm_attach_repl COMMAND ${MISSIONS}/attach_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
   set_tests_properties(uavm_attach_repl PROPERTIES PASS_REGULAR_EXPRESSION "attach ok" TIMEOUT 120)
+  add_test(NAME uavm_hot_reload_midflight COMMAND ${MISSIONS}/hot_reload_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(uavm_hot_reload_midflight PROPERTIES PASS_REGULAR_EXPRESSION "hot reload ok" TIMEOUT 120)
   add_test(NAME uavm_bad_input_exit_code
            COMMAND uavm sim ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/no_such_world.lua)
   set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
