@@ -6,8 +6,8 @@ target_link_libraries(uavm_lua PUBLIC uavm_engine uavm_lua_headers Threads::Thre
 set_target_properties(uavm_lua PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The simulator driving the engine loop: uavm sim / repl / test and the Lua uavm.Sim.
-add_library(uavm_sim_mission STATIC sim_mission.cc)
-target_link_libraries(uavm_sim_mission PUBLIC uavm_lua uavm_sim)
+add_library(uavm_sim_mission STATIC sim_mission.cc sim_recorder.cc)
+target_link_libraries(uavm_sim_mission PUBLIC uavm_lua uavm_sim uavm_report)
 set_target_properties(uavm_sim_mission PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # require "uavm" from stock lua5.4: LUA_CPATH="build/lib/?.so". No Lua library linked:

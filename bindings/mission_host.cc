@@ -186,6 +186,19 @@ void MissionHost::KeepError(const std::string& error) {
   recent_errors_.push_back(error);
 }
 
+std::string MissionHost::StateName() {
+  lua_State* L = sandbox_->L();
+  const int top = lua_gettop(L);
+  PushMission();
+  std::string name;
+  if (lua_istable(L, -1) && lua_getfield(L, -1, "state") == LUA_TFUNCTION) {
+    std::string error;
+    if (sandbox_->Call(0, 1, &error) && lua_type(L, -1) == LUA_TSTRING) name = lua_tostring(L, -1);
+  }
+  lua_settop(L, top);
+  return name;
+}
+
 void MissionHost::PushMission() const { lua_rawgeti(sandbox_->L(), LUA_REGISTRYINDEX, mission_ref_); }
 void MissionHost::PushContext() const { lua_rawgeti(sandbox_->L(), LUA_REGISTRYINDEX, ctx_ref_); }
 

@@ -70,6 +70,8 @@ class MissionHost {
   void PushMission() const;
   void PushContext() const;
   const std::string& path() const { return path_; }
+  // What the mission's M.state() says (a string), or "" when it has none or it fails.
+  std::string StateName();
   const std::vector<std::string>& log() const { return log_; }
   Sandbox& sandbox() { return *sandbox_; }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "bindings/lua_engine_objects.h"
@@ -74,6 +75,7 @@ SimMission::SimMission(const SimMissionOptions& options)
   simulator_ = std::make_unique<sim::Simulator>(world_, config_, options.seed);
   loop_ = std::make_unique<EngineLoop>(LoopConfig(options, world_));
   steps_per_tick_ = std::max(1, static_cast<int>(std::lround(kTick / config_.physics_dt)));
+  if (options.record) recorder_ = std::make_unique<SimRecorder>(world_, *simulator_);
   side_.resize(simulator_->windows().size());
   for (std::size_t i = 0; i < side_.size(); ++i)
     side_[i] = WindowSide(simulator_->windows()[i], simulator_->truth().position);
@@ -129,11 +131,16 @@ bool SimMission::Tick() {
       const auto t0 = Clock::now();
       loop_->OnScan(scan->scan, scan->pose, scan->mode == sim::LidarMode::kSensitivity);
       engine += Clock::now() - t0;
+      if (recorder_) {
+        recorder_->OnScan(loop_->pipeline().lidar().scan(), scan->pose);
+        recorder_->OnLidarDetections(s.time(), loop_->pipeline().last_lidar_detections());
+      }
     }
     if (auto f = s.TakeDepthFrame(); f && s.time() >= depth_silent_until_) {
       const auto t0 = Clock::now();
       loop_->OnDepthFrame(f->image, f->intrinsics, f->camera);
       engine += Clock::now() - t0;
+      if (recorder_) recorder_->OnDepthDetections(s.time(), loop_->pipeline().last_depth_detections());
     }
     // Passages through open windows, from the truth.
     const Eigen::Vector3d p = s.truth().position;
@@ -141,8 +148,10 @@ bool SimMission::Tick() {
       const sim::WorldWindow& w = s.windows()[k];
       const double now = WindowSide(w, p);
       if (w.state == sim::OpeningState::kOpen && now * side_[k] < 0.0 &&
-          sim::ApertureDistance(w, p) < 0.5 * std::min(w.geometry.width, w.geometry.height))
+          sim::ApertureDistance(w, p) < 0.5 * std::min(w.geometry.width, w.geometry.height)) {
         ++windows_entered_;
+        if (recorder_) recorder_->Event(s.time(), "passage", "through " + w.name, p);
+      }
       side_[k] = now;
     }
   }
@@ -169,9 +178,69 @@ bool SimMission::Tick() {
     success_ = cmd.success;
     message_ = cmd.message;
   }
+  if (cmd.used_window >= 0 && std::find(used_estimates_.begin(), used_estimates_.end(), cmd.used_window) == used_estimates_.end())
+    used_estimates_.push_back(cmd.used_window);
+  if (recorder_) RecordTick(cmd);
   last_command_ = cmd;
   wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   return !done();
+}
+
+void SimMission::RecordTick(const MissionCommand& cmd) {
+  sim::Simulator& s = *simulator_;
+  lua::MissionHost& host = loop_->host();
+  const double t = s.time();
+  const Eigen::Vector3d p = s.truth().position;
+  if (host.errors() > seen_errors_) {
+    const std::string& e = host.last_error();
+    recorder_->Event(t, "error", e.substr(0, e.find('\n')), p);
+    seen_errors_ = host.errors();
+  }
+  const EngineLoopStats& st = loop_->stats();
+  if (st.commands_refused > seen_refused_) recorder_->Event(t, "refused", st.last_refusal, p);
+  if (st.trajectories_cut > seen_cut_) recorder_->Event(t, "cut", "trajectory cut short by the bumper", p);
+  if (host.reloads() > seen_reloads_) recorder_->Event(t, "reload", host.path() + " reloaded", p);
+  seen_refused_ = st.commands_refused, seen_cut_ = st.trajectories_cut, seen_reloads_ = host.reloads();
+  for (; seen_log_ < host.log().size(); ++seen_log_) recorder_->Event(t, "log", host.log()[seen_log_], p);
+  if (cmd.finished) recorder_->Event(t, "finish", (cmd.success ? "success: " : "failure: ") + cmd.message, p);
+  const std::string state = recorder_->WantsState(t) ? host.StateName() : std::string();
+  recorder_->OnTick(s, loop_->pipeline().estimator(), state, s.TakeRangefinders());
+}
+
+report::FlightRecord SimMission::Record() const {
+  if (!recorder_) return {};
+  const SimSummary r = Summary();
+  std::vector<std::pair<std::string, std::string>> table;
+  auto num = [](double v, int digits = 3) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return std::string(buf);
+  };
+  table.push_back({"success", r.success ? "true" : "false"});
+  table.push_back({"message", r.message});
+  table.push_back({"collisions", std::to_string(r.collisions)});
+  table.push_back({"min_clearance_m", num(r.min_clearance_m)});
+  table.push_back({"sim_time_s", num(r.sim_time_s, 2)});
+  table.push_back({"wall_time_s", num(r.wall_time_s, 3)});
+  table.push_back({"real_time_factor", num(r.real_time_factor, 1)});
+  table.push_back({"windows_entered", std::to_string(r.windows_entered)});
+  table.push_back({"mode", ToString(options_.mode)});
+  table.push_back({"seed", std::to_string(options_.seed)});
+  table.push_back({"world", world_.name});
+  table.push_back({"mission", options_.mission});
+  table.push_back({"mission_errors", std::to_string(r.mission_errors)});
+  table.push_back({"commands_refused", std::to_string(r.commands_refused)});
+  table.push_back({"trajectories_cut", std::to_string(r.trajectories_cut)});
+  for (std::size_t i = 0; i < r.windows.size(); ++i) {
+    const WindowScore& w = r.windows[i];
+    table.push_back({"window_errors[" + std::to_string(i) + "]",
+                     w.window + " (" + w.state + ", estimate #" + std::to_string(w.estimate_id) + "): position " +
+                         num(w.position_m) + " m, yaw " + num(w.yaw_rad, 4) + " rad, width " + num(w.width_m) +
+                         " m, height " + num(w.height_m) + " m"});
+  }
+  return recorder_->Finish(*simulator_, loop_->pipeline().estimator(), used_estimates_, std::move(table),
+                           options_.mission.substr(options_.mission.find_last_of('/') + 1) + " in " + world_.name +
+                               " (" + ToString(options_.mode) + ", seed " + std::to_string(options_.seed) + ")");
 }
 
 SimSummary SimMission::Summary() const {

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "bindings/engine_loop.h"
+#include "bindings/sim_recorder.h"
+#include "drivers/report/flight_record.h"
 #include "drivers/sim/simulator.h"
 
 namespace uavm {
@@ -31,6 +33,7 @@ struct SimMissionOptions {
   double lua_budget = 0.005;                 // [s] CPU per tick
   double lua_memory_mb = 64;
   bool bumper = true;
+  bool record = false;                       // keep a FlightRecord for a report
   std::vector<std::string> library_dirs;     // after the mission's own directory
 };
 
@@ -76,6 +79,9 @@ class SimMission {
   double last_engine_seconds() const { return engine_s_; }
   TickInput Now() const;
 
+  // The flight for its report (options.record), with the summary's fields as a table.
+  report::FlightRecord Record() const;
+
   // Silences a sensor ("lidar" or "depth") for `seconds` of simulated time from now.
   bool SensorFault(const std::string& sensor, double seconds);
 
@@ -104,6 +110,11 @@ class SimMission {
   std::chrono::steady_clock::time_point wall0_;
   double wall_s_ = 0;
   double engine_s_ = 0;
+  std::unique_ptr<SimRecorder> recorder_;
+  std::vector<int> used_estimates_;
+  int seen_errors_ = 0, seen_refused_ = 0, seen_cut_ = 0, seen_reloads_ = 0;
+  std::size_t seen_log_ = 0;
+  void RecordTick(const MissionCommand& cmd);
 };
 
 }  // namespace uavm

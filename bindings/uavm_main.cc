@@ -32,6 +32,7 @@
 #include "bindings/repl_server.h"
 #include "bindings/sim_mission.h"
 #include "bindings/tick_clock.h"
+#include "drivers/report/report_writer.h"
 #include "drivers/sim/simulator.h"
 #include "drivers/sim/world_loader.h"
 #include "engine/engine_pipeline.h"
@@ -47,7 +48,8 @@ const char* kUsage =
     "\n"
     "  --mode M        realsense+lidar | realsense+lidar+apriori | lidar+apriori (default)\n"
     "  --seed N        fixes every random draw of the simulator (default 1)\n"
-    "  --report DIR    write summary.json and mission.log into DIR\n"
+    "  --report DIR    write the report into DIR: report.html (open it in a browser), one SVG\n"
+    "                  per plot, summary.json and mission.log\n"
     "  --time-limit S  simulated seconds before the run is stopped (default 600)\n"
     "  --param k=v     a mission parameter (numbers, true/false or strings)\n"
     "  --realtime      pace the ticks to real time (and serve the REPL socket)\n"
@@ -162,6 +164,7 @@ std::atomic<bool> g_interrupted{false};
 
 int RunSim(SimOptions o, SimResult* result = nullptr) {
   o.mission.library_dirs = MissionLibraryDirs();
+  o.mission.record = !o.report.empty();
   std::unique_ptr<SimMission> sim;
   try {
     sim = std::make_unique<SimMission>(o.mission);
@@ -203,6 +206,8 @@ int RunSim(SimOptions o, SimResult* result = nullptr) {
     std::ofstream log(o.report + "/mission.log");
     for (const auto& l : host.log()) log << l << "\n";
     if (!log) return BadInput("cannot write into " + o.report);
+    if (!report::WriteReport(sim->Record(), o.report, &error)) return BadInput(error);
+    if (!o.quiet) std::printf("  report: %s/report.html\n", o.report.c_str());
   }
   if (!o.embedded && (!o.quiet || !result)) std::printf("%s\n", json.c_str());
   if (result) {

@@ -209,6 +209,14 @@ function M.init(ctx, given)
                                             d_off = 1.0, d_p2_max = 2.5 * P.d_search, lookahead = 1.5 })
 end
 
+-- The phase, with the flythrough's or wall follower's own state inside it.
+function M.state()
+  local s = machine.state
+  if s == "enter" or s == "exit" then return s .. ":" .. flythrough.state() end
+  if s == "explore" then return s .. ":" .. wall_follow.state() end
+  return s
+end
+
 function M.tick(ctx, cmd)
   if ctx.t > P.max_time then cmd:finish(false, "out of time in phase " .. machine.state); return end
   machine:tick(ctx, cmd)

@@ -41,6 +41,10 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_bindings_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_bindings_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(uavm_report_tests report/svg_test.cc)
+  target_link_libraries(uavm_report_tests PRIVATE uavm_report GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_report_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(uavm_sim_tests
     sim/world_loader_test.cc
     sim/sim_sensors_test.cc
@@ -151,6 +155,18 @@ if(UAVM_BUILD_TESTS)
   set_tests_properties(uavm_attach_repl PROPERTIES PASS_REGULAR_EXPRESSION "attach ok" TIMEOUT 120)
   add_test(NAME uavm_hot_reload_midflight COMMAND ${MISSIONS}/hot_reload_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
   set_tests_properties(uavm_hot_reload_midflight PROPERTIES PASS_REGULAR_EXPRESSION "hot reload ok" TIMEOUT 120)
+  # Mission reports: well-formed and self-contained; rendered by a real browser.
+  add_executable(png_ink support/png_ink.cc)
+  target_link_libraries(png_ink PRIVATE ZLIB::ZLIB)
+  find_program(XMLLINT xmllint)
+  if(XMLLINT)
+    add_test(NAME report_files_well_formed
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/report/check_report.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink> files)
+    set_tests_properties(report_files_well_formed PROPERTIES PASS_REGULAR_EXPRESSION "report files ok")
+  endif()
+  add_test(NAME report_renders_in_chromium
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/report/check_report.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink> browser)
+  set_tests_properties(report_renders_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
   add_test(NAME uavm_bad_input_exit_code
            COMMAND uavm sim ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/no_such_world.lua)
   set_tests_properties(uavm_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)

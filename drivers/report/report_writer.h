@@ -1,0 +1,31 @@
+// report_writer.h — A mission report: report.html and one SVG per plot, from a FlightRecord.
+//
+// report.html is self-contained (the SVGs inlined, the styles in a <style> element, no
+// scripts, fonts or links to anything outside it): it opens from a USB stick on a field
+// laptop. It starts with the summary table, then
+//   map.svg          top-down: walls and openings (open / covered / closed), obstacles,
+//                    smoke, the accumulated LiDAR returns, the path coloured by mission
+//                    state with start, end and collisions, the final estimates with 3-sigma
+//                    ellipses (safe solid, best thick) beside the true windows (Figs. 5.2, 6.7)
+//   window.svg       the same around the window flown through
+//   estimates.svg    cx, cy, cz, phi, w, h of that window's estimate over time with 2-sigma
+//                    bands, the truth, and the LiDAR and depth detections near it (Fig. 6.2)
+//   valid_edges.svg  which edges the depth detections saw, and the LiDAR detections (Fig. 6.3)
+//   altitude.svg     lower and upper rangefinders, the altitude filter, the true altitude,
+//                    window passages (Fig. 5.3)
+//   timeline.svg     mission states, LiDAR mode, and the events (errors, refused and cut
+//                    commands, reloads, passages, collisions)
+// followed by the table of events. Long flights are decimated per plot (an hour's report
+// stays a few MB).
+#pragma once
+
+#include <string>
+
+#include "drivers/report/flight_record.h"
+
+namespace uavm::report {
+
+// Writes the report into `dir` (created if missing). False with the reason on an I/O error.
+bool WriteReport(const FlightRecord& record, const std::string& dir, std::string* error);
+
+}  // namespace uavm::report
