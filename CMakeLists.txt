@@ -38,6 +38,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_subdirectory(engine)
 add_subdirectory(drivers)
 add_subdirectory(bindings)
+add_subdirectory(drivers/lcm)  # after bindings: the engine on LCM uses the engine loop
 add_subdirectory(examples)
 if(UAVM_BUILD_TESTS OR UAVM_BUILD_BENCHMARKS)
   enable_testing()

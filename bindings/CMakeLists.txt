@@ -22,5 +22,5 @@ add_library(uavm_repl_client STATIC repl_client.cc)
 target_link_libraries(uavm_repl_client PUBLIC uavm_lua ${READLINE_LIBRARY})
 
 add_executable(uavm uavm_main.cc)
-target_link_libraries(uavm PRIVATE uavm_sim_mission uavm_repl_client PkgConfig::LUA)
+target_link_libraries(uavm PRIVATE uavm_sim_mission uavm_repl_client uavm_lcm PkgConfig::LUA)
 target_compile_definitions(uavm PRIVATE UAVM_MISSIONS_DIR="${PROJECT_SOURCE_DIR}/missions")

@@ -76,14 +76,7 @@ SimMission::SimMission(const SimMissionOptions& options)
   loop_ = std::make_unique<EngineLoop>(LoopConfig(options, world_));
   steps_per_tick_ = std::max(1, static_cast<int>(std::lround(kTick / config_.physics_dt)));
   if (options.record) recorder_ = std::make_unique<SimRecorder>(world_, *simulator_);
-  side_.resize(simulator_->windows().size());
-  for (std::size_t i = 0; i < side_.size(); ++i)
-    side_[i] = WindowSide(simulator_->windows()[i], simulator_->truth().position);
-}
-
-double SimMission::WindowSide(const sim::WorldWindow& w, const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d n(std::cos(w.geometry.yaw), std::sin(w.geometry.yaw), 0.0);
-  return n.dot(p - w.geometry.center);
+  passages_ = std::make_unique<sim::PassageCounter>(*simulator_);
 }
 
 TickInput SimMission::Now() const {
@@ -142,18 +135,8 @@ bool SimMission::Tick() {
       engine += Clock::now() - t0;
       if (recorder_) recorder_->OnDepthDetections(s.time(), loop_->pipeline().last_depth_detections());
     }
-    // Passages through open windows, from the truth.
-    const Eigen::Vector3d p = s.truth().position;
-    for (std::size_t k = 0; k < side_.size(); ++k) {
-      const sim::WorldWindow& w = s.windows()[k];
-      const double now = WindowSide(w, p);
-      if (w.state == sim::OpeningState::kOpen && now * side_[k] < 0.0 &&
-          sim::ApertureDistance(w, p) < 0.5 * std::min(w.geometry.width, w.geometry.height)) {
-        ++windows_entered_;
-        if (recorder_) recorder_->Event(s.time(), "passage", "through " + w.name, p);
-      }
-      side_[k] = now;
-    }
+    if (const sim::WorldWindow* w = passages_->Update(s); w && recorder_)
+      recorder_->Event(s.time(), "passage", "through " + w->name, s.truth().position);
   }
   const auto t0 = Clock::now();
   const MissionCommand& cmd = loop_->Tick(Now());
@@ -253,7 +236,7 @@ SimSummary SimMission::Summary() const {
   r.mission_errors = loop_->host().errors();
   r.commands_refused = loop_->stats().commands_refused;
   r.trajectories_cut = loop_->stats().trajectories_cut;
-  r.windows_entered = windows_entered_;
+  r.windows_entered = passages_->count();
   r.min_clearance_m = s.min_clearance();
   r.sim_time_s = s.time();
   r.wall_time_s = wall_s_;

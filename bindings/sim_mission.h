@@ -19,6 +19,7 @@
 #include "bindings/engine_loop.h"
 #include "bindings/sim_recorder.h"
 #include "drivers/report/flight_record.h"
+#include "drivers/sim/passages.h"
 #include "drivers/sim/simulator.h"
 
 namespace uavm {
@@ -89,15 +90,13 @@ class SimMission {
 
  private:
   void RegisterTestApi();
-  double WindowSide(const sim::WorldWindow& w, const Eigen::Vector3d& p) const;
   SimMissionOptions options_;
   sim::World world_;
   sim::SimConfig config_;
   std::unique_ptr<sim::Simulator> simulator_;
   std::unique_ptr<EngineLoop> loop_;
   int steps_per_tick_ = 2;
-  std::vector<double> side_;
-  int windows_entered_ = 0;
+  std::unique_ptr<sim::PassageCounter> passages_;
   struct Used {
     int id;
     WindowEstimate estimate;  // as it was when the mission committed to it

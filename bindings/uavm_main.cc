@@ -32,6 +32,8 @@
 #include "bindings/repl_server.h"
 #include "bindings/sim_mission.h"
 #include "bindings/tick_clock.h"
+#include "drivers/lcm/lcm_programs.h"
+#include "drivers/lcm/lcm_sim_bridge.h"
 #include "drivers/report/report_writer.h"
 #include "drivers/sim/simulator.h"
 #include "drivers/sim/world_loader.h"
@@ -63,6 +65,11 @@ const char* kUsage =
     "  --lua-budget-ms CPU budget of one mission tick (default 5)\n"
     "  --lua-memory-mb memory cap of the mission's Lua state (default 64)\n"
     "\n"
+    "  --lcm URL       publish the sensors and the engine's outputs on LCM (paced to real time\n"
+    "                  unless --speed); with --external the engine is a `uavm run` elsewhere\n"
+    "\n"
+    "       uavm run --lcm URL --mission MISSION.lua [--world W]        (the engine on LCM)\n"
+    "       uavm replay LOG [--mission M] [--world W]                   (the pipeline over an LCM log)\n"
     "       uavm repl --world WORLD.lua [MISSION.lua] [sim options]   (interactive prompt)\n"
     "       uavm attach SOCKET | HOST:PORT [--token-file F]          (prompt into a running engine)\n"
     "       uavm test MISSION.lua ...   (test missions: each has a `test` table; ends with N passed, N failed)\n"
@@ -133,6 +140,8 @@ struct SimOptions {
   double speed = 0.0;                  // 0 = as fast as possible; 1 = real time
   bool attach_socket = false;          // serve the REPL on a socket while flying
   bool embedded = false;               // run by `uavm repl`: no announcements, no summary
+  std::string lcm_url;                 // --lcm: publish sensors and outputs on LCM
+  bool external_engine = false;        // --external: the engine is another process
   ReplListenOptions listen;
 };
 
@@ -290,6 +299,12 @@ std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o
       token_file = v;
     } else if (a == "--quiet") {
       o->quiet = true;
+    } else if (a == "--lcm") {
+      const char* v = value();
+      if (!v) return "--lcm needs a URL, e.g. udpm://239.255.76.67:7667?ttl=0";
+      o->lcm_url = v;
+    } else if (a == "--external") {
+      o->external_engine = true;
     } else if (!a.empty() && a[0] == '-') {
       return "unknown option '" + a + "'\n" + usage;
     } else if (m.mission.empty()) {
@@ -310,8 +325,26 @@ std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o
 
 int SimCommand(int argc, char** argv) {
   SimOptions o;
-  const std::string error = ParseSimArgs(argc, argv, kUsage, &o);
+  std::string error = ParseSimArgs(argc, argv, kUsage, &o);
   if (!error.empty()) return BadInput(error);
+  if (o.external_engine && o.lcm_url.empty()) return BadInput("--external needs --lcm URL (the engine talks over LCM)");
+  if (!o.lcm_url.empty()) {
+    lcmio::SimLcmOptions l;
+    l.sim = o.mission;
+    l.sim.library_dirs = MissionLibraryDirs();
+    l.url = o.lcm_url;
+    l.speed = o.speed > 0 ? o.speed : 1.0;  // with LCM, real time unless told otherwise
+    l.external = o.external_engine;
+    l.quiet = o.quiet;
+    struct stat st;
+    if (!l.external && (l.sim.mission.empty() || stat(l.sim.mission.c_str(), &st) != 0))
+      return BadInput(l.sim.mission.empty() ? "no mission given (or --external)" : l.sim.mission + ": no such mission file");
+    std::string json;
+    const int rc = lcmio::RunSimOnLcm(l, &json, &error);
+    if (rc == 2) return BadInput(error);
+    std::printf("%s\n", json.c_str());
+    return rc;
+  }
   if (o.mission.mission.empty()) return BadInput(std::string("no mission given\n") + kUsage);
   struct stat st;
   if (stat(o.mission.mission.c_str(), &st) != 0) return BadInput(o.mission.mission + ": no such mission file");
@@ -354,6 +387,142 @@ int ReplCommand(int argc, char** argv) {
   engine.join();
   rmdir(dir);
   return engine_rc == 2 ? 2 : rc;
+}
+
+const char* kRunUsage =
+    "usage: uavm run --lcm URL --mission MISSION.lua [--world WORLD.lua | --apriori W:H:ALT ...]\n"
+    "                [--mode M] [--param k=v ...] [--time-limit S] [--socket PATH] [--quiet]\n"
+    "\n"
+    "The engine on LCM: sensors in (UAVM_LASER_SCAN, UAVM_DEPTH_IMAGE, UAVM_DEPTH_DETECTIONS,\n"
+    "UAVM_RANGEFINDERS, UAVM_ODOMETRY), estimates, references and status out, 50 Hz ticks on\n"
+    "the data's clock. --world takes the a-priori windows and the geofence from a world file;\n"
+    "--apriori gives a window's width, height and centre altitude [m] instead. Ends when the\n"
+    "mission finishes, after --time-limit wall seconds, or on Ctrl-C. docs/lcm.md.\n"
+    "\n"
+    "example:\n"
+    "  uavm run --lcm 'udpm://239.255.76.67:7667?ttl=0' --mission missions/enter_explore_exit.lua \\\n"
+    "           --world examples/worlds/mbzirc_building.lua\n";
+
+const char* kReplayUsage =
+    "usage: uavm replay LOG [--mission MISSION.lua] [--world WORLD.lua | --apriori W:H:ALT ...] [--mode M]\n"
+    "                   [--param k=v ...] [--lcm URL]\n"
+    "\n"
+    "Runs the perception and estimation pipeline, and the mission open loop (default\n"
+    "missions/interactive.lua, which holds), over an LCM event log as fast as it reads,\n"
+    "deterministically; prints a JSON summary with the final estimates and, when the log\n"
+    "holds UAVM_WINDOW_ESTIMATES, how far the replayed ones are from the recorded. --lcm\n"
+    "publishes the outputs as it goes.\n"
+    "\n"
+    "example:\n"
+    "  uavm replay mission.lcmlog --world examples/worlds/mbzirc_building.lua\n";
+
+// Parses the options `uavm run` and `uavm replay` share.
+std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, lcmio::RunOptions* o, SimOptions* repl) {
+  EngineLoopConfig& c = o->engine.loop;
+  std::string world;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", usage);
+      std::exit(0);
+    } else if (a == "--lcm") {
+      const char* v = value();
+      if (!v) return "--lcm needs a URL";
+      o->url = v;
+    } else if (a == "--mission") {
+      const char* v = value();
+      if (!v) return "--mission needs a file";
+      c.mission = v;
+    } else if (a == "--world") {
+      const char* v = value();
+      if (!v) return "--world needs a file";
+      world = v;
+    } else if (a == "--apriori") {
+      const char* v = value();
+      AprioriWindow w;
+      if (!v || std::sscanf(v, "%lf:%lf:%lf", &w.width, &w.height, &w.altitude) != 3 || !(w.width > 0) || !(w.height > 0))
+        return "--apriori needs WIDTH:HEIGHT:ALTITUDE in metres, e.g. 2:2:2.2";
+      c.apriori.push_back(w);
+    } else if (a == "--mode") {
+      const char* v = value();
+      const auto mode = v ? ParseEstimationMode(v) : std::nullopt;
+      if (!mode) return "--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori";
+      c.mode = *mode;
+    } else if (a == "--param") {
+      const char* v = value();
+      const char* eq = v ? std::strchr(v, '=') : nullptr;
+      if (!eq || eq == v) return "--param needs key=value";
+      c.params.push_back({std::string(v, eq), std::string(eq + 1)});
+    } else if (a == "--time-limit" && !replay) {
+      const char* v = value();
+      char* end = nullptr;
+      if (!v || (o->time_limit_s = std::strtod(v, &end), *end) || !(o->time_limit_s > 0)) return "--time-limit needs seconds > 0";
+    } else if (a == "--socket" && !replay) {
+      const char* v = value();
+      if (!v) return "--socket needs a path";
+      repl->listen.unix_path = v;
+      repl->attach_socket = true;
+    } else if (a == "--no-bumper") {
+      c.bumper_enabled = false;
+    } else if (a == "--quiet") {
+      o->quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return "unknown option '" + a + "'\n" + usage;
+    } else if (replay && o->log.empty()) {
+      o->log = a;
+    } else {
+      return "unexpected argument '" + a + "'";
+    }
+  }
+  if (!world.empty()) {
+    try {
+      const sim::World w = sim::LoadWorldFile(world);
+      if (c.apriori.empty()) c.apriori = w.apriori;
+      c.limits.fence_min = w.bounds_min;
+      c.limits.fence_max = w.bounds_max;
+    } catch (const sim::WorldError& e) {
+      return e.what();
+    }
+  }
+  if (c.mission.empty()) {
+    if (!replay) return std::string("no --mission given\n") + usage;
+    c.mission = std::string(UAVM_MISSIONS_DIR) + "/interactive.lua";
+  }
+  struct stat st;
+  if (stat(c.mission.c_str(), &st) != 0) return c.mission + ": no such mission file";
+  if (!replay && o->url.empty()) return std::string("no --lcm URL given\n") + usage;
+  if (replay && o->log.empty()) return std::string("no log given\n") + usage;
+  c.library_dirs = MissionLibraryDirs();
+  return "";
+}
+
+volatile bool g_stop_run = false;
+
+int RunCommand(int argc, char** argv) {
+  lcmio::RunOptions o;
+  SimOptions repl;
+  const std::string error = ParseRunArgs(argc, argv, kRunUsage, false, &o, &repl);
+  if (!error.empty()) return BadInput(error);
+  std::signal(SIGINT, [](int) { g_stop_run = true; });
+  std::signal(SIGTERM, [](int) { g_stop_run = true; });
+  std::string json, err;
+  const int rc = lcmio::RunEngineOnLcm(o, &g_stop_run, &json, &err);
+  if (rc == 2) return BadInput(err);
+  std::printf("%s\n", json.c_str());
+  return rc;
+}
+
+int ReplayCommand(int argc, char** argv) {
+  lcmio::RunOptions o;
+  SimOptions unused;
+  const std::string error = ParseRunArgs(argc, argv, kReplayUsage, true, &o, &unused);
+  if (!error.empty()) return BadInput(error);
+  std::string json, err;
+  const int rc = lcmio::ReplayLog(o, &json, &err);
+  if (rc == 2) return BadInput(err);
+  std::printf("%s\n", json.c_str());
+  return rc;
 }
 
 int AttachCommand(int argc, char** argv) {
@@ -537,9 +706,11 @@ int main(int argc, char** argv) {
   if (command == "sim") return SimCommand(argc - 2, argv + 2);
   if (command == "repl") return ReplCommand(argc - 2, argv + 2);
   if (command == "attach") return AttachCommand(argc - 2, argv + 2);
+  if (command == "run") return RunCommand(argc - 2, argv + 2);
+  if (command == "replay") return ReplayCommand(argc - 2, argv + 2);
   if (command == "test") {
     if (argc < 3) return BadInput("usage: uavm test MISSION.lua ... (missions with a `test` table)");
     return TestCommand(argc - 2, argv + 2);
   }
-  return BadInput("unknown command '" + command + "' (sim, repl, attach, test)");
+  return BadInput("unknown command '" + command + "' (sim, run, replay, repl, attach, test)");
 }

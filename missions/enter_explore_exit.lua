@@ -83,6 +83,7 @@ states.search = {
                { speed = P.v_search, heading = P.search_heading or ctx.pose.yaw })
       return
     end
+    if not ctx.scan then cmd:hover(); return end  -- the facade follower plans on a scan
     -- Along the facade, facing it, at the search altitude (default: the start's). Where
     -- the facade ends (no wall ahead), approach the nearest wall again: round the corner.
     local x, y, z, heading, reached

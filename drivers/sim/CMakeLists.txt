@@ -7,6 +7,7 @@ add_library(uavm_sim STATIC
   sensors.cc
   uav_model.cc
   simulator.cc
+  passages.cc
 )
 target_link_libraries(uavm_sim PUBLIC uavm_engine PRIVATE uavm_lua_headers)
 set_target_properties(uavm_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,26 @@
+// lcm_programs.h — `uavm run --lcm` and `uavm replay`: the engine live on LCM, and over a log.
+#pragma once
+
+#include <string>
+
+#include "drivers/lcm/lcm_engine.h"
+
+namespace uavm::lcmio {
+
+struct RunOptions {
+  LcmEngineConfig engine;
+  std::string url;             // run: where to listen and publish; replay: optional output
+  std::string log;             // replay: the LCM event log to read
+  double time_limit_s = 0.0;   // run: wall seconds before stopping (0 = until the mission ends)
+  bool quiet = false;
+};
+
+// Live: until the mission finishes (then a last status), the time limit, or SIGINT
+// (`stop` set). The JSON summary in *json. Exit code 0 when the mission succeeded.
+int RunEngineOnLcm(const RunOptions& options, const volatile bool* stop, std::string* json, std::string* error);
+
+// Replay: every event of the log in order, as fast as it can. The summary also compares
+// the final estimates with the last UAVM_WINDOW_ESTIMATES recorded in the log, if any.
+int ReplayLog(const RunOptions& options, std::string* json, std::string* error);
+
+}  // namespace uavm::lcmio
