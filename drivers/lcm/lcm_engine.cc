@@ -48,7 +48,6 @@ const OdometryInput* LcmEngine::OdometryAt(std::int64_t utime) const {
 }
 
 void LcmEngine::OnMessage(const std::string& channel, const void* data, int size) {
-  ++summary_.messages;
   FaultCounts& f = summary_.faults;
   std::int32_t seq = 0;
   std::int64_t stamp = 0;
@@ -90,6 +89,7 @@ void LcmEngine::OnMessage(const std::string& channel, const void* data, int size
   } else {
     return;  // not an input (our own outputs, other traffic)
   }
+  ++summary_.messages;
   if (first_us_ == 0) first_us_ = next_tick_us_ = stamp;
   if (stamp > clock_us_) clock_us_ = stamp;
   // The ticks the data clock has passed, each at its own time.

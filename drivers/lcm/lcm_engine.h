@@ -35,7 +35,7 @@ struct LcmEngineConfig {
 };
 
 struct LcmEngineSummary {
-  std::int64_t messages = 0, ticks = 0;
+  std::int64_t messages = 0, ticks = 0;  // input messages accepted; ticks run
   double data_seconds = 0.0;         // data clock span
   bool finished = false, success = false;
   std::string message;

@@ -36,6 +36,13 @@ std::int64_t FaultCounts::total() const {
 
 bool StreamCheck::Accept(std::int64_t utime, std::int32_t seq, std::int64_t clock_us, const InputLimits& limits,
                          FaultCounts* faults) {
+  // Sequence numbers count up by one: numbers skipped (by every message received, even
+  // those refused below) are messages lost on the way. A restarted sender starts again
+  // from a smaller number: no loss counted.
+  if (seen_any_ && seq > max_seq_ + 1) (*faults)[Fault::kDropped] += seq - max_seq_ - 1;
+  if (!seen_any_ || seq > max_seq_) max_seq_ = seq;
+  if (!seen_any_ || seq < max_seq_ - 1000) max_seq_ = seq;  // restarted
+  seen_any_ = true;
   if (seen_) {
     if (seq == last_seq_ && utime == last_utime_) {
       ++(*faults)[Fault::kDuplicate];
@@ -50,9 +57,6 @@ bool StreamCheck::Accept(std::int64_t utime, std::int32_t seq, std::int64_t cloc
     ++(*faults)[Fault::kFuture];
     return false;
   }
-  // Sequence numbers count up by one; a jump forward is messages lost on the way (a
-  // restarted sender starts again from a smaller number: no loss counted).
-  if (seen_ && seq > last_seq_ + 1) (*faults)[Fault::kDropped] += seq - last_seq_ - 1;
   seen_ = true;
   last_utime_ = utime;
   last_seq_ = seq;

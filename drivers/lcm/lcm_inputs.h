@@ -74,9 +74,10 @@ class StreamCheck {
   bool seen() const { return seen_; }
 
  private:
-  bool seen_ = false;
-  std::int64_t last_utime_ = 0;
+  bool seen_ = false, seen_any_ = false;
+  std::int64_t last_utime_ = 0;   // of the last message accepted
   std::int32_t last_seq_ = 0;
+  std::int32_t max_seq_ = 0;      // the highest sequence number received
 };
 
 struct ScanInput {

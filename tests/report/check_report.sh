@@ -22,11 +22,13 @@ if [ "$what" = files ]; then
     xmllint --noout "$f" || fail "$(basename "$f") is not well-formed XML"
     grep -q '<svg xmlns="http://www.w3.org/2000/svg"' "$f" || fail "$(basename "$f") has no SVG root"
   done
-  xmllint --html --noout "$dir/r/report.html" 2> "$dir/html.err" || true
-  if grep -v "Tag \(svg\|g\|path\|rect\|line\|polyline\|polygon\|circle\|ellipse\|text\|clipPath\) invalid" "$dir/html.err" | grep -q "error"; then
-    cat "$dir/html.err"; fail "report.html does not parse"
-  fi
   html="$dir/r/report.html"
+  # HTML5 is no XML (and libxml2's HTML parser knows no HTML5), so its structure is
+  # checked by hand: one document, every inlined SVG closed (each was parsed above).
+  [ "$(grep -c '<html lang="en">' "$html")" = 1 ] && grep -q '</body>' "$html" && grep -q '</html>' "$html" \
+    || fail "report.html is not one whole document"
+  [ "$(grep -o '<svg ' "$html" | wc -l)" = "$(grep -o '</svg>' "$html" | wc -l)" ] || fail "an inlined SVG is not closed"
+  [ "$(grep -o '<svg ' "$html" | wc -l)" -ge 6 ] || fail "fewer than six plots in report.html"
   # Nothing external: no scripts, no links, no src/href, no imports, no url() but to ids.
   ! grep -qi '<script\|<link\|<img\|<iframe\|@import\|src=\|href=' "$html" || fail "report.html refers to something"
   ! grep -o 'url([^)]*)' "$html" | grep -qv '^url(#' || fail "report.html has a url() that is not a fragment"

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# multiprocess_check.sh UAVM SOURCE_DIR — the engine and the simulator as separate
+# processes on LCM, inside a network namespace of this test's own (loopback only, with a
+# multicast route; nothing leaves it). `uavm sim --lcm --external` supplies the sensors,
+# `uavm run --lcm` flies a flythrough through LCM, the real lcm-logger records it all;
+# `uavm replay` of that log reproduces the recorded window estimates, and the real
+# lcm-logplayer plays the log into a second `uavm run`, which finds the same window.
+# Exit 77 (skipped) where a network namespace cannot be made.
+set -uo pipefail
+uavm=$1
+src=$2
+if [ -z "${UAVM_IN_NETNS:-}" ]; then
+  if ! unshare -n true 2>/dev/null; then
+    echo "SKIPPED: cannot make a network namespace (unshare -n needs root or user namespaces)"
+    exit 77
+  fi
+  exec unshare -n env UAVM_IN_NETNS=1 bash "$0" "$@"
+fi
+ip link set lo up
+ip link set lo multicast on
+ip route add 224.0.0.0/4 dev lo
+# Only loopback exists in here: the test's multicast cannot reach any other network.
+[ "$(ip -o link show | awk -F": " '{print $2}')" = "lo" ] || { echo "FAIL: interfaces other than lo in the namespace"; exit 1; }
+url='udpm://239.255.76.67:7667?ttl=0'
+dir=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$dir"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; for f in "$dir"/*.out "$dir"/*.err; do echo "== $f"; tail -5 "$f"; done; exit 1; }
+world="$src/examples/worlds/mbzirc_building.lua"
+mission=(--mission "$src/missions/search_and_flythrough.lua" --param x=-2.5 --param y=-12 --param z=2.2 --param heading=1.5708)
+
+lcm-logger --lcm-url="$url" -f "$dir/mission.lcmlog" > "$dir/logger.out" 2>&1 &
+pids+=($!)
+"$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 120 > "$dir/run.out" 2> "$dir/run.err" &
+run=$!
+pids+=($run)
+sleep 1
+"$uavm" sim --world "$world" --lcm "$url" --external --speed 4 --time-limit 60 > "$dir/sim.out" 2> "$dir/sim.err" \
+  || fail "the simulation did not end in success"
+wait "$run" || fail "uavm run did not end in success"
+sleep 0.5
+kill -INT "${pids[0]}" 2>/dev/null || true; wait "${pids[0]}" 2>/dev/null || true
+echo "sim: $(tail -1 "$dir/sim.out")"
+echo "run: $(tail -1 "$dir/run.out" | cut -c1-300)"
+grep -q '"success": true' "$dir/sim.out" || fail "sim summary"
+grep -q '"collisions": 0' "$dir/sim.out" || fail "collisions"
+grep -q '"windows_entered": 1' "$dir/sim.out" || fail "the window was not passed"
+[ -s "$dir/mission.lcmlog" ] || fail "lcm-logger wrote nothing"
+
+# The log, replayed as fast as it reads, gives the estimates the live engine published.
+"$uavm" replay "$dir/mission.lcmlog" "${mission[@]}" --world "$world" > "$dir/replay.out" 2> "$dir/replay.err" || fail "replay"
+summary=$(tail -1 "$dir/replay.out")
+echo "replay: $(echo "$summary" | cut -c1-400)"
+diff=$(echo "$summary" | sed -n 's/.*"max_estimate_difference_m": \([0-9.e+-]*\).*/\1/p')
+compared=$(echo "$summary" | sed -n 's/.*"estimates_compared": \([0-9]*\).*/\1/p')
+[ -n "$diff" ] && [ "${compared:-0}" -ge 1 ] || fail "no recorded estimates compared"
+awk -v d="$diff" 'BEGIN { exit !(d < 0.02) }' || fail "replayed estimates differ from the recorded by $diff m"
+
+# The real lcm-logplayer plays the same log into a live engine: the same window.
+"$uavm" run --lcm "$url" --mission "$src/missions/interactive.lua" --world "$world" --time-limit 12 > "$dir/run2.out" 2> "$dir/run2.err" &
+run2=$!
+pids+=($run2)
+sleep 1
+lcm-logplayer --lcm-url="$url" -s 4 -e '^UAVM_(LASER_SCAN|RANGEFINDERS|ODOMETRY|DEPTH_IMAGE)$' "$dir/mission.lcmlog" > "$dir/player.out" 2>&1
+wait "$run2" || true  # the interactive mission never finishes: it ends at the time limit
+played=$(tail -1 "$dir/run2.out")
+echo "played: $(echo "$played" | cut -c1-300)"
+echo "$played" | grep -q '"best_id": 0' || fail "the engine fed by lcm-logplayer found no best window"
+echo "lcm multiprocess ok (replay difference $diff m over $compared estimates)"
