@@ -75,7 +75,7 @@ SimMission::SimMission(const SimMissionOptions& options)
   simulator_ = std::make_unique<sim::Simulator>(world_, config_, options.seed);
   loop_ = std::make_unique<EngineLoop>(LoopConfig(options, world_));
   steps_per_tick_ = std::max(1, static_cast<int>(std::lround(kTick / config_.physics_dt)));
-  if (options.record) recorder_ = std::make_unique<SimRecorder>(world_, *simulator_);
+  if (options.record) recorder_ = std::make_unique<SimRecorder>(world_);
   passages_ = std::make_unique<sim::PassageCounter>(*simulator_);
 }
 
@@ -161,9 +161,10 @@ bool SimMission::Tick() {
     success_ = cmd.success;
     message_ = cmd.message;
   }
-  if (cmd.used_window >= 0 && std::find(used_estimates_.begin(), used_estimates_.end(), cmd.used_window) == used_estimates_.end())
-    used_estimates_.push_back(cmd.used_window);
-  if (recorder_) RecordTick(cmd);
+  if (recorder_) {
+    recorder_->UsedWindow(cmd.used_window);
+    RecordTick(cmd);
+  }
   last_command_ = cmd;
   wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   return !done();
@@ -186,7 +187,7 @@ void SimMission::RecordTick(const MissionCommand& cmd) {
   seen_refused_ = st.commands_refused, seen_cut_ = st.trajectories_cut, seen_reloads_ = host.reloads();
   for (; seen_log_ < host.log().size(); ++seen_log_) recorder_->Event(t, "log", host.log()[seen_log_], p);
   if (cmd.finished) recorder_->Event(t, "finish", (cmd.success ? "success: " : "failure: ") + cmd.message, p);
-  const std::string state = recorder_->WantsState(t) ? host.StateName() : std::string();
+  const std::string state = recorder_->SampleDue(t) ? host.StateName() : std::string();
   recorder_->OnTick(s, loop_->pipeline().estimator(), state, s.TakeRangefinders());
 }
 
@@ -221,7 +222,7 @@ report::FlightRecord SimMission::Record() const {
                          num(w.position_m) + " m, yaw " + num(w.yaw_rad, 4) + " rad, width " + num(w.width_m) +
                          " m, height " + num(w.height_m) + " m"});
   }
-  return recorder_->Finish(*simulator_, loop_->pipeline().estimator(), used_estimates_, std::move(table),
+  return recorder_->Finish(*simulator_, loop_->pipeline().estimator(), std::move(table),
                            options_.mission.substr(options_.mission.find_last_of('/') + 1) + " in " + world_.name +
                                " (" + ToString(options_.mode) + ", seed " + std::to_string(options_.seed) + ")");
 }

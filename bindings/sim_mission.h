@@ -110,7 +110,6 @@ class SimMission {
   double wall_s_ = 0;
   double engine_s_ = 0;
   std::unique_ptr<SimRecorder> recorder_;
-  std::vector<int> used_estimates_;
   int seen_errors_ = 0, seen_refused_ = 0, seen_cut_ = 0, seen_reloads_ = 0;
   std::size_t seen_log_ = 0;
   void RecordTick(const MissionCommand& cmd);

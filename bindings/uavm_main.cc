@@ -391,13 +391,15 @@ int ReplCommand(int argc, char** argv) {
 
 const char* kRunUsage =
     "usage: uavm run --lcm URL --mission MISSION.lua [--world WORLD.lua | --apriori W:H:ALT ...]\n"
-    "                [--mode M] [--param k=v ...] [--time-limit S] [--socket PATH] [--quiet]\n"
+    "                [--mode M] [--param k=v ...] [--time-limit S] [--report DIR] [--socket PATH] [--quiet]\n"
     "\n"
     "The engine on LCM: sensors in (UAVM_LASER_SCAN, UAVM_DEPTH_IMAGE, UAVM_DEPTH_DETECTIONS,\n"
     "UAVM_RANGEFINDERS, UAVM_ODOMETRY), estimates, references and status out, 50 Hz ticks on\n"
     "the data's clock. --world takes the a-priori windows and the geofence from a world file;\n"
     "--apriori gives a window's width, height and centre altitude [m] instead. Ends when the\n"
-    "mission finishes, after --time-limit wall seconds, or on Ctrl-C. docs/lcm.md.\n"
+    "mission finishes, after --time-limit wall seconds, or on Ctrl-C. The REPL's socket is\n"
+    "--socket PATH (default $XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.\n"
+    "docs/lcm.md.\n"
     "\n"
     "example:\n"
     "  uavm run --lcm 'udpm://239.255.76.67:7667?ttl=0' --mission missions/enter_explore_exit.lua \\\n"
@@ -405,19 +407,20 @@ const char* kRunUsage =
 
 const char* kReplayUsage =
     "usage: uavm replay LOG [--mission MISSION.lua] [--world WORLD.lua | --apriori W:H:ALT ...] [--mode M]\n"
-    "                   [--param k=v ...] [--lcm URL]\n"
+    "                   [--param k=v ...] [--lcm URL] [--report DIR]\n"
     "\n"
     "Runs the perception and estimation pipeline, and the mission open loop (default\n"
     "missions/interactive.lua, which holds), over an LCM event log as fast as it reads,\n"
     "deterministically; prints a JSON summary with the final estimates and, when the log\n"
     "holds UAVM_WINDOW_ESTIMATES, how far the replayed ones are from the recorded. --lcm\n"
-    "publishes the outputs as it goes.\n"
+    "publishes the outputs as it goes; --report DIR writes a report of it (docs/reports.md),\n"
+    "with the world's walls and windows on the map when --world is given.\n"
     "\n"
     "example:\n"
     "  uavm replay mission.lcmlog --world examples/worlds/mbzirc_building.lua\n";
 
 // Parses the options `uavm run` and `uavm replay` share.
-std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, lcmio::RunOptions* o, SimOptions* repl) {
+std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, lcmio::RunOptions* o) {
   EngineLoopConfig& c = o->engine.loop;
   std::string world;
   for (int i = 0; i < argc; ++i) {
@@ -461,10 +464,13 @@ std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, 
     } else if (a == "--socket" && !replay) {
       const char* v = value();
       if (!v) return "--socket needs a path";
-      repl->listen.unix_path = v;
-      repl->attach_socket = true;
+      o->socket = v;
     } else if (a == "--no-bumper") {
       c.bumper_enabled = false;
+    } else if (a == "--report") {
+      const char* v = value();
+      if (!v) return "--report needs a directory";
+      o->report = v;
     } else if (a == "--quiet") {
       o->quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -475,6 +481,7 @@ std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, 
       return "unexpected argument '" + a + "'";
     }
   }
+  o->world = world;
   if (!world.empty()) {
     try {
       const sim::World w = sim::LoadWorldFile(world);
@@ -501,9 +508,9 @@ volatile bool g_stop_run = false;
 
 int RunCommand(int argc, char** argv) {
   lcmio::RunOptions o;
-  SimOptions repl;
-  const std::string error = ParseRunArgs(argc, argv, kRunUsage, false, &o, &repl);
+  const std::string error = ParseRunArgs(argc, argv, kRunUsage, false, &o);
   if (!error.empty()) return BadInput(error);
+  if (o.socket.empty()) o.socket = DefaultSocketPath();  // a live engine can always be attached to
   std::signal(SIGINT, [](int) { g_stop_run = true; });
   std::signal(SIGTERM, [](int) { g_stop_run = true; });
   std::string json, err;
@@ -515,8 +522,7 @@ int RunCommand(int argc, char** argv) {
 
 int ReplayCommand(int argc, char** argv) {
   lcmio::RunOptions o;
-  SimOptions unused;
-  const std::string error = ParseRunArgs(argc, argv, kReplayUsage, true, &o, &unused);
+  const std::string error = ParseRunArgs(argc, argv, kReplayUsage, true, &o);
   if (!error.empty()) return BadInput(error);
   std::string json, err;
   const int rc = lcmio::ReplayLog(o, &json, &err);

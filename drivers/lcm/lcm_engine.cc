@@ -63,6 +63,10 @@ void LcmEngine::OnMessage(const std::string& channel, const void* data, int size
     if (const OdometryInput* o = OdometryAt(s->utime)) {
       loop_->OnScan(s->scan, o->pose, s->sensitivity);
       lidar_sensitivity_ = s->sensitivity;
+      if (recorder_ && first_us_ != 0) {
+        recorder_->OnScan(loop_->pipeline().lidar().scan(), o->pose);
+        recorder_->OnLidarDetections(Seconds(s->utime), loop_->pipeline().last_lidar_detections());
+      }
     }
     last_scan_us_ = s->utime;
     scan_silent_ = false;
@@ -72,12 +76,16 @@ void LcmEngine::OnMessage(const std::string& channel, const void* data, int size
     if (!r || !range_check_.Accept(r->utime, seq, clock_us_, config_.limits, &f)) return;
     const OdometryInput* o = OdometryAt(r->utime);
     altitude_.Update(r->lower, r->upper, o ? o->pose.roll : 0.0, o ? o->pose.pitch : 0.0);
+    if (recorder_ && o && first_us_ != 0)
+      recorder_->OnAltitude(Seconds(r->utime), r->lower, r->upper, altitude_.output(), o->pose.position.z());
     stamp = r->utime;
   } else if (channel == kDepthImage) {
     auto d = DecodeDepthImage(data, size, config_.limits, &f, &seq);
     if (!d || !image_check_.Accept(d->utime, seq, clock_us_, config_.limits, &f)) return;
-    if (const OdometryInput* o = OdometryAt(d->utime))
+    if (const OdometryInput* o = OdometryAt(d->utime)) {
       loop_->OnDepthFrame(d->image, d->intrinsics, CameraPose::FromUav(o->pose, d->camera_offset));
+      if (recorder_ && first_us_ != 0) recorder_->OnDepthDetections(Seconds(d->utime), loop_->pipeline().last_depth_detections());
+    }
     last_image_us_ = d->utime;
     image_silent_ = false;
     stamp = d->utime;
@@ -85,6 +93,7 @@ void LcmEngine::OnMessage(const std::string& channel, const void* data, int size
     auto d = DecodeDepthDetections(data, size, config_.limits, &f, &seq);
     if (!d || !det_check_.Accept(d->utime, seq, clock_us_, config_.limits, &f)) return;
     for (const DepthWindowDetection& det : d->detections) loop_->pipeline().estimator().AddDepthDetection(det);
+    if (recorder_ && first_us_ != 0) recorder_->OnDepthDetections(Seconds(d->utime), d->detections);
     stamp = d->utime;
   } else {
     return;  // not an input (our own outputs, other traffic)
@@ -148,6 +157,22 @@ void LcmEngine::Tick(std::int64_t t_us) {
   }
   const MissionCommand& cmd = loop_->Tick(Now(t_us));
   if (cmd.inside) altitude_.SetInside(*cmd.inside);
+  if (recorder_) {
+    const double t = Seconds(t_us);
+    recorder_->UsedWindow(cmd.used_window);
+    recorder_->OnLidarMode(t, lidar_sensitivity_ ? "sensitivity" : "stability");
+    for (int k = 0; k < static_cast<int>(Fault::kCount); ++k) {
+      if (f.count[k] > faults_recorded_.count[k])
+        recorder_->Event(t, "fault", std::string(ToString(static_cast<Fault>(k))) + ": " +
+                                          std::to_string(f.count[k]) + " so far");
+    }
+    faults_recorded_ = f;
+    if (recorder_->SampleDue(t)) {
+      const Eigen::Vector3d p = odometry_.back().pose.position;  // no truth here: the estimate
+      recorder_->OnSample(t, p, p, loop_->host().StateName(), loop_->pipeline().estimator());
+    }
+    if (cmd.finished) recorder_->Event(t, "finish", (cmd.success ? "success: " : "failure: ") + cmd.message);
+  }
   if (cmd.finished && !summary_.finished) {
     summary_.finished = true;
     summary_.success = cmd.success;
@@ -264,6 +289,7 @@ void LcmEngine::PublishStatus(std::int64_t t_us, bool failsafe) {
 }
 
 void LcmEngine::Log(std::int64_t t_us, int level, const std::string& text, bool echo) {
+  if (recorder_) recorder_->Event(Seconds(t_us), level == 0 ? "log" : level == 1 ? "warning" : "error", text);
   if (echo)
     level == 0 ? std::fprintf(stderr, "[mission]: %s\n", text.c_str())  // stamped by the host already
                : std::fprintf(stderr, "[LcmEngine]: t=%.2f s: %s\n", 1e-6 * static_cast<double>(t_us - first_us_), text.c_str());

@@ -17,6 +17,7 @@
 
 #include "bindings/engine_loop.h"
 #include "drivers/lcm/lcm_inputs.h"
+#include "drivers/report/flight_recorder.h"
 #include "engine/estimation/altitude_filter.h"
 
 namespace lcm {
@@ -61,6 +62,9 @@ class LcmEngine {
   bool started() const { return started_; }
   const std::string& start_error() const { return start_error_; }
   const AltitudeFilter& altitude_filter() const { return altitude_; }
+  // Records the flight for a report as it goes (null: none). The recorder must outlive it.
+  void SetRecorder(report::FlightRecorder* recorder) { recorder_ = recorder; }
+  double Seconds(std::int64_t utime) const { return 1e-6 * static_cast<double>(utime - first_us_); }
 
  private:
   void Tick(std::int64_t t_us);
@@ -87,6 +91,8 @@ class LcmEngine {
   bool lidar_sensitivity_ = false;
   std::int32_t trajectory_id_ = 0;
   std::size_t logged_ = 0;
+  report::FlightRecorder* recorder_ = nullptr;
+  FaultCounts faults_recorded_;
   int errors_logged_ = 0;
 };
 

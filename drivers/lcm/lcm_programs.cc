@@ -9,6 +9,14 @@
 #include <map>
 #include <sstream>
 
+#include <fstream>
+#include <sys/stat.h>
+
+#include "bindings/repl_evaluator.h"
+#include "bindings/repl_server.h"
+#include "bindings/sim_recorder.h"
+#include "drivers/report/report_writer.h"
+#include "drivers/sim/world_loader.h"
 #include "uavm_lcm/window_estimates_t.hpp"
 
 namespace uavm::lcmio {
@@ -50,6 +58,45 @@ std::string SummaryJson(const LcmEngine& engine, double wall, const std::string&
   return s.str();
 }
 
+// A report of an engine's run or replay: what it saw and did (no truth but the world's).
+class Reporter {
+ public:
+  Reporter(const RunOptions& o, LcmEngine* engine) : options_(o) {
+    if (o.report.empty()) return;
+    if (!o.world.empty()) {
+      try {
+        MapOfWorld(sim::LoadWorldFile(o.world), &recorder_);
+      } catch (const sim::WorldError&) {  // checked when the options were read
+      }
+    }
+    engine->SetRecorder(&recorder_);
+  }
+  bool Write(LcmEngine& engine, const std::string& json, const std::string& what, std::string* error) {
+    if (options_.report.empty()) return true;
+    const LcmEngineSummary& r = engine.summary();
+    std::vector<std::pair<std::string, std::string>> table = {
+        {"success", r.finished ? (r.success ? "true" : "false") : "true"},
+        {"finished", r.finished ? "true" : "false"},
+        {"message", r.message},
+        {"mission", options_.engine.loop.mission},
+        {"input messages", std::to_string(r.messages)},
+        {"ticks", std::to_string(r.ticks)},
+        {"data_time_s", std::to_string(r.data_seconds)},
+        {"failsafe_ticks", std::to_string(r.failsafe_ticks)},
+        {"mission_errors", std::to_string(engine.loop().host().errors())}};
+    for (int k = 0; k < static_cast<int>(Fault::kCount); ++k)
+      table.push_back({std::string("fault: ") + ToString(static_cast<Fault>(k)), std::to_string(r.faults.count[k])});
+    const report::FlightRecord record = recorder_.Finish(engine.loop().pipeline().estimator(), table, what);
+    mkdir(options_.report.c_str(), 0755);
+    std::ofstream(options_.report + "/summary.json") << json << "\n";
+    return report::WriteReport(record, options_.report, error);
+  }
+
+ private:
+  const RunOptions& options_;
+  report::FlightRecorder recorder_;
+};
+
 struct RawHandler {
   LcmEngine* engine;
   std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
@@ -68,6 +115,7 @@ int RunEngineOnLcm(const RunOptions& o, const volatile bool* stop, std::string* 
     return 2;
   }
   LcmEngine engine(o.engine, &lcm);
+  Reporter reporter(o, &engine);
   RawHandler handler{&engine};
   for (const char* ch : {kLaserScan, kDepthImage, kDepthDetections, kRangefinders, kOdometry})
     lcm.subscribe(ch, &RawHandler::On, &handler);
@@ -76,8 +124,19 @@ int RunEngineOnLcm(const RunOptions& o, const volatile bool* stop, std::string* 
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
   };
   if (!o.quiet) std::fprintf(stderr, "[uavm run]: listening on %s for %s\n", o.url.c_str(), kOdometry);
+  // The prompt into the engine, answered between messages (uavm attach SOCKET).
+  ReplServer server;
+  std::unique_ptr<ReplEvaluator> evaluator;
+  if (!o.socket.empty()) {
+    ReplListenOptions listen;
+    listen.unix_path = o.socket;
+    if (!server.Listen(listen, error)) return 2;
+    evaluator = std::make_unique<ReplEvaluator>(&engine.loop());
+    if (!o.quiet) std::fprintf(stderr, "[uavm run]: attach with: uavm attach %s\n", server.address().c_str());
+  }
   while (!(stop && *stop)) {
     lcm.handleTimeout(20);
+    if (evaluator) server.Serve(evaluator.get(), 0.005);
     engine.OnQuiet(elapsed(handler.last));
     if (engine.summary().finished) break;
     if (o.time_limit_s > 0 && elapsed(wall0) > o.time_limit_s) break;
@@ -87,6 +146,7 @@ int RunEngineOnLcm(const RunOptions& o, const volatile bool* stop, std::string* 
     }
   }
   *json = SummaryJson(engine, elapsed(wall0), "");
+  if (!reporter.Write(engine, *json, "uavm run on " + o.url, error)) return 2;
   return engine.summary().finished && engine.summary().success ? 0 : 1;
 }
 
@@ -105,6 +165,7 @@ int ReplayLog(const RunOptions& o, std::string* json, std::string* error) {
     }
   }
   LcmEngine engine(o.engine, out.get());
+  Reporter reporter(o, &engine);
   uavm_lcm::window_estimates_t recorded{};
   bool have_recorded = false;
   std::int64_t events = 0;
@@ -143,6 +204,7 @@ int ReplayLog(const RunOptions& o, std::string* json, std::string* error) {
           << ", \"estimates_missing\": " << missing << ", \"max_estimate_difference_m\": " << worst;
   }
   *json = SummaryJson(engine, wall, extra.str());
+  if (!reporter.Write(engine, *json, "uavm replay " + o.log, error)) return 2;
   return 0;
 }
 

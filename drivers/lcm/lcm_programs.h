@@ -12,6 +12,9 @@ struct RunOptions {
   std::string url;             // run: where to listen and publish; replay: optional output
   std::string log;             // replay: the LCM event log to read
   double time_limit_s = 0.0;   // run: wall seconds before stopping (0 = until the mission ends)
+  std::string report;          // write a report (report.html, SVGs, summary.json) here
+  std::string world;           // the world file, if any: the map's walls and true windows
+  std::string socket;          // run: the REPL's attach socket (Unix, mode 0600); empty: none
   bool quiet = false;
 };
 

@@ -332,6 +332,7 @@ std::string TimelineSvg(const FlightRecord& r) {
     p.AddLegend(indoor ? "LiDAR sensitivity (indoor)" : "LiDAR stability (outdoor)", indoor ? "#6baed6" : "#fdae6b", "block");
   }
   const std::map<std::string, std::string> colors = {{"error", "#d62728"}, {"collision", "#000000"}, {"refused", "#e377c2"},
+                                                     {"fault", "#8c564b"}, {"warning", "#bcbd22"},
                                                      {"cut", "#ff7f0e"},   {"reload", "#17becf"},    {"passage", "#2ca02c"},
                                                      {"finish", "#1f77b4"}};
   for (const Event& e : r.events) {

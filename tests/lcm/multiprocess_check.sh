@@ -32,12 +32,17 @@ mission=(--mission "$src/missions/search_and_flythrough.lua" --param x=-2.5 --pa
 
 lcm-logger --lcm-url="$url" -f "$dir/mission.lcmlog" > "$dir/logger.out" 2>&1 &
 pids+=($!)
-"$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 120 > "$dir/run.out" 2> "$dir/run.err" &
+"$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 120 --socket "$dir/run.sock" > "$dir/run.out" 2> "$dir/run.err" &
 run=$!
 pids+=($run)
 sleep 1
-"$uavm" sim --world "$world" --lcm "$url" --external --speed 4 --time-limit 60 > "$dir/sim.out" 2> "$dir/sim.err" \
-  || fail "the simulation did not end in success"
+"$uavm" sim --world "$world" --lcm "$url" --external --speed 4 --time-limit 60 > "$dir/sim.out" 2> "$dir/sim.err" &
+sim=$!
+# Attached to the live engine mid-flight: the REPL answers from its mission.
+sleep 2
+state=$(printf 'status().t > 0\n' | "$uavm" attach "$dir/run.sock" 2>&1)
+[ "$state" = "true" ] || fail "uavm attach to uavm run: '$state'"
+wait "$sim" || fail "the simulation did not end in success"
 wait "$run" || fail "uavm run did not end in success"
 sleep 0.5
 kill -INT "${pids[0]}" 2>/dev/null || true; wait "${pids[0]}" 2>/dev/null || true
@@ -49,7 +54,9 @@ grep -q '"windows_entered": 1' "$dir/sim.out" || fail "the window was not passed
 [ -s "$dir/mission.lcmlog" ] || fail "lcm-logger wrote nothing"
 
 # The log, replayed as fast as it reads, gives the estimates the live engine published.
-"$uavm" replay "$dir/mission.lcmlog" "${mission[@]}" --world "$world" > "$dir/replay.out" 2> "$dir/replay.err" || fail "replay"
+"$uavm" replay "$dir/mission.lcmlog" "${mission[@]}" --world "$world" --report "$dir/replay_report" > "$dir/replay.out" 2> "$dir/replay.err" || fail "replay"
+[ -s "$dir/replay_report/report.html" ] || fail "replay wrote no report"
+for f in "$dir"/replay_report/*.svg; do xmllint --noout "$f" || fail "replay report: $(basename "$f") is not well-formed"; done
 summary=$(tail -1 "$dir/replay.out")
 echo "replay: $(echo "$summary" | cut -c1-400)"
 diff=$(echo "$summary" | sed -n 's/.*"max_estimate_difference_m": \([0-9.e+-]*\).*/\1/p')
