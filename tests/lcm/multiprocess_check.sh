@@ -64,8 +64,9 @@ compared=$(echo "$summary" | sed -n 's/.*"estimates_compared": \([0-9]*\).*/\1/p
 [ -n "$diff" ] && [ "${compared:-0}" -ge 1 ] || fail "no recorded estimates compared"
 awk -v d="$diff" 'BEGIN { exit !(d < 0.02) }' || fail "replayed estimates differ from the recorded by $diff m"
 
-# The real lcm-logplayer plays the same log into a live engine: the same window.
-"$uavm" run --lcm "$url" --mission "$src/missions/interactive.lua" --world "$world" --time-limit 12 > "$dir/run2.out" 2> "$dir/run2.err" &
+# The real lcm-logplayer plays the same log into a live engine (the same mission, so the
+# same inside/outside for the detector): the same estimates as the replay.
+"$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 12 --socket "$dir/run2.sock" > "$dir/run2.out" 2> "$dir/run2.err" &
 run2=$!
 pids+=($run2)
 sleep 1
@@ -74,4 +75,27 @@ wait "$run2" || true  # the interactive mission never finishes: it ends at the t
 played=$(tail -1 "$dir/run2.out")
 echo "played: $(echo "$played" | cut -c1-300)"
 echo "$played" | grep -q '"best_id": 0' || fail "the engine fed by lcm-logplayer found no best window"
+first() { echo "$1" | sed -n 's/.*"estimates": \[{"id": 0, "x": \([-0-9.e]*\), "y": \([-0-9.e]*\).*/\1 \2/p'; }
+read -r px py <<< "$(first "$played")"
+read -r rx ry <<< "$(first "$summary")"
+awk -v a="$px" -v b="$py" -v c="$rx" -v d="$ry" 'BEGIN { e = sqrt((a-c)^2 + (b-d)^2); print "played vs replayed estimate 0: " e " m"; exit !(e < 0.02) }' \
+  || fail "the played log gave other estimates ($px $py vs $rx $ry)"
+
+# The simulator sped up 20 times on its own (engine in process), recorded by lcm-logger:
+# nothing lost on the way (the replay counts no dropped message).
+lcm-logger --lcm-url="$url" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
+logger2=$!
+pids+=($logger2)
+sleep 0.5
+"$uavm" sim "$src/missions/search_and_flythrough.lua" --world "$world" --param x=-2.5 --param y=-12 --param z=2.2 \
+  --param heading=1.5708 --lcm "$url" --speed 20 > "$dir/fast.out" 2> "$dir/fast.err" || fail "sim --speed 20"
+sleep 0.5
+kill -INT "$logger2" 2>/dev/null || true; wait "$logger2" 2>/dev/null || true
+published=$(tail -1 "$dir/fast.out" | sed -n 's/.*"messages_published": \([0-9]*\).*/\1/p')
+"$uavm" replay "$dir/fast.lcmlog" "${mission[@]}" --world "$world" > "$dir/fast_replay.out" 2>&1 || fail "replay of the fast log"
+fast=$(tail -1 "$dir/fast_replay.out")
+received=$(echo "$fast" | sed -n 's/.*"messages": \([0-9]*\).*/\1/p')
+echo "speed 20: $published sensor messages published, $received in the log"
+[ "$published" = "$received" ] || fail "messages lost at --speed 20 ($published published, $received logged)"
+echo "$fast" | grep -q '"dropped": 0' || fail "the fast log has gaps"
 echo "lcm multiprocess ok (replay difference $diff m over $compared estimates)"
