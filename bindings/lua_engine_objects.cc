@@ -214,7 +214,7 @@ int NewLidarDetectorL(lua_State* L) {
               {Num("d_thr_sef", &p.d_thr_sef), Bool("sub_beam_edges", &p.sub_beam_edges), Num("d_thr_iepf", &p.d_thr_iepf),
                Num("h_tol", &p.h_tol), Num("alpha", &p.alpha), Num("d_cor_max", &p.d_cor_max), Num("w_w_min", &p.w_w_min),
                Num("w_w_max", &p.w_w_max), Num("f_max", &p.f_max), Num("d_beyond_outside", &p.d_beyond_outside),
-               Num("d_empty", &p.d_empty), Int("l_min", &p.l_min), Num("w_tol", &p.w_tol), Num("fov_min", &p.fov_min),
+               Num("d_empty", &p.d_empty), Num("black_range", &p.black_range), Int("l_min", &p.l_min), Num("w_tol", &p.w_tol), Num("fov_min", &p.fov_min),
                Num("f_min_finite", &p.f_min_finite), Num("d_duplicate", &p.d_duplicate),
                Num("alignment_weight", &p.alignment_weight), Num("max_misalignment", &p.max_misalignment),
                Num("max_edge_spacing", &p.max_edge_spacing)},

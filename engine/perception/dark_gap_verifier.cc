@@ -57,6 +57,11 @@ void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
       continue;
     }
     const Eigen::Vector2d t = along / length;
+    // The side of the line away from the sensor: depth behind the gap is measured along
+    // this normal, not along the beam (a beam grazing the facade crosses the line and
+    // hits a cover in the wall's middle plane far "behind" it along the beam).
+    Eigen::Vector2d n(-t.y(), t.x());
+    if (n.dot(g.e1 - o) < 0.0) n = -n;
     int crossing = 0, open = 0;
     for (int i = 0; i < scan.size(); ++i) {
       const double a = pose.yaw + scan.Bearing(i);
@@ -69,7 +74,7 @@ void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
       const double u = (w.x() * d.y() - w.y() * d.x()) / den;
       if (s <= 0.0 || u < params_.edge_margin || u > length - params_.edge_margin) continue;
       ++crossing;
-      if (scan.HasReturn(i) && scan.ranges[i] > s + params_.d_behind) ++open;
+      if (scan.HasReturn(i) && n.dot(o + scan.ranges[i] * d - g.e1) > params_.d_behind) ++open;
     }
     if (crossing < params_.min_beams) {
       ++k;

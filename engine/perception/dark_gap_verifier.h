@@ -33,7 +33,7 @@ struct DarkGapParams {
   // opening, not the wall above or the window of another floor.
   double plane_tol = 0.3;
   double edge_margin = 0.15;     // [m] beams this close to an edge are not counted (the jambs)
-  double d_behind = 0.5;         // [m] a return this far behind the gap's line comes from the room
+  double d_behind = 0.5;         // [m] a return this far behind the gap's line (perpendicular to it) comes from the room
   int min_beams = 4;             // beams that must cross the gap for a verdict
   // Fraction of the crossing beams that must return from behind. Smoke thins returns in
   // the sensitivity mode too (a 10 m path through density 0.8/m keeps ~2 in 3); a cover

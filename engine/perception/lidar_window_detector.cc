@@ -189,9 +189,12 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
       // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
       if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
-      bool dark = false;
+      // Line 10 (the thesis: outside only, where the LiDAR is in its outdoor mode): a gap
+      // with too few returns in a scan that cannot see black may be a black cover. Tied to
+      // the mode, not the place: switched to the outdoor mode before leaving, the LiDAR
+      // loses the covers seen from inside too, which then looked like open windows.
+      const bool dark = ctx.black_invisible && double(gap.beams_finite) / gap.beams < params_.f_min_finite;
       if (!ctx.inside) {
-        dark = ctx.black_invisible && double(gap.beams_finite) / gap.beams < params_.f_min_finite;  // line 10
         if (ctx.building_direction) {                                               // line 12
           const Eigen::Vector2d mid_body = 0.5 * (a.point + b.point);
           const double c = std::cos(ctx.uav.yaw), s = std::sin(ctx.uav.yaw);
@@ -200,6 +203,12 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
           if (mid_dir.dot(building_dir) < 0.0) continue;
         }
       }
+      // Inside, the indoor mode sees black only to black_range: a gap reaching beyond it
+      // with (almost) no return between its edges may be a black cover as well as an open
+      // window.
+      if (ctx.inside && !ctx.black_invisible && std::max(a.range, b.range) > params_.black_range &&
+          double(gap.beams_finite) / gap.beams < params_.f_min_finite)
+        continue;
       LidarWindowDetection det = MakeDetection(a, b, ctx);
       const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
       if (det.edge_var1 > var_max || det.edge_var2 > var_max) continue;

@@ -42,6 +42,9 @@ struct LidarDetectorParams {
   double f_max = 0.2;             // max fraction of beams between the edges not beyond the window
   double d_beyond_outside = 0.2;  // [m] a beam counts as through the window when it goes this far behind it
   double d_empty = 1.0;           // [m] eq. 3.14: free space required behind a window seen from inside
+  // [m] the indoor (sensitivity) mode's range on dark and black surfaces: from inside,
+  // farther gaps without a single return are not reported (a cover may be beyond reach).
+  double black_range = 10.0;
 
   // Alg. 4 (standalone detection from a-priori widths).
   int l_min = 8;                       // [beams] one edge must end a wall segment at least this long

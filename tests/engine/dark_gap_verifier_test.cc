@@ -74,6 +74,41 @@ TEST(DarkGapVerifier, ABlackCoverIsNeverVerified) {
   EXPECT_EQ(v.pending(), 1);  // still waiting (a cover stays closed)
 }
 
+// Seen from the side at a grazing angle: a beam crossing the gap's line and hitting a
+// cover 0.15 m behind it travels far "behind the line" along the beam, but not in depth.
+PreparedScan Oblique(Eigen::Vector2d origin, double behind_y, double half_extent) {
+  PreparedScan s;
+  const int n = 4000;
+  s.angle_min = -kPi;
+  s.angle_increment = kTwoPi / n;
+  s.circular = true;
+  for (int i = 0; i < n; ++i) {
+    const double a = s.Bearing(i);
+    double r = std::numeric_limits<double>::infinity();
+    if (std::sin(a) > 1e-6) {
+      const double t = (behind_y - origin.y()) / std::sin(a);
+      const double x = origin.x() + t * std::cos(a);
+      if (std::abs(x) < half_extent) r = t;
+    }
+    s.ranges.push_back(r);
+    s.points.push_back(std::isfinite(r) ? Eigen::Vector2d(r * std::cos(a), r * std::sin(a)) : Eigen::Vector2d::Zero());
+  }
+  return s;
+}
+
+TEST(DarkGapVerifier, AGrazingLookAtACoverIsNoLookIntoARoom) {
+  Pose at;
+  at.position = {-6.0, 4.5, 2.0};
+  DarkGapVerifier cover;
+  cover.AddCandidates({Gap()});
+  cover.Look(Oblique(at.position.head<2>(), 5.15, 1.0), at);  // the cover spans the opening
+  EXPECT_TRUE(cover.verified_open().empty()) << "a cover in the wall's middle plane was taken for the room";
+  DarkGapVerifier room;
+  room.AddCandidates({Gap()});
+  room.Look(Oblique(at.position.head<2>(), 9.0, 60.0), at);  // a room (a long back wall) behind it
+  EXPECT_EQ(room.verified_open().size(), 1u);
+}
+
 TEST(DarkGapVerifier, OnlyAScanThroughTheSameOpeningLooks) {
   DarkGapVerifier v;
   v.AddCandidates({Gap(2.0)});

@@ -38,6 +38,7 @@ std::vector<LidarWindowDetection> Standalone(const std::vector<PlanarSegment>& s
   LidarScanContext ctx;
   ctx.uav = uav;
   ctx.inside = inside;
+  ctx.black_invisible = !model.black_visible;  // the scan's mode
   std::vector<LidarWindowDetection> out;
   det.DetectStandalone(kApriori, ctx, &out);
   return out;

@@ -35,12 +35,19 @@ pids+=($!)
 "$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 120 --socket "$dir/run.sock" > "$dir/run.out" 2> "$dir/run.err" &
 run=$!
 pids+=($run)
-sleep 1
+# uavm run is up (subscribed) once its attach socket exists.
+wait_for() { for _ in $(seq 200); do [ -S "$1" ] && return 0; sleep 0.05; done; return 1; }
+wait_for "$dir/run.sock" || fail "uavm run did not start"
+sleep 0.3
 "$uavm" sim --world "$world" --lcm "$url" --external --speed 4 --time-limit 60 > "$dir/sim.out" 2> "$dir/sim.err" &
 sim=$!
 # Attached to the live engine mid-flight: the REPL answers from its mission.
-sleep 2
-state=$(printf 'status().t > 0\n' | "$uavm" attach "$dir/run.sock" 2>&1)
+state=""
+for _ in $(seq 40); do
+  state=$(printf 'status().t > 0\n' | "$uavm" attach "$dir/run.sock" 2>&1)
+  [ "$state" = "true" ] && break
+  sleep 0.1
+done
 [ "$state" = "true" ] || fail "uavm attach to uavm run: '$state'"
 wait "$sim" || fail "the simulation did not end in success"
 wait "$run" || fail "uavm run did not end in success"
@@ -69,7 +76,8 @@ awk -v d="$diff" 'BEGIN { exit !(d < 0.02) }' || fail "replayed estimates differ
 "$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 12 --socket "$dir/run2.sock" > "$dir/run2.out" 2> "$dir/run2.err" &
 run2=$!
 pids+=($run2)
-sleep 1
+wait_for "$dir/run2.sock" || fail "the second uavm run did not start"
+sleep 0.3
 lcm-logplayer --lcm-url="$url" -s 4 -e '^UAVM_(LASER_SCAN|RANGEFINDERS|ODOMETRY|DEPTH_IMAGE)$' "$dir/mission.lcmlog" > "$dir/player.out" 2>&1
 wait "$run2" || true  # the interactive mission never finishes: it ends at the time limit
 played=$(tail -1 "$dir/run2.out")
