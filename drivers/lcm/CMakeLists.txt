@@ -22,6 +22,13 @@ add_library(uavm_lcm_types INTERFACE)
 add_dependencies(uavm_lcm_types uavm_lcm_gen)
 target_include_directories(uavm_lcm_types SYSTEM INTERFACE ${UAVM_LCM_GEN_DIR} ${LCM_INCLUDE_DIR})
 target_link_libraries(uavm_lcm_types INTERFACE ${LCM_LIBRARY})
+if(UAVM_SANITIZE)
+  # lcm-cpp-impl.hpp's subscription callbacks cast the C library's user data back to the
+  # subscription object; UBSan's vptr check flags that cast in Debian's LCM 1.3.4 headers
+  # (not in our code). Everything else stays checked, and AddressSanitizer covers the
+  # accesses themselves.
+  target_compile_options(uavm_lcm_types INTERFACE -fno-sanitize=vptr)
+endif()
 
 add_library(uavm_lcm STATIC lcm_inputs.cc lcm_engine.cc lcm_sim_bridge.cc lcm_programs.cc)
 add_dependencies(uavm_lcm uavm_lcm_gen)

@@ -35,19 +35,27 @@ std::vector<std::uint8_t> Encode(const Msg& m) {
 }
 
 // What comes back over LCM for the simulated UAV: references, sensor modes, the status.
+// Untyped subscriptions, decoded here: a message that does not decode is ignored.
 struct Inbox {
   std::unique_ptr<uavm_lcm::trajectory_reference_t> reference;
   std::unique_ptr<uavm_lcm::sensor_modes_t> modes;
   bool finished = false, success = false;
   std::string message;
-  void OnReference(const lcm::ReceiveBuffer*, const std::string&, const uavm_lcm::trajectory_reference_t* m) {
-    reference = std::make_unique<uavm_lcm::trajectory_reference_t>(*m);
+  template <typename Msg>
+  static std::unique_ptr<Msg> Decode(const lcm::ReceiveBuffer* rbuf) {
+    auto m = std::make_unique<Msg>();
+    if (m->decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return nullptr;
+    return m;
   }
-  void OnModes(const lcm::ReceiveBuffer*, const std::string&, const uavm_lcm::sensor_modes_t* m) {
-    modes = std::make_unique<uavm_lcm::sensor_modes_t>(*m);
+  void OnReference(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (auto m = Decode<uavm_lcm::trajectory_reference_t>(rbuf)) reference = std::move(m);
   }
-  void OnStatus(const lcm::ReceiveBuffer*, const std::string&, const uavm_lcm::mission_status_t* m) {
-    if (m->finished && !finished) finished = true, success = m->success, message = m->message;
+  void OnModes(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (auto m = Decode<uavm_lcm::sensor_modes_t>(rbuf)) modes = std::move(m);
+  }
+  void OnStatus(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    auto m = Decode<uavm_lcm::mission_status_t>(rbuf);
+    if (m && m->finished && !finished) finished = true, success = m->success, message = m->message;
   }
 };
 

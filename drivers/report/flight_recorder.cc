@@ -22,7 +22,7 @@ void FlightRecorder::OnScan(const PreparedScan& scan, const Pose& pose) {
     const Eigen::Vector2d q = BodyToWorld2D(pose, scan.points[i]);
     const std::int64_t cx = static_cast<std::int64_t>(std::floor(q.x() / kReturnCell));
     const std::int64_t cy = static_cast<std::int64_t>(std::floor(q.y() / kReturnCell));
-    if (seen_cells_.insert((cx << 32) ^ (cy & 0xffffffff)).second) record_.returns.push_back(q.cast<float>());
+    if (seen_cells_.insert(static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy))).second) record_.returns.push_back(q.cast<float>());
   }
 }
 

@@ -117,9 +117,11 @@ TEST(LcmInputs, SilentSensorAndStaleOdometry) {
   ASSERT_TRUE(out.good());
   struct Refs {
     int hovers = 0, total = 0;
-    void On(const lcm::ReceiveBuffer*, const std::string&, const uavm_lcm::trajectory_reference_t* m) {
+    void On(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+      uavm_lcm::trajectory_reference_t m{};
+      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
       ++total;
-      hovers += m->npoints == 1;
+      hovers += m.npoints == 1;
     }
   } refs;
   out.subscribe(kTrajectory, &Refs::On, &refs);

@@ -30,8 +30,9 @@ fail() { echo "FAIL: $*"; for f in "$dir"/*.out "$dir"/*.err; do echo "== $f"; t
 world="$src/examples/worlds/mbzirc_building.lua"
 mission=(--mission "$src/missions/search_and_flythrough.lua" --param x=-2.5 --param y=-12 --param z=2.2 --param heading=1.5708)
 
-lcm-logger --lcm-url="$url" -f "$dir/mission.lcmlog" > "$dir/logger.out" 2>&1 &
+lcm-logger --lcm-url="$url&recv_buf_size=4194304" -f "$dir/mission.lcmlog" > "$dir/logger.out" 2>&1 &
 pids+=($!)
+for _ in $(seq 100); do [ -e "$dir/mission.lcmlog" ] && break; sleep 0.05; done
 "$uavm" run --lcm "$url" "${mission[@]}" --world "$world" --time-limit 120 --socket "$dir/run.sock" > "$dir/run.out" 2> "$dir/run.err" &
 run=$!
 pids+=($run)
@@ -89,11 +90,13 @@ read -r rx ry <<< "$(first "$summary")"
 awk -v a="$px" -v b="$py" -v c="$rx" -v d="$ry" 'BEGIN { e = sqrt((a-c)^2 + (b-d)^2); print "played vs replayed estimate 0: " e " m"; exit !(e < 0.02) }' \
   || fail "the played log gave other estimates ($px $py vs $rx $ry)"
 
-# The simulator sped up 20 times on its own (engine in process), recorded by lcm-logger:
-# nothing lost on the way (the replay counts no dropped message).
-lcm-logger --lcm-url="$url" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
+# The simulator sped up 20 times on its own (engine in process), recorded by lcm-logger
+# with a 4 MB receive buffer (a logger starved of CPU for a moment on a busy machine
+# loses messages from the default 208 kB one): nothing lost on the way.
+lcm-logger --lcm-url="$url&recv_buf_size=4194304" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
 logger2=$!
 pids+=($logger2)
+for _ in $(seq 100); do [ -e "$dir/fast.lcmlog" ] && break; sleep 0.05; done  # subscribed once it opened the file
 sleep 0.5
 "$uavm" sim "$src/missions/search_and_flythrough.lua" --world "$world" --param x=-2.5 --param y=-12 --param z=2.2 \
   --param heading=1.5708 --lcm "$url" --speed 20 > "$dir/fast.out" 2> "$dir/fast.err" || fail "sim --speed 20"
