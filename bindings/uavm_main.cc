@@ -79,6 +79,8 @@ const char* kUsage =
     "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --realtime --socket /tmp/u.sock\n"
     "  uavm attach /tmp/u.sock\n"
     "  uavm repl --world examples/worlds/mbzirc_building.lua\n"
+    "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --lcm 'udpm://239.255.76.67:7667?ttl=0'\n"
+    "  uavm replay mission.lcmlog --mission missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua\n"
     "  uavm test tests/missions/*_test.lua\n";
 
 const char* kReplUsage =

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 
 #include "uavm_lcm/depth_image_t.hpp"
 #include "uavm_lcm/laser_scan_t.hpp"
@@ -125,6 +126,17 @@ TEST(LcmInputs, SilentSensorAndStaleOdometry) {
     }
   } refs;
   out.subscribe(kTrajectory, &Refs::On, &refs);
+  struct Status {
+    std::map<std::string, int> faults;
+    bool failsafe = false;
+    void On(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+      uavm_lcm::mission_status_t m{};
+      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+      for (int k = 0; k < m.nfaults; ++k) faults[m.fault_names[k]] = m.fault_counts[k];
+      failsafe = failsafe || m.failsafe_hover;
+    }
+  } status;
+  out.subscribe(kMissionStatus, &Status::On, &status);
   Fixture f(&out);
   std::int32_t seq = 0;
   for (int k = 0; k < 110; ++k) {  // 2.2 s: odometry every tick, scans in the first second
@@ -142,6 +154,10 @@ TEST(LcmInputs, SilentSensorAndStaleOdometry) {
   while (out.handleTimeout(0) > 0) {
   }
   EXPECT_GT(refs.hovers, 10);
+  // The ground station hears of it in the mission status.
+  EXPECT_TRUE(status.failsafe);
+  EXPECT_EQ(status.faults["stale_odometry"], 1);
+  EXPECT_EQ(status.faults["silent_sensor"], 1);
   // Nothing at all on the wire: the wall-clock watchdog holds position too.
   Fixture quiet(&out);
   quiet.Send(kOdometry, Odom(1000000, 1));
