@@ -186,13 +186,13 @@ function M.request(what, id)
       machine.data.request = id
       machine.data.done = false
       machine.data.last_passed = nil
-      machine.data.pending = "idle"
+      machine:go_next("idle")
     end
   elseif what == "cancel" then
     if machine.state == "in_progress" then
-      if not machine.data.passed then machine.data.pending = "escaping" end
+      if not machine.data.passed then machine:go_next("escaping") end
     else
-      machine.data.pending = "idle"
+      machine:go_next("idle")
     end
   else
     error("flythrough.request: unknown request '" .. tostring(what) .. "' (fly_through, cancel)", 2)
@@ -206,11 +206,6 @@ function M.history() return machine.history end
 function M.last_passed() return machine.data.last_passed end
 
 function M.tick(ctx, cmd)
-  if machine.data.pending then
-    local to = machine.data.pending
-    machine.data.pending = nil
-    machine:go(to, ctx, cmd)
-  end
   machine:tick(ctx, cmd)
   if P.finish and machine.state == "idle" and not machine.data.done and ctx.t > P.search_time then
     cmd:finish(false, "no window found in " .. P.search_time .. " s")

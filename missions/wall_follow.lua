@@ -75,7 +75,7 @@ function M.request(what, given)
     for k, v in pairs(given or {}) do merged[k] = v end
     M.init(nil, merged)
   elseif what == "cancel" then
-    machine.data.pending = "done"
+    machine:go_next("done")
   else
     error("wall_follow.request: unknown request '" .. tostring(what) .. "' (start, cancel)", 2)
   end
@@ -88,11 +88,6 @@ function M.tick(ctx, cmd)
   if ctx.t > P.max_time and P.finish then
     cmd:finish(false, "no full round in " .. P.max_time .. " s")
     return
-  end
-  if machine.data.pending then
-    local to = machine.data.pending
-    machine.data.pending = nil
-    machine:go(to, ctx, cmd)
   end
   machine:tick(ctx, cmd)
 end

@@ -191,19 +191,28 @@ void LcmEngine::OnQuiet(double wall_seconds) {
   PublishStatus(clock_us_, true);
 }
 
-void LcmEngine::PublishHover(std::int64_t t_us) {
-  if (!out_ || odometry_.empty()) return;
+void LcmEngine::PublishReference(std::int64_t t_us, const TrajectoryReference& trajectory) {
   uavm_lcm::trajectory_reference_t ref{};
   ref.utime = t_us;
   ref.input_id = ++trajectory_id_;
   ref.use_heading = true;
   ref.fly_now = true;
   ref.loop = false;
-  ref.dt = 0.2;
-  const Pose& p = odometry_.back().pose;
-  ref.points.push_back({p.position.x(), p.position.y(), p.position.z(), p.yaw});
-  ref.npoints = 1;
+  ref.dt = trajectory.dt;
+  for (int i = 0; i < trajectory.size; ++i) {
+    const TrajectoryPoint& q = trajectory.points[i];
+    ref.points.push_back({q.x, q.y, q.z, q.heading});
+  }
+  ref.npoints = static_cast<int>(ref.points.size());
   out_->publish(kTrajectory, &ref);
+}
+
+void LcmEngine::PublishHover(std::int64_t t_us) {
+  if (!out_ || odometry_.empty()) return;
+  TrajectoryReference hold;  // one point: hold there
+  const Pose& p = odometry_.back().pose;
+  hold.Push({p.position.x(), p.position.y(), p.position.z(), p.yaw});
+  PublishReference(t_us, hold);
 }
 
 void LcmEngine::Publish(const MissionCommand& cmd, std::int64_t t_us, bool failsafe) {
@@ -216,19 +225,7 @@ void LcmEngine::Publish(const MissionCommand& cmd, std::int64_t t_us, bool fails
   }
   if (!out_) return;
   if (cmd.kind == MissionCommand::Kind::kTrajectory) {
-    uavm_lcm::trajectory_reference_t ref{};
-    ref.utime = t_us;
-    ref.input_id = ++trajectory_id_;
-    ref.use_heading = true;
-    ref.fly_now = true;
-    ref.loop = false;
-    ref.dt = cmd.trajectory.dt;
-    for (int i = 0; i < cmd.trajectory.size; ++i) {
-      const TrajectoryPoint& q = cmd.trajectory.points[i];
-      ref.points.push_back({q.x, q.y, q.z, q.heading});
-    }
-    ref.npoints = static_cast<int>(ref.points.size());
-    out_->publish(kTrajectory, &ref);
+    PublishReference(t_us, cmd.trajectory);
   } else if (cmd.kind == MissionCommand::Kind::kHover) {
     PublishHover(t_us);
   }

@@ -71,6 +71,7 @@ class LcmEngine {
   const OdometryInput* OdometryAt(std::int64_t utime) const;
   TickInput Now(std::int64_t t_us) const;
   void Publish(const MissionCommand& cmd, std::int64_t t_us, bool failsafe);
+  void PublishReference(std::int64_t t_us, const TrajectoryReference& trajectory);
   void PublishHover(std::int64_t t_us);
   void PublishStatus(std::int64_t t_us, bool failsafe);
   // Publishes a log line; warnings and errors also go to stderr when `echo`.

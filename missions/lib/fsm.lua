@@ -7,6 +7,7 @@
 --                  tick = function(m, ctx, cmd) ... return "hover" end },
 --   }, "idle")
 --   m:tick(ctx, cmd)        -- runs the current state's tick; a returned name switches state
+--   m:go_next(name)         -- switch at the next tick (from a request between ticks)
 --   m.state, m:age(ctx)     -- current state's name, seconds spent in it
 --
 -- A state's tick returns nothing to stay, or the name of the next state (its enter runs
@@ -36,8 +37,20 @@ function Machine:age(ctx)
   return ctx.t - (self.since or ctx.t)
 end
 
+-- A transition asked for between ticks (a request from a parent mission or the REPL):
+-- taken, with its enter, at the start of the next tick.
+function Machine:go_next(name)
+  if not self.states[name] then error("fsm: unknown state '" .. tostring(name) .. "'", 2) end
+  self.next = name
+end
+
 function Machine:tick(ctx, cmd)
   if self.since == nil then self:go(self.state, ctx, cmd) end
+  if self.next then
+    local to = self.next
+    self.next = nil
+    self:go(to, ctx, cmd)
+  end
   local s = self.states[self.state]
   local next_state = s.tick(self, ctx, cmd)
   if next_state and next_state ~= self.state then self:go(next_state, ctx, cmd) end
