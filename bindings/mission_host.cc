@@ -62,7 +62,8 @@ MissionHost::MissionHost(const std::string& mission_path, const std::vector<std:
   OpenUavmLibrary(L);
   // The cmd object.
   luaL_newmetatable(L, kCommandMeta);
-  static const luaL_Reg methods[] = {{"line", CmdLine},          {"hover", CmdHover},   {"lidar_mode", CmdLidarMode},
+  static const luaL_Reg methods[] = {{"line", CmdLine},          {"hover", CmdHover},   {"land", CmdLand},
+                                     {"lidar_mode", CmdLidarMode},
                                      {"set_inside", CmdSetInside}, {"use_window", CmdUseWindow},
                                      {"finish", CmdFinish},      {"log", CmdLog},       {nullptr, nullptr}};
   luaL_newlib(L, methods);
@@ -390,6 +391,33 @@ int MissionHost::CmdHover(lua_State* L) {
   MissionHost* self = Self(L);
   self->command_.kind = MissionCommand::Kind::kHover;
   self->command_.trajectory.Clear();
+  return 0;
+}
+
+// cmd:land([speed]): straight down to kLandHeight above the ground below (the altitude
+// filter's height), heading kept, and hold there; a mission then finishes.
+int MissionHost::CmdLand(lua_State* L) {
+  // [m] the 0.45 m frame's half-height plus the altitude filter's error near the ground
+  // (held 6 cm low at 0.25 m in the simulator): above the ground, not on it.
+  constexpr double kLandHeight = 0.35;
+  MissionHost* self = Self(L);
+  const double speed = luaL_optnumber(L, 2, 0.3);
+  luaL_argcheck(L, std::isfinite(speed) && speed > 0 && speed <= 1.0, 2, "landing speed must be in (0, 1] m/s");
+  lua_rawgeti(L, LUA_REGISTRYINDEX, self->ctx_ref_);
+  const int ctx = lua_gettop(L);
+  const double altitude = OptNumberField(L, ctx, "altitude", std::nan(""));
+  lua_getfield(L, ctx, "pose");
+  const int pose = lua_gettop(L);
+  const Eigen::Vector3d from(OptNumberField(L, pose, "x", 0), OptNumberField(L, pose, "y", 0), OptNumberField(L, pose, "z", 0));
+  const double yaw = OptNumberField(L, pose, "yaw", 0);
+  lua_pop(L, 2);
+  if (!std::isfinite(altitude)) return luaL_error(L, "cmd:land: no altitude above the ground yet (ctx.altitude)");
+  const Eigen::Vector3d goal = from - Eigen::Vector3d(0, 0, std::max(0.0, altitude - kLandHeight));
+  LineTrajectoryParams p;
+  p.v_des = speed;
+  if (!SampleLineTrajectory(from, goal, HeadingRule::Fixed(yaw), p, &self->command_.trajectory))
+    return luaL_error(L, "cmd:land: the pose is not finite");
+  self->command_.kind = MissionCommand::Kind::kTrajectory;
   return 0;
 }
 

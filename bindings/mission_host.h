@@ -79,6 +79,7 @@ class MissionHost {
   void UpdateContext(const MissionInput& in);
   static int CmdLine(lua_State* L);
   static int CmdHover(lua_State* L);
+  static int CmdLand(lua_State* L);
   static int CmdLidarMode(lua_State* L);
   static int CmdSetInside(lua_State* L);
   static int CmdUseWindow(lua_State* L);

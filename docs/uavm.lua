@@ -56,6 +56,9 @@ local Command = {}
 ---@param opts? uavm.LineOptions
 function Command:line(goal, opts) end
 function Command:hover() end
+---Straight down to 0.35 m above the ground below, heading kept, and hold there.
+---@param speed? number [m/s], default 0.3, at most 1
+function Command:land(speed) end
 ---@param mode "sensitivity"|"stability"
 function Command:lidar_mode(mode) end
 ---@param inside boolean

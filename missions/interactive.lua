@@ -6,6 +6,7 @@
 --   request("goto", x, y, z [, yaw]) fly a straight line there and hold
 --   request("lidar", "sensitivity" | "stability")   switch the LiDAR's mode
 --   request("inside", true | false)  tell the altitude filter the UAV is in / out
+--   request("land")                  straight down to just above the ground, and hold
 --   request("cancel")                stop what is going on (escaping from an unfinished
 --                                    flythrough, as the thesis' cancel does) and hold
 -- M.state() says what it is doing: "hold", "goto", "flythrough:<state>",
@@ -51,6 +52,8 @@ function M.request(what, a, b, c, d)
     end
     goal = { x = a, y = b, z = c, yaw = d }
     activity = "goto"
+  elseif what == "land" then
+    activity = "land"
   elseif what == "lidar" then
     if a ~= "sensitivity" and a ~= "stability" then
       error("request(\"lidar\", mode): mode is \"sensitivity\" (indoor) or \"stability\" (outdoor)", 2)
@@ -69,7 +72,7 @@ function M.request(what, a, b, c, d)
       activity = "hold"
     end
   else
-    error("request: unknown request '" .. tostring(what) .. "' (fly_through, wall_follow, goto, lidar, inside, cancel)", 2)
+    error("request: unknown request '" .. tostring(what) .. "' (fly_through, wall_follow, goto, land, lidar, inside, cancel)", 2)
   end
 end
 
@@ -93,6 +96,8 @@ function M.tick(ctx, cmd)
   elseif activity == "wall_follow" then
     wall_follow.tick(ctx, cmd)
     if wall_follow.done() then activity = "hold" end
+  elseif activity == "land" then
+    cmd:land()
   elseif activity == "goto" then
     cmd:line(goal, { speed = P.v_goto, heading = goal.yaw })
     if uavm.distance(ctx.pose, goal) < P.reach then activity = "hold" end

@@ -146,8 +146,9 @@ if(UAVM_BUILD_TESTS)
   add_test(NAME uavm_test_missions
            COMMAND uavm test ${MISSIONS}/whole_mission_mbzirc_test.lua ${MISSIONS}/whole_mission_university_test.lua
                    ${MISSIONS}/wall_follow_room_test.lua ${MISSIONS}/error_midflight_test.lua
-                   ${MISSIONS}/estimate_lost_flythrough.lua ${MISSIONS}/whole_mission_hut_test.lua)
-  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "6 passed, 0 failed")
+                   ${MISSIONS}/estimate_lost_flythrough.lua ${MISSIONS}/whole_mission_hut_test.lua
+                   ${MISSIONS}/land_test.lua)
+  set_tests_properties(uavm_test_missions PROPERTIES PASS_REGULAR_EXPRESSION "7 passed, 0 failed")
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100)

@@ -38,6 +38,19 @@ run=$!
 pids+=($run)
 # uavm run is up (subscribed) once its attach socket exists.
 wait_for() { for _ in $(seq 200); do [ -S "$1" ] && return 0; sleep 0.05; done; return 1; }
+# lcm-logger writes from a queue: stop it once its file has stopped growing (a busy
+# machine's logger can be seconds behind, and SIGINT drops what it has not written).
+stop_logger() {
+  local pid=$1 file=$2 last=-1 now
+  for _ in $(seq 60); do
+    now=$(stat -c %s "$file" 2>/dev/null || echo 0)
+    [ "$now" = "$last" ] && break
+    last=$now
+    sleep 0.3
+  done
+  kill -INT "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+}
 wait_for "$dir/run.sock" || fail "uavm run did not start"
 sleep 0.3
 "$uavm" sim --world "$world" --lcm "$url" --external --speed 4 --time-limit 60 > "$dir/sim.out" 2> "$dir/sim.err" &
@@ -52,8 +65,7 @@ done
 [ "$state" = "true" ] || fail "uavm attach to uavm run: '$state'"
 wait "$sim" || fail "the simulation did not end in success"
 wait "$run" || fail "uavm run did not end in success"
-sleep 0.5
-kill -INT "${pids[0]}" 2>/dev/null || true; wait "${pids[0]}" 2>/dev/null || true
+stop_logger "${pids[0]}" "$dir/mission.lcmlog"
 echo "sim: $(tail -1 "$dir/sim.out")"
 echo "run: $(tail -1 "$dir/run.out" | cut -c1-300)"
 grep -q '"success": true' "$dir/sim.out" || fail "sim summary"
@@ -91,22 +103,22 @@ awk -v a="$px" -v b="$py" -v c="$rx" -v d="$ry" 'BEGIN { e = sqrt((a-c)^2 + (b-d
   || fail "the played log gave other estimates ($px $py vs $rx $ry)"
 
 # The simulator sped up 20 times on its own (engine in process), recorded by lcm-logger
-# with a 4 MB receive buffer (a logger starved of CPU for a moment on a busy machine
-# loses messages from the default 208 kB one): nothing lost on the way.
-lcm-logger --lcm-url="$url&recv_buf_size=4194304" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
+# with a 4 MB receive buffer and ahead of the others for the CPU (a logger starved on a
+# busy machine loses messages from the default 208 kB buffer; it was seen losing 44 of
+# 2316 with the project compiling beside it): nothing lost on the way.
+nice -n -10 lcm-logger --lcm-url="$url&recv_buf_size=4194304" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
 logger2=$!
 pids+=($logger2)
 for _ in $(seq 100); do [ -e "$dir/fast.lcmlog" ] && break; sleep 0.05; done  # subscribed once it opened the file
 sleep 0.5
 "$uavm" sim "$src/missions/search_and_flythrough.lua" --world "$world" --param x=-2.5 --param y=-12 --param z=2.2 \
   --param heading=1.5708 --lcm "$url" --speed 20 > "$dir/fast.out" 2> "$dir/fast.err" || fail "sim --speed 20"
-sleep 0.5
-kill -INT "$logger2" 2>/dev/null || true; wait "$logger2" 2>/dev/null || true
+stop_logger "$logger2" "$dir/fast.lcmlog"
 published=$(tail -1 "$dir/fast.out" | sed -n 's/.*"messages_published": \([0-9]*\).*/\1/p')
 "$uavm" replay "$dir/fast.lcmlog" "${mission[@]}" --world "$world" > "$dir/fast_replay.out" 2>&1 || fail "replay of the fast log"
 fast=$(tail -1 "$dir/fast_replay.out")
 received=$(echo "$fast" | sed -n 's/.*"messages": \([0-9]*\).*/\1/p')
 echo "speed 20: $published sensor messages published, $received in the log"
-[ "$published" = "$received" ] || fail "messages lost at --speed 20 ($published published, $received logged)"
+[ "$published" = "$received" ] || fail "messages lost at --speed 20 ($published published, $received logged): $(echo "$fast" | grep -o '"faults": {[^}]*}'); logger: $(tail -2 "$dir/logger2.out")"
 echo "$fast" | grep -q '"dropped": 0' || fail "the fast log has gaps"
 echo "lcm multiprocess ok (replay difference $diff m over $compared estimates)"
