@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "bindings/tick_clock.h"
 #include "drivers/lcm/lcm_engine.h"
@@ -109,8 +110,19 @@ int RunSimOnLcm(const SimLcmOptions& o, std::string* json, std::string* error) {
   const std::int64_t epoch_us =
       std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count() * 1000;
   auto stamp = [&](double t) { return epoch_us + static_cast<std::int64_t>(std::llround(t * 1e6)); };
+  // A full send buffer refuses the message (the socket does not block): try again after a
+  // moment rather than lose it, so that a logger beside the simulation gets everything.
+  int publish_retries = 0, publish_failures = 0;
   auto send = [&](const char* channel, const std::vector<std::uint8_t>& bytes) {
-    lcm.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    int tries = 0;
+    while (lcm.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
+      if (++tries > 200) {
+        ++publish_failures;
+        break;
+      }
+      ++publish_retries;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     if (engine) engine->OnMessage(channel, bytes.data(), static_cast<int>(bytes.size()));
   };
   std::int32_t scan_seq = 0, image_seq = 0, range_seq = 0, odom_seq = 0;
@@ -207,7 +219,8 @@ int RunSimOnLcm(const SimLcmOptions& o, std::string* json, std::string* error) {
       << ", \"real_time_factor\": " << (wall > 0 ? s.time() / wall : 0.0) << ", \"windows_entered\": " << passages.count()
       << ", \"mode\": \"" << ToString(o.sim.mode) << "\", \"seed\": " << o.sim.seed << ", \"engine\": \""
       << (o.external ? "external" : "in-process") << "\", \"messages_published\": "
-      << scan_seq + image_seq + range_seq + odom_seq << ", \"window_errors\": []}";
+      << scan_seq + image_seq + range_seq + odom_seq << ", \"publish_retries\": " << publish_retries
+      << ", \"publish_failures\": " << publish_failures << ", \"window_errors\": []}";
   *json = out.str();
   if (!o.quiet)
     std::printf("uavm sim (LCM %s): %s after %.1f s (%.1fx real time); %d collisions, %d windows entered\n", o.url.c_str(),
