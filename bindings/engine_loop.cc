@@ -25,6 +25,7 @@ lua::MissionInput EngineLoop::Input(const TickInput& uav) const {
   if (pipeline_.lidar().scan().size() > 0) {
     in.scan = &pipeline_.lidar().scan();
     in.scan_pose = scan_pose_;
+    in.scan_seq = scans_;
   }
   return in;
 }
@@ -37,6 +38,7 @@ bool EngineLoop::Start(const TickInput& uav, std::string* error) {
 void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose, bool sensitivity) {
   pipeline_.OnScan(scan, pose, inside_, std::nullopt, sensitivity);
   scan_pose_ = pose;
+  ++scans_;
   if (pipeline_.lidar().scan().size() > 0) bumper_.SetScan(pipeline_.lidar().scan(), pose);
 }
 

@@ -86,6 +86,7 @@ class EngineLoop {
   EngineLoopStats stats_;
   TickInput last_uav_;
   Pose scan_pose_;
+  std::uint64_t scans_ = 0;  // scans handed in (ctx.scan is refreshed when this moves)
   bool inside_ = false;
 };
 

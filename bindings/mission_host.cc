@@ -283,7 +283,8 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   }
   lua_pop(L, 1);  // windows
   // The latest scan (UAV frame) and the pose it was taken at; nil before the first.
-  if (in.scan) {
+  if (in.scan && (in.scan_seq == 0 || in.scan_seq != scan_seq_copied_)) {
+    scan_seq_copied_ = in.scan_seq;
     if (scan_ref_ < 0) {
       PushNewScan(L);
       scan_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);

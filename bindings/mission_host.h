@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct MissionInput {
   // scan-based planners (wall approach and following); null before the first scan.
   const PreparedScan* scan = nullptr;
   Pose scan_pose;
+  // Counts the scans the driver handed in: ctx.scan is copied only when it moved on
+  // (13 Hz), not every tick (50 Hz). 0 = always copy (callers that do not count).
+  std::uint64_t scan_seq = 0;
 };
 
 class MissionHost {
@@ -95,6 +99,7 @@ class MissionHost {
   int reloads_ = 0;
   std::unique_ptr<Sandbox> sandbox_;
   int mission_ref_ = -2, ctx_ref_ = -2, cmd_ref_ = -2, scan_ref_ = -2;
+  std::uint64_t scan_seq_copied_ = 0;
   MissionCommand command_;
   void KeepError(const std::string& error);
   std::string last_error_;

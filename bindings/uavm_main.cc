@@ -228,6 +228,22 @@ int RunSim(SimOptions o, SimResult* result = nullptr) {
   return r.success ? 0 : 1;
 }
 
+// --mode M: empty on success, else the error.
+std::string ModeOption(const char* v, EstimationMode* mode) {
+  const auto m = v ? ParseEstimationMode(v) : std::nullopt;
+  if (!m) return std::string("--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori, got '") + (v ? v : "") + "'";
+  *mode = *m;
+  return "";
+}
+
+// --param key=value: empty on success, else the error.
+std::string ParamOption(const char* v, std::vector<std::pair<std::string, std::string>>* params) {
+  const char* eq = v ? std::strchr(v, '=') : nullptr;
+  if (!eq || eq == v) return "--param needs key=value";
+  params->push_back({std::string(v, eq), std::string(eq + 1)});
+  return "";
+}
+
 // Parses the options `uavm sim` and `uavm repl` share. Empty on success, else the error.
 std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o) {
   SimMissionOptions& m = o->mission;
@@ -254,10 +270,7 @@ std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o
       char* end = nullptr;
       if (!v || (m.seed = std::strtoul(v, &end, 10), *end)) return "--seed needs a whole number";
     } else if (a == "--mode") {
-      const char* v = value();
-      const auto mode = v ? ParseEstimationMode(v) : std::nullopt;
-      if (!mode) return std::string("--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori, got '") + (v ? v : "") + "'";
-      m.mode = *mode;
+      if (!(err = ModeOption(value(), &m.mode)).empty()) return err;
     } else if (a == "--report") {
       const char* v = value();
       if (!v) return "--report needs a directory";
@@ -265,10 +278,7 @@ std::string ParseSimArgs(int argc, char** argv, const char* usage, SimOptions* o
     } else if (a == "--time-limit") {
       if (!(err = number(&m.time_limit, "seconds > 0")).empty() || !(m.time_limit > 0)) return "--time-limit needs seconds > 0";
     } else if (a == "--param") {
-      const char* v = value();
-      const char* eq = v ? std::strchr(v, '=') : nullptr;
-      if (!eq || eq == v) return "--param needs key=value";
-      m.params.push_back({std::string(v, eq), std::string(eq + 1)});
+      if (!(err = ParamOption(value(), &m.params)).empty()) return err;
     } else if (a == "--depth-resolution") {
       const char* v = value();
       if (!v || std::sscanf(v, "%dx%d", &m.depth_w, &m.depth_h) != 2 || m.depth_w < 8 || m.depth_h < 8)
@@ -424,7 +434,7 @@ const char* kReplayUsage =
 // Parses the options `uavm run` and `uavm replay` share.
 std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, lcmio::RunOptions* o) {
   EngineLoopConfig& c = o->engine.loop;
-  std::string world;
+  std::string world, err;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
@@ -450,15 +460,9 @@ std::string ParseRunArgs(int argc, char** argv, const char* usage, bool replay, 
         return "--apriori needs WIDTH:HEIGHT:ALTITUDE in metres, e.g. 2:2:2.2";
       c.apriori.push_back(w);
     } else if (a == "--mode") {
-      const char* v = value();
-      const auto mode = v ? ParseEstimationMode(v) : std::nullopt;
-      if (!mode) return "--mode: expected realsense+lidar, realsense+lidar+apriori or lidar+apriori";
-      c.mode = *mode;
+      if (!(err = ModeOption(value(), &c.mode)).empty()) return err;
     } else if (a == "--param") {
-      const char* v = value();
-      const char* eq = v ? std::strchr(v, '=') : nullptr;
-      if (!eq || eq == v) return "--param needs key=value";
-      c.params.push_back({std::string(v, eq), std::string(eq + 1)});
+      if (!(err = ParamOption(value(), &c.params)).empty()) return err;
     } else if (a == "--time-limit" && !replay) {
       const char* v = value();
       char* end = nullptr;

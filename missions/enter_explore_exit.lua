@@ -149,6 +149,13 @@ states.enter = {
   end,
 }
 
+-- Out through the window the UAV came in by.
+local function leave(cmd, how)
+  cmd:log(how .. "; leaving")
+  flythrough.request("fly_through", window)
+  return "exit"
+end
+
 -- A full turn at the room's centre (rooms too small to follow the walls in).
 states.explore_turn = {
   enter = function(m, ctx, cmd)
@@ -166,11 +173,7 @@ states.explore_turn = {
     m.data.turned = m.data.turned + uavm.angle_diff(ctx.pose.yaw, m.data.last_yaw)
     m.data.last_yaw = ctx.pose.yaw
     cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw + 0.6 })  -- keeps turning left
-    if m.data.turned >= 2 * math.pi then
-      cmd:log("room explored by a full turn; leaving")
-      flythrough.request("fly_through", window)
-      return "exit"
-    end
+    if m.data.turned >= 2 * math.pi then return leave(cmd, "room explored by a full turn") end
   end,
 }
 
@@ -180,11 +183,7 @@ states.explore = {
   end,
   tick = function(m, ctx, cmd)
     wall_follow.tick(ctx, cmd)
-    if wall_follow.done() then
-      cmd:log("room explored; leaving")
-      flythrough.request("fly_through", window)
-      return "exit"
-    end
+    if wall_follow.done() then return leave(cmd, "room explored") end
   end,
 }
 

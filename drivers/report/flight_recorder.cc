@@ -17,9 +17,10 @@ void FlightRecorder::SetWorld(std::vector<MapBox> walls, std::vector<MapBox> obs
 
 void FlightRecorder::OnScan(const PreparedScan& scan, const Pose& pose) {
   if (record_.returns.size() >= kMaxReturns) return;
+  const BodyToWorld2DTransform to_world(pose);
   for (int i = 0; i < scan.size(); ++i) {
     if (!scan.HasReturn(i)) continue;
-    const Eigen::Vector2d q = BodyToWorld2D(pose, scan.points[i]);
+    const Eigen::Vector2d q = to_world(scan.points[i]);
     const std::int64_t cx = static_cast<std::int64_t>(std::floor(q.x() / kReturnCell));
     const std::int64_t cy = static_cast<std::int64_t>(std::floor(q.y() / kReturnCell));
     if (seen_cells_.insert(static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy))).second) record_.returns.push_back(q.cast<float>());

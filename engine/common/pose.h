@@ -29,6 +29,21 @@ inline Eigen::Vector2d BodyToWorld2D(const Pose& pose, const Eigen::Vector2d& p)
   return {pose.position.x() + c * p.x() - s * p.y(), pose.position.y() + s * p.x() + c * p.y()};
 }
 
+// BodyToWorld2D for many points of one pose: the rotation computed once (per scan, not
+// per beam).
+class BodyToWorld2DTransform {
+ public:
+  explicit BodyToWorld2DTransform(const Pose& pose)
+      : c_(std::cos(pose.yaw)), s_(std::sin(pose.yaw)), o_(pose.position.head<2>()) {}
+  Eigen::Vector2d operator()(const Eigen::Vector2d& p) const {
+    return {o_.x() + c_ * p.x() - s_ * p.y(), o_.y() + s_ * p.x() + c_ * p.y()};
+  }
+
+ private:
+  double c_, s_;
+  Eigen::Vector2d o_;
+};
+
 inline Eigen::Vector2d WorldToBody2D(const Pose& pose, const Eigen::Vector2d& p) {
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double dx = p.x() - pose.position.x(), dy = p.y() - pose.position.y();

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/common/angles.h"
+
 namespace uavm {
 
 DarkGapVerifier::DarkGapVerifier(const DarkGapParams& params) : params_(params) {
@@ -63,7 +65,18 @@ void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
     Eigen::Vector2d n(-t.y(), t.x());
     if (n.dot(g.e1 - o) < 0.0) n = -n;
     int crossing = 0, open = 0;
-    for (int i = 0; i < scan.size(); ++i) {
+    // Only the beams between the bearings of the gap's ends can cross it: that arc (a
+    // beam of margin either side), not the whole scan, is tested.
+    const double b1 = WrapAngle(std::atan2(g.e1.y() - o.y(), g.e1.x() - o.x()) - pose.yaw);
+    const double b2 = WrapAngle(std::atan2(g.e2.y() - o.y(), g.e2.x() - o.x()) - pose.yaw);
+    const double span = AngleDifference(b2, b1);
+    const double from = span >= 0.0 ? b1 : b2;
+    const int first = static_cast<int>(std::floor(WrapAngle(from - scan.angle_min) / scan.angle_increment)) - 1;
+    const int count = static_cast<int>(std::ceil(std::abs(span) / scan.angle_increment)) + 3;
+    for (int j = 0; j < count; ++j) {
+      int i = first + j;
+      if (scan.circular) i = ((i % scan.size()) + scan.size()) % scan.size();
+      if (i < 0 || i >= scan.size()) continue;
       const double a = pose.yaw + scan.Bearing(i);
       const Eigen::Vector2d d(std::cos(a), std::sin(a));
       // Ray o + s d against the segment e1 + u t, u in [margin, length - margin].

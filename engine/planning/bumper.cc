@@ -10,16 +10,16 @@ namespace uavm {
 void Bumper::SetScan(const PreparedScan& scan, const Pose& pose) {
   returns_.clear();
   scan_z_ = pose.position.z();
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const BodyToWorld2DTransform to_world(pose);
   // A tilted UAV's scan plane is tilted too: a return's height above the scan origin is
   // -sin(pitch) x + cos(pitch) sin(roll) y in the body frame (the ground ahead of a UAV
   // pitched forward to accelerate is no obstacle at its altitude).
   const double kx = -std::sin(pose.pitch), ky = std::cos(pose.pitch) * std::sin(pose.roll);
-  const Eigen::Vector3d o = pose.position;
   for (int i = 0; i < scan.size(); ++i) {
     if (!scan.HasReturn(i)) continue;
     const Eigen::Vector2d& b = scan.points[i];
-    returns_.push_back({o.x() + c * b.x() - s * b.y(), o.y() + s * b.x() + c * b.y(), o.z() + kx * b.x() + ky * b.y()});
+    const Eigen::Vector2d q = to_world(b);
+    returns_.push_back({q.x(), q.y(), pose.position.z() + kx * b.x() + ky * b.y()});
   }
   has_scan_ = true;
 }
