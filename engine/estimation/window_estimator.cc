@@ -280,16 +280,36 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   return CreateTrack(x0, false, t);
 }
 
+// One estimator step (3.3): predict every filter (eq. 3.18-3.19), link the queued
+// detections to estimates or start new ones, update (eq. 3.20-3.24 with the stacked
+// eq. 3.43-3.45), then mark safe, discard (3.3.2, "Filtering of Estimates") and choose
+// the best.
 void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
   ++stats_.steps;
-  const bool uav_ok = uav.allFinite();
+  Predict();
+  const int existing = static_cast<int>(tracks_.size());
+  pending_.clear();
+  LinkDepthDetections(uav, t);
+  LinkLidarDetections(t);
+  depth_queue_.clear();
+  lidar_queue_.clear();
+  UpdateTracks();
+  FilterTracks(existing, t);
+  Publish();
+  SelectBest(uav);
+}
+
+void WindowEstimator::Predict() {
   for (Track& tr : tracks_) {
     tr.filter.Predict(q_);
     tr.corrected_this_step = false;
   }
-  const int existing = static_cast<int>(tracks_.size());
-  pending_.clear();
+}
 
+// Depth detections: the limits of eq. 3.28-3.30, linking by 3D distance, new estimates
+// per mode, and the measurement from the valid edges (Fig. 3.7).
+void WindowEstimator::LinkDepthDetections(const Eigen::Vector3d& uav, double t) {
+  const bool uav_ok = uav.allFinite();
   for (const DepthWindowDetection& d : depth_queue_) {
     if (mode_ == EstimationMode::kLidarApriori) {  // this mode uses the LiDAR only
       ++stats_.depth_ignored_mode;
@@ -324,7 +344,11 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
     AlignMeasurementYaw(&p.z, x[kPhi]);
     if (p.z.rows > 0) pending_.push_back(p);
   }
+}
 
+// LiDAR detections: the width limits, linking (Alg. 3's estimate, or by 2D distance and
+// altitude), new estimates in lidar+apriori, and z_lidar of eq. 3.36-3.40.
+void WindowEstimator::LinkLidarDetections(double t) {
   for (const LidarWindowDetection& d : lidar_queue_) {
     const LidarMeasurement m = d.Measurement();
     if (!(params_.w_min < m.w && m.w < params_.w_max)) {
@@ -350,11 +374,11 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
     p.z.Add(kWidth, m.w, params_.r_lidar[3] + q);
     pending_.push_back(p);
   }
-  depth_queue_.clear();
-  lidar_queue_.clear();
+}
 
-  // Per estimate: the first depth and the first LiDAR measurement in one stacked update
-  // (eq. 3.43-3.45), further ones sequentially (thesis: "performed several times").
+// Per estimate: the first depth and the first LiDAR measurement in one stacked update
+// (eq. 3.43-3.45), further ones sequentially (thesis: "performed several times").
+void WindowEstimator::UpdateTracks() {
   for (int k = 0; k < static_cast<int>(tracks_.size()); ++k) {
     Track& tr = tracks_[k];
     int first_depth = -1, first_lidar = -1;
@@ -387,8 +411,11 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
       apply(pending_[i].z, pending_[i].depth ? 1 : 0, pending_[i].depth ? 0 : 1);
     }
   }
+}
 
-  // Bookkeeping, then the safe test at k_safe and the lost test (3.3.2, "Filtering").
+// Bookkeeping, then the safe test at k_safe and the lost test (3.3.2, "Filtering").
+// `existing`: the estimates that were there before this step (new ones are not aged).
+void WindowEstimator::FilterTracks(int existing, double t) {
   const bool needs_lidar = mode_ != EstimationMode::kLidarApriori;
   for (int k = static_cast<int>(tracks_.size()) - 1; k >= 0; --k) {
     Track& tr = tracks_[k];
@@ -418,14 +445,16 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
     }
     if (discard) tracks_.erase(tracks_.begin() + k);
   }
+}
 
+// The estimates as the world sees them (ctx.windows, the LCM output).
+void WindowEstimator::Publish() {
   estimates_.clear();
   for (Track& tr : tracks_) {
     tr.estimate.x = tr.filter.x();
     tr.estimate.P = tr.filter.P();
     estimates_.push_back(tr.estimate);
   }
-  SelectBest(uav);
 }
 
 void WindowEstimator::SelectBest(const Eigen::Vector3d& uav) {

@@ -152,6 +152,14 @@ class WindowEstimator {
     bool depth = false;
   };
 
+  // The steps of Step(), in order.
+  void Predict();
+  void LinkDepthDetections(const Eigen::Vector3d& uav, double t);
+  void LinkLidarDetections(double t);
+  void UpdateTracks();
+  void FilterTracks(int existing, double t);
+  void Publish();
+
   int LinkDepth(const DepthWindowDetection& d) const;
   int LinkLidar(const LidarWindowDetection& d) const;
   bool InitFromDepth(const DepthWindowDetection& d, const Eigen::Vector3d& uav, double t);

@@ -346,7 +346,15 @@ void DepthWindowDetector::FindHoles(int surface, std::vector<DepthWindowDetectio
 
 bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetection* det) {
   const int stamp = mark_[region_pixels_[r.first]];
-  // 1. The wall around the hole: surface pixels within frame_ring of it, fitted by a plane.
+  WallPlane wall;
+  Rectangle rect;
+  return FitWallPlane(surface, r, stamp, &wall) && HoleBehindWall(r, wall) && FitRectangle(r, wall, &rect) &&
+         FillsRectangle(r, stamp, wall, rect) && DescribeWindow(r, wall, rect, det);
+}
+
+// 1. The wall around the hole: surface pixels within frame_ring of it, fitted by a plane
+// (refitted without the outliers when a reveal or a sill leaks into the band); vertical.
+bool DepthWindowDetector::FitWallPlane(int surface, const Region& r, int stamp, WallPlane* wall) {
   frame_points_.clear();
   const int ring = std::max(1, params_.frame_ring);
   const int frame_stamp = -stamp;  // negative stamps mark frame pixels of this region
@@ -395,21 +403,33 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
     *normal = es.eigenvectors().col(0);
     return std::sqrt(std::max(0.0, es.eigenvalues()(0)));
   };
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d& mean = wall->mean;
+  Eigen::Vector3d& n = wall->normal;
   double rms = fit(&mean, &n, std::numeric_limits<double>::infinity());
   const double rms_max = params_.max_plane_rms + params_.max_plane_rms_quadratic * mean.z() * mean.z();
-  if (rms > rms_max && std::isfinite(rms)) {
-    // A window reveal or a sill leaks into the band: refit without the outliers.
-    rms = fit(&mean, &n, std::max(2.0 * rms, 0.03));
-  }
+  if (rms > rms_max && std::isfinite(rms)) rms = fit(&mean, &n, std::max(2.0 * rms, 0.03));
   if (!(rms <= rms_max)) {
     ++stats_.rejected_plane;
     return false;
   }
   if (n.dot(mean) < 0.0) n = -n;  // away from the camera
-  const double c = n.dot(mean);
+  wall->offset = n.dot(mean);
+  // The window's axes in the world frame (a vertical window is assumed).
+  const Eigen::Matrix3d& rot = pose_.rotation;
+  wall->n_w = rot * n;
+  wall->p0 = rot * mean + pose_.position;
+  wall->left = Eigen::Vector3d::UnitZ().cross(wall->n_w);
+  if (wall->left.norm() < 0.3) {  // a floor or ceiling opening, not a window
+    ++stats_.rejected_plane;
+    return false;
+  }
+  wall->left.normalize();
+  wall->up = wall->n_w.cross(wall->left).normalized();
+  return true;
+}
 
-  // 2. A hole, not a protrusion: its pixels lie behind the wall plane (or show nothing).
+// 2. A hole, not a protrusion: its pixels lie behind the wall plane (or show nothing).
+bool DepthWindowDetector::HoleBehindWall(const Region& r, const WallPlane& wall) {
   int behind = 0;
   for (int i = 0; i < r.count; ++i) {
     const int p = region_pixels_[r.first + i];
@@ -418,41 +438,37 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
       ++behind;
       continue;
     }
-    const double nr = n.dot(Ray(X(p), Y(p)));
-    const double plane_depth = nr > 1e-6 ? c / nr : std::numeric_limits<double>::infinity();
+    const double nr = wall.normal.dot(Ray(X(p), Y(p)));
+    const double plane_depth = nr > 1e-6 ? wall.offset / nr : std::numeric_limits<double>::infinity();
     if (d > plane_depth + params_.behind_margin) ++behind;
   }
   if (behind < params_.min_behind_fraction * r.count) {
     ++stats_.rejected_not_behind;
     return false;
   }
+  return true;
+}
 
-  // 3. The rectangle in the wall plane (world frame, vertical window assumed).
-  const Eigen::Matrix3d& rot = pose_.rotation;
-  const Eigen::Vector3d cam = pose_.position;
-  const Eigen::Vector3d n_w = rot * n;
-  const Eigen::Vector3d p0 = rot * mean + cam;
-  Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(n_w);
-  if (left.norm() < 0.3) {  // a floor or ceiling opening, not a window
-    ++stats_.rejected_plane;
-    return false;
-  }
-  left.normalize();
-  const Eigen::Vector3d up = n_w.cross(left).normalized();
-  auto plane_coords = [&](int x, int y, Eigen::Vector2d* ab) {
-    const Eigen::Vector3d dir = rot * Ray(x, y);
-    const double denom = n_w.dot(dir);
-    if (denom <= 1e-9) return false;
-    const double t = n_w.dot(p0 - cam) / denom;
-    const Eigen::Vector3d q = cam + t * dir - p0;
-    *ab = Eigen::Vector2d(left.dot(q), up.dot(q));
-    return true;
-  };
+// Pixel (x, y)'s ray met with the wall plane, in the plane's (left, up) coordinates.
+bool DepthWindowDetector::PlaneCoordinates(const WallPlane& wall, int x, int y, Eigen::Vector2d* ab) const {
+  const Eigen::Vector3d& cam = pose_.position;
+  const Eigen::Vector3d dir = pose_.rotation * Ray(x, y);
+  const double denom = wall.n_w.dot(dir);
+  if (denom <= 1e-9) return false;
+  const double t = wall.n_w.dot(wall.p0 - cam) / denom;
+  const Eigen::Vector3d q = cam + t * dir - wall.p0;
+  *ab = Eigen::Vector2d(wall.left.dot(q), wall.up.dot(q));
+  return true;
+}
+
+// 3. The rectangle in the wall plane: the hole's extent, grown by half a pixel on each
+// side (the outermost hole pixels sit half a pixel inside the true edge on average).
+bool DepthWindowDetector::FitRectangle(const Region& r, const WallPlane& wall, Rectangle* rect) {
   double a_min = std::numeric_limits<double>::infinity(), a_max = -a_min, b_min = a_min, b_max = -a_min;
   for (int i = 0; i < r.count; ++i) {
     const int p = region_pixels_[r.first + i];
     Eigen::Vector2d ab;
-    if (!plane_coords(X(p), Y(p), &ab)) continue;
+    if (!PlaneCoordinates(wall, X(p), Y(p), &ab)) continue;
     a_min = std::min(a_min, ab.x());
     a_max = std::max(a_max, ab.x());
     b_min = std::min(b_min, ab.y());
@@ -462,26 +478,33 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
     ++stats_.rejected_size;
     return false;
   }
-  // Outermost hole pixels sit half a pixel inside the true edge on average.
   const int xc = (r.min_x + r.max_x) / 2, yc = (r.min_y + r.max_y) / 2;
   Eigen::Vector2d c0, cx1, cy1;
   double fa = 0.0, fb = 0.0;
-  if (plane_coords(xc, yc, &c0) && plane_coords(xc + 1, yc, &cx1) && plane_coords(xc, yc + 1, &cy1)) {
+  if (PlaneCoordinates(wall, xc, yc, &c0) && PlaneCoordinates(wall, xc + 1, yc, &cx1) &&
+      PlaneCoordinates(wall, xc, yc + 1, &cy1)) {
     fa = (cx1 - c0).norm();
     fb = (cy1 - c0).norm();
   }
-  a_min -= 0.5 * fa;
-  a_max += 0.5 * fa;
-  b_min -= 0.5 * fb;
-  b_max += 0.5 * fb;
+  rect->a_min = a_min - 0.5 * fa;
+  rect->a_max = a_max + 0.5 * fa;
+  rect->b_min = b_min - 0.5 * fb;
+  rect->b_max = b_max + 0.5 * fb;
+  rect->fa = fa;
+  rect->fb = fb;
+  return true;
+}
 
-  // 4. The region must fill its rectangle.
+// 4. The region must fill its rectangle.
+bool DepthWindowDetector::FillsRectangle(const Region& r, int stamp, const WallPlane& wall, const Rectangle& rect) {
   int in_rect = 0, in_rect_hole = 0;
   for (int y = r.min_y; y <= r.max_y; ++y) {
     for (int x = r.min_x; x <= r.max_x; ++x) {
       Eigen::Vector2d ab;
-      if (!plane_coords(x, y, &ab)) continue;
-      if (ab.x() < a_min + fa || ab.x() > a_max - fa || ab.y() < b_min + fb || ab.y() > b_max - fb) continue;
+      if (!PlaneCoordinates(wall, x, y, &ab)) continue;
+      if (ab.x() < rect.a_min + rect.fa || ab.x() > rect.a_max - rect.fa || ab.y() < rect.b_min + rect.fb ||
+          ab.y() > rect.b_max - rect.fb)
+        continue;
       ++in_rect;
       if (mark_[y * w_ + x] == stamp) ++in_rect_hole;
     }
@@ -490,12 +513,18 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
     ++stats_.rejected_fill;
     return false;
   }
+  return true;
+}
 
+// 5. The detection: edges valid unless the hole touches the image border (thesis 3.1's
+// incomplete windows), its size within limits and a-priori sizes, corners in the world.
+bool DepthWindowDetector::DescribeWindow(const Region& r, const WallPlane& wall, const Rectangle& rect,
+                                         DepthWindowDetection* det) {
   det->valid.left = !r.border_left;
   det->valid.right = !r.border_right;
   det->valid.top = !r.border_top;
   det->valid.bottom = !r.border_bottom;
-  const double width = a_max - a_min, height = b_max - b_min;
+  const double width = rect.a_max - rect.a_min, height = rect.b_max - rect.b_min;
   if (4 - det->valid.Count() > params_.max_invalid_edges || width < params_.min_size ||
       height < params_.min_size) {
     ++stats_.rejected_size;
@@ -514,14 +543,14 @@ bool DepthWindowDetector::Examine(int surface, const Region& r, DepthWindowDetec
       return false;
     }
   }
-  auto corner = [&](double a, double b) -> Eigen::Vector3d { return p0 + a * left + b * up; };
-  det->corners[DepthWindowDetection::kTopLeft] = corner(a_max, b_max);
-  det->corners[DepthWindowDetection::kTopRight] = corner(a_min, b_max);
-  det->corners[DepthWindowDetection::kBottomRight] = corner(a_min, b_min);
-  det->corners[DepthWindowDetection::kBottomLeft] = corner(a_max, b_min);
-  det->center = corner(0.5 * (a_min + a_max), 0.5 * (b_min + b_max));
-  det->normal = n_w.normalized();
-  det->distance = (det->center - cam).norm();
+  auto corner = [&](double a, double b) -> Eigen::Vector3d { return wall.p0 + a * wall.left + b * wall.up; };
+  det->corners[DepthWindowDetection::kTopLeft] = corner(rect.a_max, rect.b_max);
+  det->corners[DepthWindowDetection::kTopRight] = corner(rect.a_min, rect.b_max);
+  det->corners[DepthWindowDetection::kBottomRight] = corner(rect.a_min, rect.b_min);
+  det->corners[DepthWindowDetection::kBottomLeft] = corner(rect.a_max, rect.b_min);
+  det->center = corner(0.5 * (rect.a_min + rect.a_max), 0.5 * (rect.b_min + rect.b_max));
+  det->normal = wall.n_w.normalized();
+  det->distance = (det->center - pose_.position).norm();
   det->width = width;
   det->height = height;
   return true;

@@ -115,7 +115,28 @@ class DepthWindowDetector {
   void LabelSurfaces();
   void MergeCoplanarSurfaces();
   void FindHoles(int surface, std::vector<DepthWindowDetection>* out);
+  // A hole of `surface` examined as a window, step by step (the thesis' description of
+  // the detector in 3.1: a rectangle in the wall, a hole not a protrusion, edges valid
+  // unless cut by the image border).
   bool Examine(int surface, const Region& r, DepthWindowDetection* det);
+  // The hole's frame: the wall around it as a plane (camera frame), and the window's
+  // axes in the world frame.
+  struct WallPlane {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  // camera frame
+    double offset = 0.0;                   // normal . x = offset
+    Eigen::Vector3d n_w, p0, left, up;     // world frame: normal, a point, the window's axes
+  };
+  // The hole's extent in the wall's (left, up) coordinates, and one pixel's size there.
+  struct Rectangle {
+    double a_min = 0, a_max = 0, b_min = 0, b_max = 0;
+    double fa = 0, fb = 0;
+  };
+  bool FitWallPlane(int surface, const Region& r, int stamp, WallPlane* wall);
+  bool HoleBehindWall(const Region& r, const WallPlane& wall);
+  bool PlaneCoordinates(const WallPlane& wall, int x, int y, Eigen::Vector2d* ab) const;
+  bool FitRectangle(const Region& r, const WallPlane& wall, Rectangle* rect);
+  bool FillsRectangle(const Region& r, int stamp, const WallPlane& wall, const Rectangle& rect);
+  bool DescribeWindow(const Region& r, const WallPlane& wall, const Rectangle& rect, DepthWindowDetection* det);
   // Per-pixel lookups: integer division and the ray's divisions are the hot spots of a
   // per-pixel loop, so both are tabulated once per image size / intrinsics.
   Eigen::Vector3d Ray(int x, int y) const { return {ray_x_[x], ray_y_[y], 1.0}; }  // z = 1
