@@ -155,93 +155,72 @@ void LidarWindowDetector::LinkToEstimates(const std::vector<EstimateForLinking>&
   }
 }
 
-void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apriori,
-                                           const LidarScanContext& ctx,
-                                           std::vector<LidarWindowDetection>* out) {
-  if (scan_.size() == 0 || !ctx.uav.IsFinite() || apriori.empty()) return;
-  const double u_z = ctx.uav.position.z();
-  const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
-  const int m = static_cast<int>(candidates_.size());
-  standalone_.clear();
-  dark_gaps_.clear();
-  Eigen::Vector2d building_dir(0.0, 0.0);
-  if (ctx.building_direction)
-    building_dir = {std::cos(*ctx.building_direction), std::sin(*ctx.building_direction)};
-  for (int i = 0; i < m; ++i) {
-    const EdgeCandidate& a = candidates_[i];
-    for (int j = i + 1; j < m; ++j) {
-      const EdgeCandidate& b = candidates_[j];
-      if (std::max(a.segment_beams, b.segment_beams) < params_.l_min) continue;  // line 5
-      const double dist = (a.point - b.point).norm();
-      int match = -1;
-      double match_err = params_.w_tol;
-      for (int k = 0; k < static_cast<int>(apriori.size()); ++k) {  // line 6
-        const AprioriWindow& w = apriori[k];
-        if (!(std::abs(u_z - w.altitude) < 0.5 * w.height + params_.h_tol)) continue;  // eq. 3.12
-        const double err = std::abs(dist - w.width);                                // eq. 3.13
-        if (err < match_err) {
-          match_err = err;
-          match = k;
-        }
-      }
-      if (match < 0) continue;
-      const Gap gap = MeasureGap(a, b, margin);
-      if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
-      // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
-      if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
-      // Line 10 (the thesis: outside only, where the LiDAR is in its outdoor mode): a gap
-      // with too few returns in a scan that cannot see black may be a black cover. Tied to
-      // the mode, not the place: switched to the outdoor mode before leaving, the LiDAR
-      // loses the covers seen from inside too, which then looked like open windows.
-      const bool dark = ctx.black_invisible && double(gap.beams_finite) / gap.beams < params_.f_min_finite;
-      if (!ctx.inside) {
-        if (ctx.building_direction) {                                               // line 12
-          const Eigen::Vector2d mid_body = 0.5 * (a.point + b.point);
-          const double c = std::cos(ctx.uav.yaw), s = std::sin(ctx.uav.yaw);
-          const Eigen::Vector2d mid_dir(c * mid_body.x() - s * mid_body.y(),
-                                        s * mid_body.x() + c * mid_body.y());
-          if (mid_dir.dot(building_dir) < 0.0) continue;
-        }
-      }
-      // Inside, the indoor mode sees black only to black_range: a gap reaching beyond it
-      // with (almost) no return between its edges may be a black cover as well as an open
-      // window.
-      if (ctx.inside && !ctx.black_invisible && std::max(a.range, b.range) > params_.black_range &&
-          double(gap.beams_finite) / gap.beams < params_.f_min_finite)
-        continue;
-      LidarWindowDetection det = MakeDetection(a, b, ctx);
-      const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
-      if (det.edge_var1 > var_max || det.edge_var2 > var_max) continue;
-      det.apriori_index = match;
-      det.z = apriori[match].altitude;
-      // A window lies in its wall: of the pairs describing one window, prefer the one
-      // whose line runs along the walls its edges end. Seen obliquely through a thick
-      // wall, the far edge may also be found at the inner end of the reveal; that pair
-      // can match the width as well, but cuts across the wall.
-      const Eigen::Vector2d line = (b.point - a.point) / dist;
-      double misalignment = 0.0;
-      for (const EdgeCandidate* e : {&a, &b}) {
-        if (e->wall_direction.squaredNorm() > 0.0)
-          misalignment = std::max(misalignment, std::abs(line.x() * e->wall_direction.y() - line.y() * e->wall_direction.x()));
-      }
-      if (misalignment > std::sin(params_.max_misalignment)) continue;
-      if (dark) {
-        bool verified = false;
-        if (ctx.verified_open) {
-          const Eigen::Vector2d c = 0.5 * (det.e1 + det.e2);
-          for (const Eigen::Vector3d& v : *ctx.verified_open)
-            verified = verified || ((c - v.head<2>()).norm() < params_.d_verified && std::abs(v.z() - det.z) < 0.5);
-        }
-        if (!verified) {
-          dark_gaps_.push_back(det);
-          continue;
-        }
-      }
-      standalone_.push_back({det, match_err + params_.alignment_weight * misalignment});
+int LidarWindowDetector::MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z,
+                                      double width, double* match_err) const {
+  int match = -1;
+  *match_err = params_.w_tol;
+  for (int k = 0; k < static_cast<int>(apriori.size()); ++k) {  // line 6
+    const AprioriWindow& w = apriori[k];
+    if (!(std::abs(u_z - w.altitude) < 0.5 * w.height + params_.h_tol)) continue;  // eq. 3.12
+    const double err = std::abs(width - w.width);                                   // eq. 3.13
+    if (err < *match_err) {
+      *match_err = err;
+      match = k;
     }
   }
-  // Several candidate pairs often describe one window (a jump edge and a nearby
-  // corner): keep the pair whose width fits best, drop the others near it.
+  return match;
+}
+
+bool LidarWindowDetector::FacesBuilding(const EdgeCandidate& a, const EdgeCandidate& b,
+                                        const LidarScanContext& ctx) const {
+  if (ctx.inside || !ctx.building_direction) return true;  // line 12 applies outside only
+  const Eigen::Vector2d building_dir(std::cos(*ctx.building_direction),
+                                     std::sin(*ctx.building_direction));
+  const Eigen::Vector2d mid_body = 0.5 * (a.point + b.point);
+  const double c = std::cos(ctx.uav.yaw), s = std::sin(ctx.uav.yaw);
+  const Eigen::Vector2d mid_dir(c * mid_body.x() - s * mid_body.y(),
+                                s * mid_body.x() + c * mid_body.y());
+  return mid_dir.dot(building_dir) >= 0.0;
+}
+
+bool LidarWindowDetector::MaybeBeyondBlackRange(const EdgeCandidate& a, const EdgeCandidate& b,
+                                                const Gap& gap,
+                                                const LidarScanContext& ctx) const {
+  // Inside, the indoor mode sees black only to black_range: a gap reaching beyond it with
+  // (almost) no return between its edges may be a black cover as well as an open window.
+  return ctx.inside && !ctx.black_invisible &&
+         std::max(a.range, b.range) > params_.black_range &&
+         double(gap.beams_finite) / gap.beams < params_.f_min_finite;
+}
+
+double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
+                                             const EdgeCandidate& b) const {
+  // A window lies in its wall: of the pairs describing one window, prefer the one whose
+  // line runs along the walls its edges end. Seen obliquely through a thick wall, the far
+  // edge may also be found at the inner end of the reveal; that pair can match the width
+  // as well, but cuts across the wall.
+  const Eigen::Vector2d line = (b.point - a.point).normalized();
+  double misalignment = 0.0;
+  for (const EdgeCandidate* e : {&a, &b}) {
+    if (e->wall_direction.squaredNorm() > 0.0)
+      misalignment = std::max(misalignment, std::abs(line.x() * e->wall_direction.y() -
+                                                     line.y() * e->wall_direction.x()));
+  }
+  return misalignment;
+}
+
+bool LidarWindowDetector::VerifiedOpen(const LidarWindowDetection& det,
+                                       const LidarScanContext& ctx) const {
+  if (!ctx.verified_open) return false;
+  const Eigen::Vector2d c = 0.5 * (det.e1 + det.e2);
+  for (const Eigen::Vector3d& v : *ctx.verified_open)
+    if ((c - v.head<2>()).norm() < params_.d_verified && std::abs(v.z() - det.z) < 0.5) return true;
+  return false;
+}
+
+void LidarWindowDetector::KeepBestPairs(std::vector<LidarWindowDetection>* out) {
+  // Several candidate pairs often describe one window (a jump edge and a nearby corner):
+  // keep the pair whose width fits best, drop the others near it.
   std::sort(standalone_.begin(), standalone_.end(),
             [](const Scored& x, const Scored& y) { return x.score < y.score; });
   const std::size_t first_out = out->size();
@@ -254,6 +233,51 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
     }
     if (!duplicate) out->push_back(s.detection);
   }
+}
+
+void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apriori,
+                                           const LidarScanContext& ctx,
+                                           std::vector<LidarWindowDetection>* out) {
+  if (scan_.size() == 0 || !ctx.uav.IsFinite() || apriori.empty()) return;
+  const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
+  const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
+  const int m = static_cast<int>(candidates_.size());
+  standalone_.clear();
+  dark_gaps_.clear();
+  for (int i = 0; i < m; ++i) {
+    const EdgeCandidate& a = candidates_[i];
+    for (int j = i + 1; j < m; ++j) {
+      const EdgeCandidate& b = candidates_[j];
+      if (std::max(a.segment_beams, b.segment_beams) < params_.l_min) continue;  // line 5
+      double match_err = 0.0;
+      const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
+                                     &match_err);
+      if (match < 0) continue;
+      const Gap gap = MeasureGap(a, b, margin);
+      if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
+      // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
+      if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
+      // Line 10 (the thesis: outside only, where the LiDAR is in its outdoor mode): a gap
+      // with too few returns in a scan that cannot see black may be a black cover. Tied to
+      // the mode, not the place: switched to the outdoor mode before leaving, the LiDAR
+      // loses the covers seen from inside too, which then looked like open windows.
+      const bool dark = ctx.black_invisible && double(gap.beams_finite) / gap.beams < params_.f_min_finite;
+      if (!FacesBuilding(a, b, ctx)) continue;
+      if (MaybeBeyondBlackRange(a, b, gap, ctx)) continue;
+      LidarWindowDetection det = MakeDetection(a, b, ctx);
+      if (det.edge_var1 > var_max || det.edge_var2 > var_max) continue;
+      det.apriori_index = match;
+      det.z = apriori[match].altitude;
+      const double misalignment = WallMisalignment(a, b);
+      if (misalignment > std::sin(params_.max_misalignment)) continue;
+      if (dark && !VerifiedOpen(det, ctx)) {
+        dark_gaps_.push_back(det);
+        continue;
+      }
+      standalone_.push_back({det, match_err + params_.alignment_weight * misalignment});
+    }
+  }
+  KeepBestPairs(out);
 }
 
 }  // namespace uavm

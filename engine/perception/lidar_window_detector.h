@@ -137,6 +137,24 @@ class LidarWindowDetector {
   LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
                                      const LidarScanContext& ctx) const;
 
+  // The steps of Alg. 4 for one pair of candidates, in the order they are tested.
+  // Line 6: the a-priori window (eq. 3.12 altitude, eq. 3.13 width) the pair fits best,
+  // -1 when none fits within w_tol; its width error in *match_err.
+  int MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z, double width,
+                   double* match_err) const;
+  // Line 12: outside, the pair lies in the half-plane towards the building.
+  bool FacesBuilding(const EdgeCandidate& a, const EdgeCandidate& b,
+                     const LidarScanContext& ctx) const;
+  // Inside with a scan that sees black: an empty gap reaching beyond black_range.
+  bool MaybeBeyondBlackRange(const EdgeCandidate& a, const EdgeCandidate& b, const Gap& gap,
+                             const LidarScanContext& ctx) const;
+  // sin of the largest angle between the pair's line and the walls its edges end.
+  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b) const;
+  // A dark gap at a centre a scan seeing black found open (ctx.verified_open).
+  bool VerifiedOpen(const LidarWindowDetection& det, const LidarScanContext& ctx) const;
+  // Appends the best-scored pair of each window to `out`, dropping the pairs near it.
+  void KeepBestPairs(std::vector<LidarWindowDetection>* out);
+
   LidarDetectorParams params_;
   PreparedScan scan_;
   std::vector<EdgeCandidate> candidates_;
