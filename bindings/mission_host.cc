@@ -465,6 +465,9 @@ int MissionHost::CmdUseWindow(lua_State* L) {
 int MissionHost::CmdFinish(lua_State* L) {
   MissionHost* self = Self(L);
   luaL_checktype(L, 2, LUA_TBOOLEAN);
+  // The first verdict stands: a later call (a success after a failure check in the same
+  // tick, say) cannot overwrite it and hide a failure.
+  if (self->command_.finished) return 0;
   self->command_.finished = true;
   self->command_.success = lua_toboolean(L, 2);
   self->command_.message = luaL_optstring(L, 3, "");

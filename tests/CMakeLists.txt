@@ -217,6 +217,25 @@ echo "real scans at $d"
   uavm_mission_test(estimate_lost_flythrough_escapes
     ARGS ${MISSIONS}/estimate_lost_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --time-limit 160 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0)
+  # Tests of those tests: each failure check forced true must fail the run (the first
+  # cmd:finish of a tick stands, so a success after it cannot hide it).
+  function(uavm_forced_copy name mission from message)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DUAVM=$<TARGET_FILE:uavm> -DMISSION=${MISSIONS}/${mission}
+                     "-DFROM=${from}" "-DTO=if true then" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name}.lua
+                     "-DARGS=sim|@MISSION@|${ARGN}" -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=${message}"
+                     -P ${MISSIONS}/forced_copy.cmake)
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  endfunction()
+  uavm_forced_copy(estimate_lost_forced_passed_blind estimate_lost_flythrough.lua
+    "if flythrough.last_passed() then" "^passed the window blind$"
+    --world|${WORLDS}/mbzirc_building.lua|--time-limit|160|--quiet)
+  uavm_forced_copy(estimate_lost_forced_escaped_far estimate_lost_flythrough.lua
+    "if d > 0.4 then" "^escaped to [0-9.]+ m from the hover point$"
+    --world|${WORLDS}/mbzirc_building.lua|--time-limit|160|--quiet)
+  uavm_forced_copy(cancel_forced_passed_after_cancel cancel_flythrough.lua
+    "if flythrough.last_passed() then" "^passed the window after cancel$"
+    --world|${WORLDS}/mbzirc_building.lua|--param|cancel_in=in_progress|--quiet)
   add_test(NAME uavm_attach_repl COMMAND ${MISSIONS}/attach_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
   set_tests_properties(uavm_attach_repl PROPERTIES PASS_REGULAR_EXPRESSION "attach ok" TIMEOUT 120)
   add_test(NAME uavm_hot_reload_midflight COMMAND ${MISSIONS}/hot_reload_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})

@@ -62,21 +62,27 @@ void BM_LuaTickFlythrough(benchmark::State& state) {
 }
 BENCHMARK(BM_LuaTickFlythrough)->Iterations(200000);
 
-// The CPU-budget watchdog's cost on a compute-heavy script: the same loop with the hook
-// armed (as every tick runs) and with no hook.
-void LoopBench(benchmark::State& state, bool hooked) {
+// The CPU-budget watchdog's cost on a compute-heavy script: the same loop called through
+// the sandbox (count hook installed and the budget armed, as every tick runs) and through a
+// bare lua_pcall with no hook at all.
+void LoopBench(benchmark::State& state, bool watched) {
   SandboxLimits limits;
   limits.call_budget_s = 10.0;  // measure the watchdog's cost, not its verdict
   MissionHost host(std::string(UAVM_SOURCE_DIR) + "/missions/flythrough.lua", {}, limits);
   lua_State* L = host.sandbox().L();
-  if (!hooked) lua_sethook(L, nullptr, 0, 0);
   luaL_loadstring(L, "local s = 0 for i = 1, 100000 do s = s + math.sin(i) * i end return s");
   const int ref = luaL_ref(L, LUA_REGISTRYINDEX);
   std::string error;
+  if (!watched) lua_sethook(L, nullptr, 0, 0);
   for (auto _ : state) {
     lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
-    if (!host.sandbox().Call(0, 1, &error)) {
-      state.SkipWithError(error.c_str());
+    const bool ok = watched ? host.sandbox().Call(0, 1, &error) : lua_pcall(L, 0, 1, 0) == LUA_OK;
+    if (!ok) {
+      state.SkipWithError(watched ? error.c_str() : lua_tostring(L, -1));
+      break;
+    }
+    if (!watched && lua_gethook(L) != nullptr) {
+      state.SkipWithError("a hook is installed on the unwatched path");
       break;
     }
     lua_pop(L, 1);
