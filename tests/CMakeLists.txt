@@ -217,6 +217,20 @@ echo "real scans at $d"
   uavm_mission_test(estimate_lost_flythrough_escapes
     ARGS ${MISSIONS}/estimate_lost_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --time-limit 160 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0)
+  # Buildings the shipped worlds do not cover, flown with default parameters
+  # (tests/worlds/any_building/): the facade search rounds the corners to the open window
+  # on the far facade; wind with gusts; a building with no open window ends with the
+  # reason, not at the time limit.
+  set(ANY ${PROJECT_SOURCE_DIR}/tests/worlds/any_building)
+  uavm_mission_test(any_building_search_rounds_corners
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/search_round_corners.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  uavm_mission_test(any_building_windy
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/windy.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  uavm_mission_test(any_building_no_open_window_ends
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/no_open_window.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^search: no open window found" -DEXPECT_PASSAGES=0)
   # Tests of those tests: each failure check forced true must fail the run (the first
   # cmd:finish of a tick stands, so a success after it cannot hide it).
   function(uavm_forced_copy name mission from message)
