@@ -1,7 +1,7 @@
 # Unit tests (GoogleTest) and benchmarks (Google Benchmark).
 find_package(ZLIB REQUIRED)
 
-add_library(uavm_test_support STATIC support/carmen_log.cc)
+add_library(uavm_test_support STATIC support/carmen_log.cc support/labelled_scans.cc)
 target_link_libraries(uavm_test_support PUBLIC uavm_engine ZLIB::ZLIB)
 target_compile_definitions(uavm_test_support PUBLIC
   UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,6 +41,7 @@ if(UAVM_BUILD_TESTS)
     engine/bumper_test.cc
     engine/dark_gap_verifier_test.cc
     engine/real_scans_test.cc
+    engine/detection_recall_test.cc
     engine/bad_input_test.cc
     engine/docs_test.cc
     engine/lua_api_docs_test.cc

@@ -1,0 +1,172 @@
+// detection_recall_test.cc — The LiDAR window detector (Alg. 4, standalone with the
+// a-priori width) measured on labelled scans (tests/support/labelled_scans.h): recall of
+// open windows with both jambs visible, by category, mode and viewpoint; precision; and
+// detections on covered or closed windows. Prints the table docs/algorithms.md quotes.
+//
+// The floors asserted here are today's figures less a margin, so a change that makes
+// detection worse fails; the targets (98 % clean, 80 % in each hard category,
+// 99 % precision) are printed beside them, not yet all met (see docs/algorithms.md).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+#include "engine/perception/lidar_window_detector.h"
+#include "tests/support/labelled_scans.h"
+
+namespace uavm {
+namespace {
+
+using testing::GenerateLabelledScan;
+using testing::LabelledScan;
+using testing::OpeningState;
+using testing::ScanCategory;
+using testing::ScanMode;
+
+struct Cell {
+  int scans = 0, windows = 0, found = 0, detections = 0, correct = 0, on_closed = 0;
+  double Recall() const { return windows ? double(found) / windows : 1.0; }
+};
+
+// A detection describes an opening when its centre is within 0.3 m of the opening's
+// centre line through the wall (either face) and its width within 0.3 m.
+bool Describes(const LidarWindowDetection& det, const testing::TruthOpening& o, double wall) {
+  const LidarMeasurement m = det.Measurement();
+  const Eigen::Vector2d c(m.cx, m.cy);
+  return (c - o.centre).norm() < 0.3 + wall && std::abs(m.w - o.width) < 0.3;
+}
+
+constexpr int kPerCell = 80;  // scans per category x mode x viewpoint: 7 x 2 x 2 x 80 = 2240
+
+std::map<std::string, Cell> Measure(Cell* all) {
+  std::map<std::string, Cell> cells;
+  LidarWindowDetector det;
+  std::vector<LidarWindowDetection> out;
+  for (int c = 0; c < testing::kScanCategories; ++c) {
+    for (ScanMode mode : {ScanMode::kStability, ScanMode::kSensitivity}) {
+      for (bool inside : {false, true}) {
+        const auto cat = static_cast<ScanCategory>(c);
+        const std::string key = std::string(ToString(cat)) + " | " + ToString(mode) + " | " +
+                                (inside ? "inside" : "outside");
+        Cell& cell = cells[key];
+        for (int s = 1; s <= kPerCell; ++s) {
+          const LabelledScan ls = GenerateLabelledScan(s, cat, mode, inside);
+          if (!ls.valid) continue;
+          ++cell.scans;
+          if (!det.ProcessScan(ls.scan)) continue;
+          LidarScanContext ctx;
+          ctx.uav = ls.uav;
+          ctx.inside = inside;
+          ctx.black_invisible = mode == ScanMode::kStability;
+          out.clear();
+          det.DetectStandalone({{ls.window_width, 1.4, 1.5}}, ctx, &out);
+          // Where the mode cannot tell an open window from a black cover or see the facade
+          // at all, no window is expected (only false detections are counted): outside in
+          // the sun the sensitivity mode sees no facade; inside, looking out into open air,
+          // the stability mode gets no return from an opening or a cover alike, and the
+          // sensitivity mode beyond black_range neither.
+          const bool can_see = !(mode == ScanMode::kSensitivity && ls.sunlit) &&
+                               !(inside && mode == ScanMode::kStability) &&
+                               !(inside && ls.range > det.params().black_range);
+          for (const auto& o : ls.openings) {
+            if (o.state != OpeningState::kOpen || !o.edges_visible || !can_see) continue;
+            ++cell.windows;
+            bool found = false;
+            for (const auto& d : out) found = found || Describes(d, o, 0.5);
+            cell.found += found ? 1 : 0;
+            if (!found && std::getenv("UAVM_DETECTION_MISSES"))
+              std::printf("miss: %s seed %d w %.2f range %.2f inc %.1f target %d, %zu detections\n",
+                          key.c_str(), s, o.width, ls.range, ls.incidence * 57.2958, o.target, out.size());
+          }
+          for (const auto& d : out) {
+            ++cell.detections;
+            bool open = false, closed = false;
+            for (const auto& o : ls.openings) {
+              if (!Describes(d, o, 0.5)) continue;
+              (o.state == OpeningState::kOpen ? open : closed) = true;
+            }
+            cell.correct += open ? 1 : 0;
+            cell.on_closed += (closed && !open) ? 1 : 0;
+          }
+        }
+        all->scans += cell.scans;
+        all->windows += cell.windows;
+        all->found += cell.found;
+        all->detections += cell.detections;
+        all->correct += cell.correct;
+        all->on_closed += cell.on_closed;
+      }
+    }
+  }
+  return cells;
+}
+
+TEST(DetectionRecall, ByCategoryModeAndViewpoint) {
+  Cell all;
+  const auto cells = Measure(&all);
+  std::printf("| category | mode | viewpoint | scans | open windows | recall | detections | on covered/closed |\n");
+  std::printf("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n");
+  for (const auto& [key, c] : cells) {
+    std::string k = key;
+    std::printf("| %s | %d | %d | %.1f %% | %d | %d |\n", k.c_str(), c.scans, c.windows, 100.0 * c.Recall(),
+                c.detections, c.on_closed);
+  }
+  const double precision = all.detections ? double(all.correct) / all.detections : 1.0;
+  std::printf("all: %d scans, %d open windows, recall %.1f %%, %d detections, precision %.2f %%, "
+              "%d on covered/closed (targets: clean 98 %%, hard categories 80 %%, precision 99 %%, 0)\n",
+              all.scans, all.windows, 100.0 * all.Recall(), all.detections, 100.0 * precision, all.on_closed);
+  EXPECT_GE(all.scans, 2000);
+  // Floors: today's figures less a margin (see the header).
+  auto recall = [&](const char* cat, const char* mode, const char* view) {
+    return cells.at(std::string(cat) + " | " + mode + " | " + view).Recall();
+  };
+  EXPECT_GE(recall("clean", "stability", "outside"), 0.89);
+  EXPECT_GE(recall("clean", "sensitivity", "outside"), 0.88);
+  EXPECT_GE(recall("clean", "sensitivity", "inside"), 0.75);
+  EXPECT_GE(recall("corner", "stability", "outside"), 0.83);
+  EXPECT_GE(recall("beside wall/pillar", "stability", "outside"), 0.87);
+  EXPECT_GE(recall("incidence 60-70 deg", "stability", "outside"), 0.74);
+  EXPECT_GE(recall("range 10-15 m", "stability", "outside"), 0.44);
+  EXPECT_GE(precision, 0.94);
+  EXPECT_LE(all.on_closed, 50);
+}
+
+// The generator itself: deterministic, labelled as it says.
+TEST(LabelledScans, DeterministicAndLabelled) {
+  const LabelledScan a = GenerateLabelledScan(7, ScanCategory::kCorner, ScanMode::kStability, false);
+  const LabelledScan b = GenerateLabelledScan(7, ScanCategory::kCorner, ScanMode::kStability, false);
+  ASSERT_EQ(a.scan.ranges.size(), 1067u);
+  EXPECT_EQ(a.scan.ranges, b.scan.ranges);
+  int targets = 0;
+  for (const auto& o : a.openings) targets += o.target ? 1 : 0;
+  EXPECT_EQ(targets, 1);
+  for (int s = 1; s <= 50; ++s) {
+    const LabelledScan far = GenerateLabelledScan(s, ScanCategory::kFar, ScanMode::kStability, false);
+    if (far.valid) {
+      EXPECT_GE(far.range, 10.0 - 1e-9);
+      EXPECT_LE(far.range, 15.0 + 1e-9);
+    }
+    const LabelledScan g = GenerateLabelledScan(s, ScanCategory::kGrazing, ScanMode::kStability, false);
+    if (g.valid) {
+      EXPECT_GE(g.incidence, 60.0 * 3.14159265 / 180 - 1e-6);
+      EXPECT_LE(g.incidence, 70.0 * 3.14159265 / 180 + 1e-6);
+    }
+  }
+  // A black cover returns nothing in the stability mode, and is seen at short range in
+  // the sensitivity mode.
+  int finite_stab = 0, finite_sens = 0;
+  for (int s = 1; s <= 20; ++s) {
+    for (ScanMode m : {ScanMode::kStability, ScanMode::kSensitivity}) {
+      const LabelledScan c = GenerateLabelledScan(s, ScanCategory::kCovered, m, true);
+      int n = 0;
+      for (double r : c.scan.ranges) n += std::isfinite(r) ? 1 : 0;
+      (m == ScanMode::kStability ? finite_stab : finite_sens) += n;
+    }
+  }
+  EXPECT_GT(finite_sens, finite_stab);
+}
+
+}  // namespace
+}  // namespace uavm
