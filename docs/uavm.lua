@@ -317,6 +317,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_empty? number [m] [0, 20], default 1. Free space required behind a window seen from inside. (eq. 3.14)
 ---@field black_range? number [m] (0, 100], default 10. From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
 ---@field l_min? integer [beams] [1, 1000], default 8. One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
+---@field l_min_length? number [m] [0, 100], default 0.25. ... or a wall segment at least this long in metres (and of at least 3 beams). (Alg. 4 line 5)
 ---@field w_tol? number [m] [0, 5], default 0.25. Tolerance between the edge distance and an a-priori width. (eq. 3.13)
 ---@field fov_min? number [rad] [0, π], default 0.05235987755982988. The window must subtend at least this angle. (eq. 3.15)
 ---@field f_min_finite? number [0, 1], default 0.3. Least fraction of returns between the edges in a scan of the outdoor (stability) mode. (Alg. 4 line 10)

@@ -53,6 +53,11 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
           Integer("l_min", &P::l_min, "beams", Closed(1, 1000),
                   {"Alg. 4 line 5", "One edge must end a wall segment at least this long (in measurements, as in the thesis).",
                    "Removes pairs made of noise."}),
+          Real("l_min_length", &P::l_min_length, "m", Closed(0, 100),
+               {"Alg. 4 line 5", "... or a wall segment at least this long in metres (and of at least 3 beams).",
+                "Ours: in beams the least pier grows with the range (a 0.25 m pier is 7 beams at 6 m, 3 at 15 m), so "
+                "far views and the desert hut's 0.25 m piers from 6 m were lost. See "
+                "[algorithms](algorithms.md#measured-on-labelled-scans)."}),
           Real("w_tol", &P::w_tol, "m", Closed(0, 5),
                {"eq. 3.13", "Tolerance between the edge distance and an a-priori width.",
                 "Beam quantisation (≤ 8 cm at 7 m, 0.54°) plus a-priori uncertainty."}),

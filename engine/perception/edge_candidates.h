@@ -27,6 +27,7 @@ struct EdgeCandidate {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // [m] UAV frame
   double range = 0.0;                             // [m] |point|
   int segment_beams = 0;  // beams in the longest final IEPF segment ending at this beam
+  double segment_length = 0.0;  // [m] end to end of that segment
   // Unit direction of that segment (the wall the edge belongs to); zero when unknown.
   Eigen::Vector2d wall_direction = Eigen::Vector2d::Zero();
 };

@@ -174,10 +174,14 @@ void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegmen
       }
     }
     e.segment_beams = longest;
+    e.segment_length = 0.0;
     e.wall_direction.setZero();
     if (wall && wall->count >= 2) {
       const Eigen::Vector2d d = scan.points[wall->last(n)] - scan.points[wall->first];
-      if (d.allFinite() && d.norm() > 1e-6) e.wall_direction = d.normalized();
+      if (d.allFinite() && d.norm() > 1e-6) {
+        e.wall_direction = d.normalized();
+        e.segment_length = d.norm();
+      }
     }
   }
 }

@@ -171,6 +171,14 @@ int LidarWindowDetector::MatchApriori(const std::vector<AprioriWindow>& apriori,
   return match;
 }
 
+bool LidarWindowDetector::LongEnoughWall(const EdgeCandidate& e) const {
+  // Line 5 counts beams; at range a pier of a given length spans fewer of them (a 0.25 m
+  // pier is 7 beams at 6 m, 3 at 15 m), so a wall long enough in metres counts too. Three
+  // beams at least: fewer make no line.
+  return e.segment_beams >= params_.l_min ||
+         (e.segment_beams >= 3 && e.segment_length >= params_.l_min_length);
+}
+
 bool LidarWindowDetector::FacesBuilding(const EdgeCandidate& a, const EdgeCandidate& b,
                                         const LidarScanContext& ctx) const {
   if (ctx.inside || !ctx.building_direction) return true;  // line 12 applies outside only
@@ -248,7 +256,7 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
     const EdgeCandidate& a = candidates_[i];
     for (int j = i + 1; j < m; ++j) {
       const EdgeCandidate& b = candidates_[j];
-      if (std::max(a.segment_beams, b.segment_beams) < params_.l_min) continue;  // line 5
+      if (!LongEnoughWall(a) && !LongEnoughWall(b)) continue;  // line 5
       double match_err = 0.0;
       const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
                                      &match_err);

@@ -48,6 +48,7 @@ struct LidarDetectorParams {
 
   // Alg. 4 (standalone detection from a-priori widths).
   int l_min = 8;                       // [beams] one edge must end a wall segment at least this long
+  double l_min_length = 0.25;          // [m] ... or one this long in metres (of >= 3 beams)
   double w_tol = 0.25;                 // [m] eq. 3.13
   double fov_min = DegToRad(3.0);      // [rad] eq. 3.15: minimal angle the window subtends
   double f_min_finite = 0.3;           // outside: min fraction of returns between the edges
@@ -142,6 +143,8 @@ class LidarWindowDetector {
   // -1 when none fits within w_tol; its width error in *match_err.
   int MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z, double width,
                    double* match_err) const;
+  // Line 5: the edge ends a wall segment of l_min beams, or of l_min_length metres.
+  bool LongEnoughWall(const EdgeCandidate& e) const;
   // Line 12: outside, the pair lies in the half-plane towards the building.
   bool FacesBuilding(const EdgeCandidate& a, const EdgeCandidate& b,
                      const LidarScanContext& ctx) const;

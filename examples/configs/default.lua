@@ -22,6 +22,7 @@ return {
       d_empty = 1,  -- [m] [0, 20] Free space required behind a window seen from inside. (eq. 3.14)
       black_range = 10,  -- [m] (0, 100] From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
       l_min = 8,  -- [beams] [1, 1000] One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
+      l_min_length = 0.25,  -- [m] [0, 100] ... or a wall segment at least this long in metres (and of at least 3 beams). (Alg. 4 line 5)
       w_tol = 0.25,  -- [m] [0, 5] Tolerance between the edge distance and an a-priori width. (eq. 3.13)
       fov_min = 0.05235987755982988,  -- [rad] = 3° [0, π] The window must subtend at least this angle. (eq. 3.15)
       f_min_finite = 0.3,  -- [0, 1] Least fraction of returns between the edges in a scan of the outdoor (stability) mode. (Alg. 4 line 10)
