@@ -40,8 +40,18 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {
   depth_dets_.clear();
-  if (estimator_.mode() == EstimationMode::kLidarApriori) return;
-  if (!depth_.Detect(image, k, camera, &depth_dets_)) return;
+  if (!DetectDepth(image, k, camera, &depth_dets_)) return;
+  for (const auto& d : depth_dets_) estimator_.AddDepthDetection(d);
+}
+
+bool EnginePipeline::DetectDepth(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera,
+                                 std::vector<DepthWindowDetection>* out) {
+  if (estimator_.mode() == EstimationMode::kLidarApriori) return false;
+  return depth_.Detect(image, k, camera, out);
+}
+
+void EnginePipeline::AddDepthDetections(const std::vector<DepthWindowDetection>& detections) {
+  depth_dets_.assign(detections.begin(), detections.end());
   for (const auto& d : depth_dets_) estimator_.AddDepthDetection(d);
 }
 

@@ -38,8 +38,15 @@ class EnginePipeline {
   // scans (DarkGapVerifier).
   void OnScan(const LaserScan& scan, const Pose& pose, bool inside, std::optional<double> building_direction,
               bool sees_black = false);
-  // A depth frame; ignored in lidar+apriori mode.
+  // A depth frame; ignored in lidar+apriori mode. Detection then estimator, in one call.
   void OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera);
+  // The same in two halves, for running the detector on another thread
+  // (runtime/depth_worker.h): DetectDepth touches the depth detector only (false when the
+  // frame is refused, or in lidar+apriori mode); AddDepthDetections feeds the estimator
+  // (and last_depth_detections) on the tick's thread.
+  bool DetectDepth(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera,
+                   std::vector<DepthWindowDetection>* out);
+  void AddDepthDetections(const std::vector<DepthWindowDetection>& detections);
   // Rangefinder readings [m] (NaN = no return) with the UAV's tilt; returns the
   // filtered altitude (NaN before the first valid lower reading).
   double OnRangefinders(double lower, double upper, double roll, double pitch) {

@@ -8,6 +8,9 @@ namespace uavm::runtime {
 EngineLoop::EngineLoop(const EngineLoopConfig& config)
     : config_(config),
       pipeline_(config.mode, config.apriori, config.pipeline),
+      depth_worker_(config.depth_worker && config.mode != EstimationMode::kLidarApriori
+                        ? std::make_unique<DepthWorker>(&pipeline_)
+                        : nullptr),
       host_(std::make_unique<lua::MissionHost>(config.mission, config.library_dirs, config.sandbox)),
       bumper_(config.bumper) {}
 
@@ -45,11 +48,16 @@ void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose, bool sensitivit
 }
 
 void EngineLoop::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {
-  pipeline_.OnDepthFrame(image, k, camera);
+  if (depth_worker_)
+    depth_worker_->Submit(image, k, camera, ticks_);
+  else
+    pipeline_.OnDepthFrame(image, k, camera);
 }
 
 const MissionCommand& EngineLoop::Tick(const TickInput& uav) {
   last_uav_ = uav;
+  if (depth_worker_) depth_worker_->CollectBefore(ticks_);  // frames of earlier ticks
+  ++ticks_;
   pipeline_.Tick(uav.t, uav.pose.position);
   // An edited mission file is picked up at a tick boundary.
   if (config_.reload_check_ticks > 0 && ++stats_.ticks % config_.reload_check_ticks == 0)

@@ -18,6 +18,7 @@
 #include "engine/command/mission_command.h"
 #include "engine/engine_pipeline.h"
 #include "engine/planning/bumper.h"
+#include "runtime/depth_worker.h"
 
 namespace uavm::runtime {
 
@@ -33,6 +34,9 @@ struct EngineLoopConfig {
   std::vector<std::pair<std::string, std::string>> params;
   lua::SandboxLimits sandbox;
   int reload_check_ticks = 25;              // look for an edited mission file every 0.5 s
+  // Depth frames examined on a thread of their own, their detections fed at the next tick
+  // (runtime/depth_worker.h); false: in the tick that brought the frame.
+  bool depth_worker = true;
 };
 
 // What the host knows at tick time: the UAV state estimate and the sensors' modes.
@@ -90,12 +94,14 @@ class EngineLoop {
   void Check(const Eigen::Vector3d& uav_position, double t);
   EngineLoopConfig config_;
   EnginePipeline pipeline_;
+  std::unique_ptr<DepthWorker> depth_worker_;  // when config_.depth_worker and a depth mode
   std::unique_ptr<lua::MissionHost> host_;
   Bumper bumper_;
   MissionCommand command_;
   EngineLoopStats stats_;
   TickInput last_uav_;
   Pose scan_pose_;
+  long ticks_ = 0;           // Tick calls so far (the depth worker's clock)
   std::uint64_t scans_ = 0;  // scans handed in (ctx.scan is refreshed when this moves)
   bool inside_ = false;
 };
