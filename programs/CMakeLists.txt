@@ -25,6 +25,11 @@ find_library(READLINE_LIBRARY readline REQUIRED)
 add_library(uavm_programs STATIC repl_client.cc lcm_programs.cc sim_on_lcm.cc progress_line.cc)
 target_link_libraries(uavm_programs PUBLIC uavm_programs_sim uavm_drivers_lcm ${READLINE_LIBRARY})
 
+# Campaigns: manifests, the local runner, batch scripts, the campaign report (uavm campaign).
+add_library(uavm_campaign STATIC campaign/manifest.cc campaign/results.cc campaign/runner.cc
+            campaign/batch_scripts.cc campaign/campaign_report.cc)
+target_link_libraries(uavm_campaign PUBLIC uavm_drivers_sim nlohmann_json::nlohmann_json PRIVATE uavm_lua_headers)
+
 # The `uavm` program: one file per command (commands/), CLI11 for the arguments.
 add_executable(uavm uavm_main.cc
   commands/common.cc
@@ -35,5 +40,6 @@ add_executable(uavm uavm_main.cc
   commands/attach_command.cc
   commands/test_command.cc
   commands/test_spec.cc
-  commands/worldgen_command.cc)
-target_link_libraries(uavm PRIVATE uavm_programs PkgConfig::LUA CLI11::CLI11)
+  commands/worldgen_command.cc
+  commands/campaign_command.cc)
+target_link_libraries(uavm PRIVATE uavm_programs uavm_campaign PkgConfig::LUA CLI11::CLI11)

@@ -7,6 +7,7 @@
 //   uavm attach SOCKET | HOST:PORT [--token-file F]                           (commands/attach_command.cc)
 //   uavm test FILES...                                                        (commands/test_command.cc)
 //   uavm worldgen --seed N [--class C] [--out FILE]                           (commands/worldgen_command.cc)
+//   uavm campaign MANIFEST [-j N] [--out DIR] | --gather DIR | --compare A B   (commands/campaign_command.cc)
 //
 // CLI11 parses the arguments (--opt=value and --opt value, `--` ends the options); --help
 // goes to stdout (exit 0), usage errors to stderr as one line naming the option (exit 2).
@@ -43,10 +44,11 @@ int main(int argc, char** argv) {
       "  uavm sim missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua --lcm 'udpm://239.255.76.67:7667?ttl=0'\n"
       "  uavm replay mission.lcmlog --mission missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua\n"
       "  uavm test tests/missions/*_test.lua\n"
-      "  uavm worldgen --seed 3 --class corner --out corner_3.lua");
+      "  uavm worldgen --seed 3 --class corner --out corner_3.lua\n"
+      "  uavm campaign tests/campaign/small.lua -j 2 --out build/small");
   const std::vector<Command> commands = {AddSimCommand(uavm),    AddRunCommand(uavm),    AddReplayCommand(uavm),
                                          AddReplCommand(uavm),   AddAttachCommand(uavm), AddTestCommand(uavm),
-                                         AddWorldgenCommand(uavm)};
+                                         AddWorldgenCommand(uavm),  AddCampaignCommand(uavm)};
   // A first word that is no command: named (CLI11 would only say one is required).
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;

@@ -40,6 +40,7 @@ Command AddReplayCommand(CLI::App& uavm);
 Command AddAttachCommand(CLI::App& uavm);
 Command AddTestCommand(CLI::App& uavm);
 Command AddWorldgenCommand(CLI::App& uavm);
+Command AddCampaignCommand(CLI::App& uavm);
 
 // The help of every command: a command's own --help opens with its long description (set
 // by LongDescription), the list of commands shows the one-line one.

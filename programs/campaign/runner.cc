@@ -1,0 +1,236 @@
+// runner.cc — The local campaign: fork/exec of uavm sim per run, results appended as they end.
+#include "programs/campaign/runner.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "drivers/sim/world_generator.h"
+#include "programs/campaign/results.h"
+
+namespace uavm::programs::campaign {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The world file a run flies: the manifest's, or the generated one written into DIR/worlds.
+std::string WorldFile(const Manifest& m, const Run& run, const std::string& out_dir, std::string* error) {
+  if (!run.world_seed) return ResolvePath(m, run.world);
+  const fs::path file = fs::path(out_dir) / "worlds" / (run.world_class + "-" + std::to_string(*run.world_seed) + ".lua");
+  std::error_code ec;
+  if (fs::exists(file, ec)) return fs::absolute(file, ec).string();
+  try {
+    const sim::GeneratedWorld g = sim::GenerateWorld(*run.world_seed, run.world_class);
+    fs::create_directories(file.parent_path(), ec);
+    const std::string tmp = file.string() + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << g.lua;
+      if (!f) {
+        *error = tmp + ": cannot write";
+        return "";
+      }
+    }
+    fs::rename(tmp, file, ec);
+    if (ec) {
+      *error = file.string() + ": " + ec.message();
+      return "";
+    }
+  } catch (const std::exception& e) {
+    *error = run.world + ": " + e.what();
+    return "";
+  }
+  return fs::absolute(file, ec).string();
+}
+
+struct Running {
+  Run run;
+  std::string out, err, report;
+  Clock::time_point start;
+};
+
+// stdout and stderr into files, then exec: the child touches nothing of the parent's.
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& out, const std::string& err) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int null = ::open("/dev/null", O_RDONLY);
+  if (o < 0 || e < 0 || null < 0) _exit(127);
+  dup2(null, 0);
+  dup2(o, 1);
+  dup2(e, 2);
+  execv(args[0], args.data());
+  std::fprintf(stderr, "uavm campaign: cannot run %s: %s\n", args[0], std::strerror(errno));
+  _exit(127);
+}
+
+class Progress {
+ public:
+  Progress(bool enabled, int todo) : enabled_(enabled), tty_(isatty(2)), todo_(todo) {}
+  void Update(int done, int failed, int running, bool final = false) {
+    if (!enabled_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (!final && !tty_ && elapsed - last_ < 10.0) return;  // a log gets a line every 10 s
+    last_ = elapsed;
+    std::string left = "?";
+    if (done > 0) left = FormatDuration(elapsed / done * (todo_ - done));
+    char line[256];
+    std::snprintf(line, sizeof line, "campaign: %d/%d done, %d failed, %d running, %s elapsed, ~%s left", done, todo_,
+                  failed, running, FormatDuration(elapsed).c_str(), done == todo_ ? "0 s" : left.c_str());
+    if (tty_)
+      std::fprintf(stderr, "\r%s\033[K%s", line, final ? "\n" : "");
+    else
+      std::fprintf(stderr, "%s\n", line);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_, tty_;
+  int todo_;
+  double last_ = -1e9;
+  Clock::time_point start_ = Clock::now();
+};
+
+}  // namespace
+
+std::string FormatDuration(double s) {
+  if (!(s >= 0)) s = 0;
+  const long t = static_cast<long>(s + 0.5);
+  char b[32];
+  if (t < 60)
+    std::snprintf(b, sizeof b, "%ld s", t);
+  else if (t < 3600)
+    std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  else
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return b;
+}
+
+std::vector<std::string> RunCommandLine(const Manifest& m, const Run& run, const std::string& world_file,
+                                        const std::string& uavm, const std::string& report_dir) {
+  std::vector<std::string> a = {uavm, "sim", ResolvePath(m, run.mission), "--world", world_file, "--seed",
+                                std::to_string(run.seed), "--mode", run.mode, "--quiet"};
+  for (const auto& [k, v] : run.params.values) a.insert(a.end(), {"--param", k + "=" + v});
+  if (!m.config.empty()) a.insert(a.end(), {"--config", ResolvePath(m, m.config)});
+  if (m.time_limit) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", *m.time_limit);
+    a.insert(a.end(), {"--time-limit", b});
+  }
+  if (!report_dir.empty()) a.insert(a.end(), {"--report", report_dir});
+  return a;
+}
+
+RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const RunnerOptions& opts) {
+  RunnerOutcome r;
+  r.total = static_cast<int>(runs.size());
+  std::error_code ec;
+  const fs::path dir(opts.out_dir);
+  fs::create_directories(dir / "tmp", ec);
+  fs::create_directories(dir / "reports", ec);
+  if (ec) {
+    r.error = opts.out_dir + ": cannot make it: " + ec.message();
+    return r;
+  }
+  const std::string results_file = (dir / "results.jsonl").string();
+  std::set<std::string> done;
+  for (const Json& j : ReadResults(results_file)) done.insert(j["key"].get<std::string>());
+  std::vector<const Run*> todo;
+  for (const Run& run : runs) {
+    if (done.count(run.key))
+      ++r.skipped;
+    else
+      todo.push_back(&run);
+  }
+  Progress progress(!opts.quiet, static_cast<int>(todo.size()));
+  std::map<pid_t, Running> running;
+  std::size_t next = 0;
+  const int jobs = opts.jobs < 1 ? 1 : opts.jobs;
+  const auto stop = [&] { return opts.interrupted && opts.interrupted->load(); };
+  while ((next < todo.size() && !stop() && r.error.empty()) || !running.empty()) {
+    while (running.size() < static_cast<std::size_t>(jobs) && next < todo.size() && !stop() && r.error.empty()) {
+      const Run& run = *todo[next++];
+      std::string error;
+      const std::string world = WorldFile(m, run, opts.out_dir, &error);
+      if (world.empty()) {
+        r.error = error;
+        break;
+      }
+      Running job;
+      job.run = run;
+      job.out = (dir / "tmp" / (run.id + ".out")).string();
+      job.err = (dir / "tmp" / (run.id + ".err")).string();
+      job.report = (dir / "reports" / run.id).string();
+      job.start = Clock::now();
+      fs::remove_all(job.report, ec);  // a report of an interrupted run is stale
+      const pid_t pid = Spawn(RunCommandLine(m, run, world, opts.uavm, job.report), job.out, job.err);
+      if (pid < 0) {
+        r.error = std::string("fork: ") + std::strerror(errno);
+        break;
+      }
+      running.emplace(pid, std::move(job));
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      r.error = std::string("waitpid: ") + std::strerror(errno);
+      break;
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    Running job = std::move(it->second);
+    running.erase(it);
+    // A run that ended because of Ctrl-C did not end by itself: not a result.
+    if (stop()) {
+      r.interrupted = true;
+      fs::remove(job.out, ec);
+      fs::remove(job.err, ec);
+      continue;
+    }
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    Json result = MakeResult(job.run, code, ReadAll(job.out), ReadAll(job.err));
+    const bool success = result["success"].get<bool>();
+    if (success || !fs::exists(fs::path(job.report) / "report.html", ec))
+      fs::remove_all(job.report, ec);
+    else
+      result["report"] = "reports/" + job.run.id + "/report.html";
+    fs::remove(job.out, ec);
+    fs::remove(job.err, ec);
+    std::string error;
+    if (!AppendResult(results_file, result, &error)) r.error = error;
+    ++r.flown;
+    if (!success) ++r.failed;
+    if (!result["flown"].get<bool>()) ++r.not_flown;
+    progress.Update(r.flown, r.failed, static_cast<int>(running.size()));
+  }
+  if (stop()) r.interrupted = true;
+  progress.Update(r.flown, r.failed, 0, true);
+  fs::remove(dir / "tmp", ec);  // only when empty
+  return r;
+}
+
+}  // namespace uavm::programs::campaign
