@@ -354,3 +354,26 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# campaign (branch campaign): uavm campaign — manifests, keys, shards and Wilson intervals
+# (uavm_campaign_tests); the small campaign flown with -j 2, resumed, sharded and gathered;
+# through GNU parallel; through a single-node Slurm; its report in headless Chromium
+# (tests/campaign/check_campaign.sh).
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_campaign_tests campaign/manifest_test.cc)
+  target_link_libraries(uavm_campaign_tests PRIVATE uavm_campaign PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_campaign_tests DISCOVERY_TIMEOUT 60)
+  set(CAMPAIGN_CHECK ${PROJECT_SOURCE_DIR}/tests/campaign/check_campaign.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR}
+      $<TARGET_FILE:png_ink>)
+  add_test(NAME campaign_local COMMAND ${CAMPAIGN_CHECK} local)
+  set_tests_properties(campaign_local PROPERTIES PASS_REGULAR_EXPRESSION "campaign local ok" TIMEOUT 300)
+  uavm_skippable_test(campaign_gnu_parallel ${CAMPAIGN_CHECK} parallel)
+  set_tests_properties(campaign_gnu_parallel PROPERTIES TIMEOUT 300)
+  # Slurm: a missing tool (77) fails under CI=true like every skip; daemons that cannot
+  # start on this machine (78: no root, a container without munge) are a skip everywhere.
+  set(UAVM_SLURM_GUARD [[ "$@"; rc=$?; if [ "$rc" = 78 ]; then exit 77; fi; if [ "$rc" = 77 ] && [ "${CI:-}" = true ]; then echo "FAIL: skipped under CI=true (scripts/setup installs slurm-wlm and munge)"; exit 1; fi; exit "$rc" ]])
+  add_test(NAME campaign_slurm COMMAND sh -c "${UAVM_SLURM_GUARD}" sh ${CAMPAIGN_CHECK} slurm)
+  set_tests_properties(campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+  uavm_skippable_test(campaign_report_renders_in_chromium ${CAMPAIGN_CHECK} browser)
+  set_tests_properties(campaign_report_renders_in_chromium PROPERTIES TIMEOUT 300)
+endif()

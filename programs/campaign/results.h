@@ -9,7 +9,8 @@
 //
 // Lines are appended whole with one write() on a file opened O_APPEND, so a campaign
 // killed mid-way leaves at most a torn last line; ReadResults skips it (and any line that
-// is not a result), and the run is flown again on resume.
+// is not a result), the runner rewrites the file without it before appending, and the run
+// is flown again on resume.
 #pragma once
 
 #include <map>

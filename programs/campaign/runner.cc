@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -90,7 +91,7 @@ class Progress {
  public:
   Progress(bool enabled, int todo) : enabled_(enabled), tty_(isatty(2)), todo_(todo) {}
   void Update(int done, int failed, int running, bool final = false) {
-    if (!enabled_) return;
+    if (!enabled_ || todo_ == 0) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     if (!final && !tty_ && elapsed - last_ < 10.0) return;  // a log gets a line every 10 s
     last_ = elapsed;
@@ -156,7 +157,19 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
   }
   const std::string results_file = (dir / "results.jsonl").string();
   std::set<std::string> done;
-  for (const Json& j : ReadResults(results_file)) done.insert(j["key"].get<std::string>());
+  const std::vector<Json> before = ReadResults(results_file);
+  for (const Json& j : before) done.insert(j["key"].get<std::string>());
+  // A torn last line (a campaign killed while writing) would swallow the next result:
+  // the file is rewritten with the whole lines only.
+  const std::string text = ReadAll(results_file);
+  const auto lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  if (!text.empty() && (text.back() != '\n' || lines != before.size())) {
+    std::string error;
+    if (!WriteResults(results_file, before, &error)) {
+      r.error = error;
+      return r;
+    }
+  }
   std::vector<const Run*> todo;
   for (const Run& run : runs) {
     if (done.count(run.key))

@@ -106,6 +106,10 @@ int Emit(const CampaignOptions& o, const Manifest& m, std::size_t runs) {
   // By default shards of ~10 runs: short enough to balance, long enough to pay the start.
   b.shards = o.shards > 0 ? o.shards : static_cast<int>(std::max<std::size_t>(1, (runs + 9) / 10));
   b.sbatch_options = o.sbatch_options;
+  // Slurm writes its task logs there and does not make directories.
+  std::error_code ec;
+  fs::create_directories(b.out_dir, ec);
+  if (ec) return BadInput("campaign", b.out_dir + ": cannot make it: " + ec.message());
   std::fputs(o.emit == "slurm" ? SlurmScript(b).c_str() : ParallelTasks(b).c_str(), stdout);
   return kSucceeded;
 }
