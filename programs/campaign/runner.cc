@@ -181,6 +181,7 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
   std::map<pid_t, Running> running;
   std::size_t next = 0;
   const int jobs = opts.jobs < 1 ? 1 : opts.jobs;
+  bool report_progress = false;
   const auto stop = [&] { return opts.interrupted && opts.interrupted->load(); };
   while ((next < todo.size() && !stop() && r.error.empty()) || !running.empty()) {
     while (running.size() < static_cast<std::size_t>(jobs) && next < todo.size() && !stop() && r.error.empty()) {
@@ -206,6 +207,8 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
       running.emplace(pid, std::move(job));
     }
     if (running.empty()) break;
+    if (report_progress) progress.Update(r.flown, r.failed, static_cast<int>(running.size()));
+    report_progress = false;
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
@@ -238,7 +241,7 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
     ++r.flown;
     if (!success) ++r.failed;
     if (!result["flown"].get<bool>()) ++r.not_flown;
-    progress.Update(r.flown, r.failed, static_cast<int>(running.size()));
+    report_progress = true;  // once the free slots are filled again
   }
   if (stop()) r.interrupted = true;
   progress.Update(r.flown, r.failed, 0, true);
