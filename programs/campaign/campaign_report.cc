@@ -103,7 +103,18 @@ Json Histogram(const std::vector<double>& values, const std::vector<double>& edg
 }
 
 const std::vector<std::pair<std::string, std::string>> kGroupings = {
-    {"world_class", "world class"}, {"mode", "mode"}, {"mission", "mission"}, {"params_label", "parameters"}};
+    {"world_class", "world class"}, {"mode", "mode"},         {"mission", "mission"},
+    {"params_label", "parameters"}, {"footprint", "footprint"}, {"floors", "floors"}};
+
+// The group of a run: a field of the result, or of a generated world's features
+// (footprint, floors; "file" for world files).
+std::string GroupOf(const Json& r, const std::string& key) {
+  if (key != "footprint" && key != "floors") return Str(r, key.c_str());
+  if (!r.contains("world_features") || !r["world_features"].is_object()) return "file";
+  const Json& f = r["world_features"];
+  if (key == "floors") return f.contains("floors") ? std::to_string(f["floors"].get<int>()) + " floor(s)" : "?";
+  return Str(f, "footprint");
+}
 
 std::string Escape(const std::string& s) {
   std::string o;
@@ -238,7 +249,7 @@ Json CampaignSummary(const std::vector<Json>& results, const std::string& title)
   Json groups = Json::object();
   for (const auto& [key, label] : kGroupings) {
     std::map<std::string, std::vector<const Json*>> by;
-    for (const Json& r : results) by[Str(r, key.c_str())].push_back(&r);
+    for (const Json& r : results) by[GroupOf(r, key)].push_back(&r);
     Json list = Json::array();
     for (const auto& [name, runs] : by) list.push_back(GroupFigures(name, runs));
     groups[key] = list;

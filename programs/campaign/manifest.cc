@@ -294,7 +294,7 @@ std::vector<Run> ExpandRuns(const Manifest& m) {
       if (!w.generated()) {
         Run r;
         r.world = w.file;
-        r.world_class = "file";
+        r.world_class = "file:" + std::filesystem::path(w.file).stem().string();
         worlds.push_back(r);
       } else {
         for (std::uint64_t s = w.first_seed; s <= w.last_seed; ++s) {

@@ -66,7 +66,7 @@ struct Run {
   std::string id;            // 16 hex digits of the key's FNV-1a hash: its report directory's name
   std::string mission;       // as written in the manifest
   std::string world;         // a file as written, or "gen:CLASS:SEED"
-  std::string world_class;   // the generated class, or "file"
+  std::string world_class;   // the generated class, or "file:STEM" for a world file
   std::optional<std::uint64_t> world_seed;  // generated only
   std::uint32_t seed = 1;
   std::string mode;

@@ -36,25 +36,29 @@ std::string ReadAll(const std::string& path) {
 std::string WorldFile(const Manifest& m, const Run& run, const std::string& out_dir, std::string* error) {
   if (!run.world_seed) return ResolvePath(m, run.world);
   const fs::path file = fs::path(out_dir) / "worlds" / (run.world_class + "-" + std::to_string(*run.world_seed) + ".lua");
+  fs::path meta = file;
+  meta.replace_extension(".json");
   std::error_code ec;
-  if (fs::exists(file, ec)) return fs::absolute(file, ec).string();
+  if (fs::exists(file, ec) && fs::exists(meta, ec)) return fs::absolute(file, ec).string();
+  // The world file and its metadata (GeneratedWorldJson: the features results carry).
+  const auto write = [&](const fs::path& path, const std::string& text) {
+    const std::string tmp = path.string() + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << text;
+      if (!f) {
+        *error = tmp + ": cannot write";
+        return false;
+      }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) *error = path.string() + ": " + ec.message();
+    return !ec;
+  };
   try {
     const sim::GeneratedWorld g = sim::GenerateWorld(*run.world_seed, run.world_class);
     fs::create_directories(file.parent_path(), ec);
-    const std::string tmp = file.string() + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << g.lua;
-      if (!f) {
-        *error = tmp + ": cannot write";
-        return "";
-      }
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-      *error = file.string() + ": " + ec.message();
-      return "";
-    }
+    if (!write(meta, sim::GeneratedWorldJson(g) + "\n") || !write(file, g.lua)) return "";
   } catch (const std::exception& e) {
     *error = run.world + ": " + e.what();
     return "";
@@ -62,9 +66,22 @@ std::string WorldFile(const Manifest& m, const Run& run, const std::string& out_
   return fs::absolute(file, ec).string();
 }
 
+// The features of a generated world (its metadata beside it), else null.
+Json WorldFeatures(const std::string& world_file, const Run& run) {
+  if (!run.world_seed) return nullptr;
+  fs::path meta(world_file);
+  meta.replace_extension(".json");
+  try {
+    const Json j = Json::parse(ReadAll(meta.string()));
+    return j.contains("features") ? j["features"] : Json(nullptr);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 struct Running {
   Run run;
-  std::string out, err, report;
+  std::string world, out, err, report;
   Clock::time_point start;
 };
 
@@ -157,15 +174,18 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
   }
   const std::string results_file = (dir / "results.jsonl").string();
   std::set<std::string> done;
-  const std::vector<Json> before = ReadResults(results_file);
-  for (const Json& j : before) done.insert(j["key"].get<std::string>());
-  // A torn last line (a campaign killed while writing) would swallow the next result:
-  // the file is rewritten with the whole lines only.
+  // Runs that could not fly (a world or mission refused, a crash) are tried again: their
+  // lines go, with a torn last line (a campaign killed while writing, which would swallow
+  // the next result) — the file is rewritten with the flown results only.
+  std::vector<Json> kept;
+  for (const Json& j : ReadResults(results_file))
+    if (j.value("flown", false)) kept.push_back(j);
+  for (const Json& j : kept) done.insert(j["key"].get<std::string>());
   const std::string text = ReadAll(results_file);
   const auto lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-  if (!text.empty() && (text.back() != '\n' || lines != before.size())) {
+  if (!text.empty() && (text.back() != '\n' || lines != kept.size())) {
     std::string error;
-    if (!WriteResults(results_file, before, &error)) {
+    if (!WriteResults(results_file, kept, &error)) {
       r.error = error;
       return r;
     }
@@ -194,6 +214,7 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
       }
       Running job;
       job.run = run;
+      job.world = world;
       job.out = (dir / "tmp" / (run.id + ".out")).string();
       job.err = (dir / "tmp" / (run.id + ".err")).string();
       job.report = (dir / "reports" / run.id).string();
@@ -229,6 +250,7 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
     }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     Json result = MakeResult(job.run, code, ReadAll(job.out), ReadAll(job.err));
+    result["world_features"] = WorldFeatures(job.world, job.run);
     const bool success = result["success"].get<bool>();
     if (success || !fs::exists(fs::path(job.report) / "report.html", ec))
       fs::remove_all(job.report, ec);

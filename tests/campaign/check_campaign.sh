@@ -102,6 +102,20 @@ if [ "$what" = local ]; then
   [ "$rc" = 2 ] || fail "a bad manifest gave exit code $rc"
   grep -q 'worlds\[1\].seed: unknown key' "$dir/bad.out" || fail "the bad key is not named: $(cat "$dir/bad.out")"
   [ ! -e "$dir/bad" ] || fail "a bad manifest made its directory"
+  # A run that cannot fly: its error recorded, exit 1, tried again by the next run.
+  set +e
+  "$uavm" campaign "$src/tests/campaign/missing_world.lua" --out "$dir/missing" > "$dir/missing.out" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" = 1 ] || fail "a run that could not fly gave exit code $rc"
+  jq -e 'select(.flown == false and (.error | test("no_such_world")))' "$dir/missing/results.jsonl" > /dev/null ||
+    fail "the error of the run that could not fly is not recorded: $(cat "$dir/missing/results.jsonl")"
+  "$uavm" campaign "$src/tests/campaign/missing_world.lua" --out "$dir/missing" > "$dir/missing2.out" 2>&1 || true
+  grep -q '0 already done, 1 flown now' "$dir/missing2.out" || fail "the run that could not fly was not tried again"
+  [ "$(wc -l < "$dir/missing/results.jsonl")" = 1 ] || fail "the retried run left two lines"
+  # Generated worlds carry their features; the report groups by footprint.
+  jq -e 'select(.world_features.footprint == null)' "$dir/local/results.jsonl" > /dev/null && fail "a result has no world features"
+  [ "$(jq '.groups.footprint | length' "$dir/local/campaign.json")" -ge 1 ] || fail "no footprint groups"
   echo "campaign local ok"
   exit 0
 fi

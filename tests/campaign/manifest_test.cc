@@ -38,7 +38,7 @@ TEST(Manifest, ExpandsEveryCombinationInOrderWithStableKeys) {
   EXPECT_EQ(runs[8].key, "a.lua|gen:corner:3|seed=1|lidar+apriori|default");
   EXPECT_EQ(runs[8].world_class, "corner");
   EXPECT_EQ(*runs[8].world_seed, 3u);
-  EXPECT_EQ(runs[0].world_class, "file");
+  EXPECT_EQ(runs[0].world_class, "file:w");
   std::set<std::string> keys, ids;
   for (const campaign::Run& r : runs) {
     keys.insert(r.key);
