@@ -110,7 +110,8 @@ const std::vector<std::pair<std::string, std::string>> kGroupings = {
 // (footprint, floors; "file" for world files).
 std::string GroupOf(const Json& r, const std::string& key) {
   if (key != "footprint" && key != "floors") return Str(r, key.c_str());
-  if (!r.contains("world_features") || !r["world_features"].is_object()) return "file";
+  if (!r.contains("world_features") || !r["world_features"].is_object())
+    return r.contains("world_seed") && r["world_seed"].is_number() ? "unknown" : "file";
   const Json& f = r["world_features"];
   if (key == "floors") return f.contains("floors") ? std::to_string(f["floors"].get<int>()) + " floor(s)" : "?";
   return Str(f, "footprint");

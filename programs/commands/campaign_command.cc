@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -148,7 +149,13 @@ int RunCampaignCommand(const CampaignOptions& o) {
   const RunnerOutcome r = RunCampaign(m, runs, ro);
   if (!r.error.empty()) std::fprintf(stderr, "uavm campaign: %s\n", r.error.c_str());
   std::string error;
-  const std::vector<Json> results = Deduplicate(ReadResults(ro.out_dir + "/results.jsonl"));
+  // The report is of this manifest (this shard): results of runs it no longer lists stay
+  // in the file but not in the figures.
+  std::set<std::string> selected;
+  for (const Run& run : runs) selected.insert(run.key);
+  std::vector<Json> results;
+  for (const Json& j : Deduplicate(ReadResults(ro.out_dir + "/results.jsonl")))
+    if (selected.count(j["key"].get<std::string>())) results.push_back(j);
   if (!WriteCampaignReport(results, title, ro.out_dir, &error)) std::fprintf(stderr, "uavm campaign: %s\n", error.c_str());
   int successes = 0;
   for (const Json& j : results) successes += j["success"].get<bool>();
