@@ -45,7 +45,7 @@ Json OrNull(double v) {
 Json GroupFigures(const std::string& name, const std::vector<const Json*>& runs) {
   int successes = 0, not_flown = 0, collision_runs = 0, false_safe_runs = 0;
   long collisions = 0, false_safe = 0;
-  std::vector<double> clearance, sim_time, wall_time;
+  std::vector<double> clearance, sim_time, wall_time, cpu_time;
   for (const Json* r : runs) {
     successes += Success(*r);
     not_flown += !(r->contains("flown") && (*r)["flown"].get<bool>());
@@ -59,6 +59,7 @@ Json GroupFigures(const std::string& name, const std::vector<const Json*>& runs)
     if (std::isfinite(Num(*r, "sim_time_s"))) sim_time.push_back(Num(*r, "sim_time_s"));
     if (r->contains("timing") && std::isfinite(Num((*r)["timing"], "wall_time_s")))
       wall_time.push_back(Num((*r)["timing"], "wall_time_s"));
+    if (r->contains("timing") && std::isfinite(Num((*r)["timing"], "cpu_s"))) cpu_time.push_back(Num((*r)["timing"], "cpu_s"));
   }
   const int n = static_cast<int>(runs.size());
   const Interval w = Wilson(successes, n);
@@ -79,6 +80,9 @@ Json GroupFigures(const std::string& name, const std::vector<const Json*>& runs)
   g["sim_time_mean_s"] = OrNull(Mean(sim_time));
   g["sim_time_median_s"] = OrNull(Median(sim_time));
   g["wall_time_mean_s"] = OrNull(Mean(wall_time));
+  // CPU time of the run's process: missions per core-hour whatever else shared the machine.
+  g["cpu_time_mean_s"] = OrNull(Mean(cpu_time));
+  g["missions_per_core_hour"] = OrNull(cpu_time.empty() ? NAN : std::round(3600.0 / Mean(cpu_time)));
   return g;
 }
 
@@ -189,14 +193,15 @@ std::string GroupTable(const Json& groups) {
   s << "<table><tr><th>group</th><th>runs</th><th>successes</th><th>success rate [95 % CI]</th><th></th>"
        "<th>not flown</th><th>runs with collisions</th><th>false SAFE estimates (runs)</th>"
        "<th>min clearance [m] (min / median)</th><th>sim time per mission [s] (mean / median)</th>"
-       "<th>wall time per mission [s]</th></tr>";
+       "<th>wall time per mission [s]</th><th>CPU time per mission [s]</th><th>missions per core-hour</th></tr>";
   for (const Json& g : groups)
     s << "<tr><td>" << Escape(g["name"].get<std::string>()) << "</td><td>" << g["runs"] << "</td><td>" << g["successes"]
       << "</td><td>" << Percent(g) << "</td><td>" << RateBar(g) << "</td><td>" << g["not_flown"] << "</td><td>"
       << g["collision_runs"] << "</td><td>" << g["false_safe_estimates"] << " (" << g["false_safe_runs"] << ")</td><td>"
       << Fmt(g["min_clearance_min_m"]) << " / " << Fmt(g["min_clearance_median_m"]) << "</td><td>"
       << Fmt(g["sim_time_mean_s"], "%.1f") << " / " << Fmt(g["sim_time_median_s"], "%.1f") << "</td><td>"
-      << Fmt(g["wall_time_mean_s"], "%.2f") << "</td></tr>";
+      << Fmt(g["wall_time_mean_s"], "%.2f") << "</td><td>" << Fmt(g["cpu_time_mean_s"], "%.2f") << "</td><td>"
+      << Fmt(g["missions_per_core_hour"], "%.0f") << "</td></tr>";
   s << "</table>";
   return s.str();
 }

@@ -2,11 +2,13 @@
 #include "programs/campaign/runner.h"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -231,10 +233,11 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
     if (report_progress) progress.Update(r.flown, r.failed, static_cast<int>(running.size()));
     report_progress = false;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = wait4(-1, &status, 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      r.error = std::string("waitpid: ") + std::strerror(errno);
+      r.error = std::string("wait4: ") + std::strerror(errno);
       break;
     }
     auto it = running.find(pid);
@@ -251,6 +254,13 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     Json result = MakeResult(job.run, code, ReadAll(job.out), ReadAll(job.err));
     result["world_features"] = WorldFeatures(job.world, job.run);
+    // The run's own CPU time (its process, user + system): what a mission costs on a
+    // machine whatever else runs on it, for missions per core-hour.
+    const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    result["timing"]["cpu_s"] = std::round(cpu * 1e4) / 1e4;
+    result["timing"]["wall_s"] =
+        std::round(std::chrono::duration<double>(Clock::now() - job.start).count() * 1e4) / 1e4;
     const bool success = result["success"].get<bool>();
     if (success || !fs::exists(fs::path(job.report) / "report.html", ec))
       fs::remove_all(job.report, ec);

@@ -5,8 +5,9 @@
 #             3 shards gathered equal the local run; a bad manifest is refused naming the key;
 #             the report's figures (Wilson interval) and the comparison of two campaigns
 #   parallel  the GNU parallel task list (--emit parallel), run by parallel, gathered: equal
-#   slurm     a single-node Slurm (munged, slurmctld, slurmd as root on 127.0.0.1, private
-#             config, key and ports), the job array of --emit slurm through sbatch, gathered:
+#   slurm     a single-node Slurm (munged on a private socket and key; slurmctld and slurmd
+#             as root, bound to 127.0.0.1 only — NoCtldInAddrAny,NoInAddrAny — on private
+#             ports and config), the job array of --emit slurm through sbatch, gathered:
 #             equal; the daemons are stopped after
 #   browser   campaign.html and compare.html render in headless Chromium without console errors
 # Equal means the same result lines but for "timing" and "report" (jq, sorted by key).
@@ -26,6 +27,13 @@ fail() { echo "FAIL: $*"; exit 1; }
 canon() { jq -c 'del(.timing, .report)' "$1" | sort; }
 same() { diff <(canon "$1") <(canon "$2") > "$dir/diff" || { head -c 3000 "$dir/diff"; fail "$3"; }; }
 command -v jq > /dev/null || { echo "SKIPPED: jq is not installed (scripts/setup installs it)"; exit 77; }
+if [ "$what" = slurm ]; then
+  for t in munged slurmctld slurmd sbatch sinfo; do
+    command -v "$t" > /dev/null || { echo "SKIPPED: $t is not installed (scripts/setup installs slurm-wlm and munge)"; exit 77; }
+  done
+  # From here on a skip is about this machine, not a missing tool: exit 78 (see tests/CMakeLists.txt).
+  [ "$(id -u)" = 0 ] || { echo "SKIPPED: the single-node Slurm needs root (slurmd runs jobs as their users)"; exit 78; }
+fi
 
 # The reference: the campaign flown here on two processes.
 "$uavm" campaign "$manifest" -j 2 --out "$dir/local" > "$dir/local.out" 2> "$dir/local.err" ||
@@ -133,11 +141,6 @@ if [ "$what" = parallel ]; then
 fi
 
 if [ "$what" = slurm ]; then
-  for t in munged slurmctld slurmd sbatch sinfo; do
-    command -v "$t" > /dev/null || { echo "SKIPPED: $t is not installed (scripts/setup installs slurm-wlm and munge)"; exit 77; }
-  done
-  # From here on a skip is about this machine, not a missing tool: exit 78 (see tests/CMakeLists.txt).
-  [ "$(id -u)" = 0 ] || { echo "SKIPPED: the single-node Slurm needs root (slurmd runs jobs as their users)"; exit 78; }
   s="$dir/slurm"
   mkdir -p "$s/state" "$s/spool" "$s/munge"
   chmod 700 "$s/munge"
@@ -168,6 +171,7 @@ ReturnToService=2
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
+CommunicationParameters=NoCtldInAddrAny,NoInAddrAny
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=uavm Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -184,10 +188,10 @@ EOF
   slurmctld -f "$s/slurm.conf" || skip_daemons "slurmctld cannot start here" "$s/slurmctld.log"
   slurmd -f "$s/slurm.conf" -N localhost || skip_daemons "slurmd cannot start here" "$s/slurmd.log"
   for _ in $(seq 60); do
-    sinfo -h -o %t 2> /dev/null | grep -q idle && break
+    timeout 5 sinfo -h -o %t 2> /dev/null | grep -q idle && break
     sleep 0.5
   done
-  sinfo -h -o %t 2> /dev/null | grep -q idle || skip_daemons "the Slurm node did not come up" "$s/slurmd.log"
+  timeout 5 sinfo -h -o %t 2> /dev/null | grep -q idle || skip_daemons "the Slurm node did not come up" "$s/slurmd.log"
   "$uavm" campaign "$manifest" --emit slurm --shards 3 --out "$dir/slurm-out" > "$dir/job.sbatch"
   grep -q '^#SBATCH --array=0-2$' "$dir/job.sbatch" || fail "no job array 0-2: $(cat "$dir/job.sbatch")"
   (cd / && timeout 300 sbatch --wait --quiet "$dir/job.sbatch") || { cat "$dir"/slurm-out/slurm-*.out 2> /dev/null; fail "the job array failed"; }
