@@ -182,10 +182,10 @@ Command AddCampaignCommand(CLI::App& uavm) {
       "GNU parallel task list or a Slurm job array of shards; --gather merges their results; --compare\n"
       "puts two campaigns side by side. Exit 0: every run was flown (whatever its outcome); 1: a run\n"
       "could not fly, or the campaign was interrupted; 2: bad input.");
-  app->add_option("MANIFEST", o->manifest, "the campaign's manifest (a Lua file)")->type_name("FILE");
-  app->add_option("-j,--jobs", o->jobs, "runs at a time (default 1)")->type_name("N")->check(CLI::Range(1, 256));
+  auto* manifest = app->add_option("MANIFEST", o->manifest, "the campaign's manifest (a Lua file)")->type_name("FILE");
+  auto* jobs = app->add_option("-j,--jobs", o->jobs, "runs at a time (default 1)")->type_name("N")->check(CLI::Range(1, 256));
   app->add_option("--out", o->out, "the campaign's directory (default campaign-NAME)")->type_name("DIR");
-  app->add_option("--shard", o->shard, "fly only the runs with index % N == i")->type_name("i/N");
+  auto* shard = app->add_option("--shard", o->shard, "fly only the runs with index % N == i")->type_name("i/N");
   auto* emit = app->add_option("--emit", o->emit, "write a task list (parallel) or an sbatch script (slurm) to stdout")
                    ->type_name("parallel|slurm")
                    ->check(CLI::IsMember({"parallel", "slurm"}));
@@ -196,12 +196,20 @@ Command AddCampaignCommand(CLI::App& uavm) {
   app->add_option("--sbatch-option", o->sbatch_options, "with --emit slurm: an extra #SBATCH line (repeat)")
       ->type_name("OPT")
       ->needs(emit);
-  app->add_option("--gather", o->gather, "merge DIR/*/results.jsonl into DIR/results.jsonl and its report")
-      ->type_name("DIR");
-  app->add_option("--compare", o->compare, "write DIR/compare.html: campaign A beside B (directories or results files)")
-      ->type_name("A B")
-      ->expected(2);
-  app->add_flag("--list", o->list, "print the keys of the runs (of the shard) and exit");
+  auto* gather = app->add_option("--gather", o->gather, "merge DIR/*/results.jsonl into DIR/results.jsonl and its report")
+                     ->type_name("DIR");
+  auto* compare =
+      app->add_option("--compare", o->compare, "write DIR/compare.html: campaign A beside B (directories or results files)")
+          ->type_name("A B")
+          ->expected(2);
+  auto* list = app->add_flag("--list", o->list, "print the keys of the runs (of the shard) and exit");
+  // Options that do nothing in a mode are refused, not ignored.
+  for (CLI::Option* other : {jobs, shard, emit, list}) {
+    gather->excludes(other);
+    compare->excludes(other);
+  }
+  compare->excludes(gather)->excludes(manifest);
+  emit->excludes(jobs)->excludes(shard)->excludes(list);
   app->add_flag("--quiet", o->quiet, "no progress line and no closing line");
   app->footer(
       "\nExamples:\n"
