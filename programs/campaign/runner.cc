@@ -2,6 +2,7 @@
 #include "programs/campaign/runner.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -85,6 +86,7 @@ struct Running {
   Run run;
   std::string world, out, err, report;
   Clock::time_point start;
+  bool killed = false;  // by the run timeout
 };
 
 // stdout and stderr into files, then exec: the child touches nothing of the parent's.
@@ -234,11 +236,21 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
     report_progress = false;
     int status = 0;
     struct rusage usage {};
-    const pid_t pid = wait4(-1, &status, 0, &usage);
+    // With a run timeout: poll (every 10 ms, ~1 % of the shortest runs) and kill the late.
+    const pid_t pid = wait4(-1, &status, opts.run_timeout_s > 0 ? WNOHANG : 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
       r.error = std::string("wait4: ") + std::strerror(errno);
       break;
+    }
+    if (pid == 0) {
+      for (auto& [p, job] : running)
+        if (!job.killed && std::chrono::duration<double>(Clock::now() - job.start).count() > opts.run_timeout_s) {
+          kill(p, SIGKILL);
+          job.killed = true;
+        }
+      usleep(10000);
+      continue;
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -252,7 +264,13 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
       continue;
     }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    Json result = MakeResult(job.run, code, ReadAll(job.out), ReadAll(job.err));
+    std::string err = ReadAll(job.err);
+    if (job.killed) {
+      char why[96];
+      std::snprintf(why, sizeof why, "\nkilled after %g s of wall time (--run-timeout)\n", opts.run_timeout_s);
+      err += why;
+    }
+    Json result = MakeResult(job.run, code, job.killed ? "" : ReadAll(job.out), err);
     result["world_features"] = WorldFeatures(job.world, job.run);
     // The run's own CPU time (its process, user + system): what a mission costs on a
     // machine whatever else runs on it, for missions per core-hour.

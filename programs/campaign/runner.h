@@ -29,6 +29,10 @@ struct RunnerOptions {
   std::string out_dir;       // DIR
   int jobs = 1;              // processes at a time
   bool quiet = false;        // no progress line
+  // [s] of wall time after which a run is killed and recorded as not flown (tried again
+  // on resume); 0 = none. A guard against a run that hangs, not a limit on missions:
+  // those end at the manifest's simulated time_limit.
+  double run_timeout_s = 0.0;
   const std::atomic<bool>* interrupted = nullptr;  // stop starting runs when set
 };
 

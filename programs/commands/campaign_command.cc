@@ -32,6 +32,7 @@ struct CampaignOptions {
   std::string manifest, out, shard, emit, gather;
   std::vector<std::string> compare, sbatch_options;
   int jobs = 1, shards = 0;
+  double run_timeout = 0.0;
   bool quiet = false, list = false;
 };
 
@@ -144,6 +145,7 @@ int RunCampaignCommand(const CampaignOptions& o) {
   ro.uavm = SelfPath();
   ro.out_dir = o.out.empty() ? "campaign-" + m.name : o.out;
   ro.jobs = o.jobs;
+  ro.run_timeout_s = o.run_timeout;
   ro.quiet = o.quiet;
   ro.interrupted = &g_interrupted;
   const RunnerOutcome r = RunCampaign(m, runs, ro);
@@ -185,6 +187,10 @@ Command AddCampaignCommand(CLI::App& uavm) {
   auto* manifest = app->add_option("MANIFEST", o->manifest, "the campaign's manifest (a Lua file)")->type_name("FILE");
   auto* jobs = app->add_option("-j,--jobs", o->jobs, "runs at a time (default 1)")->type_name("N")->check(CLI::Range(1, 256));
   app->add_option("--out", o->out, "the campaign's directory (default campaign-NAME)")->type_name("DIR");
+  auto* run_timeout = app->add_option("--run-timeout", o->run_timeout,
+                                      "kill a run after S s of wall time: not flown, tried again on resume (default: never)")
+                          ->type_name("S")
+                          ->check(PositiveUpTo(86400, "seconds"));
   auto* shard = app->add_option("--shard", o->shard, "fly only the runs with index % N == i")->type_name("i/N");
   auto* emit = app->add_option("--emit", o->emit, "write a task list (parallel) or an sbatch script (slurm) to stdout")
                    ->type_name("parallel|slurm")
@@ -204,12 +210,12 @@ Command AddCampaignCommand(CLI::App& uavm) {
           ->expected(2);
   auto* list = app->add_flag("--list", o->list, "print the keys of the runs (of the shard) and exit");
   // Options that do nothing in a mode are refused, not ignored.
-  for (CLI::Option* other : {jobs, shard, emit, list}) {
+  for (CLI::Option* other : {jobs, shard, emit, list, run_timeout}) {
     gather->excludes(other);
     compare->excludes(other);
   }
   compare->excludes(gather)->excludes(manifest);
-  emit->excludes(jobs)->excludes(shard)->excludes(list);
+  emit->excludes(jobs)->excludes(shard)->excludes(list)->excludes(run_timeout);
   app->add_flag("--quiet", o->quiet, "no progress line and no closing line");
   app->footer(
       "\nExamples:\n"

@@ -121,6 +121,14 @@ if [ "$what" = local ]; then
   "$uavm" campaign "$src/tests/campaign/missing_world.lua" --out "$dir/missing" > "$dir/missing2.out" 2>&1 || true
   grep -q '0 already done, 1 flown now' "$dir/missing2.out" || fail "the run that could not fly was not tried again"
   [ "$(wc -l < "$dir/missing/results.jsonl")" = 1 ] || fail "the retried run left two lines"
+  # A run that hangs is killed by --run-timeout, recorded as not flown, exit 1.
+  set +e
+  "$uavm" campaign "$manifest" --shard 0/4 --run-timeout 0.05 --out "$dir/timeout" > "$dir/timeout.out" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" = 1 ] || fail "a run killed by --run-timeout gave exit code $rc"
+  jq -e 'select(.flown == false and (.error | test("killed after 0.05 s")))' "$dir/timeout/results.jsonl" > /dev/null ||
+    fail "the killed run is not recorded: $(cat "$dir/timeout/results.jsonl" "$dir/timeout.out")"
   # Generated worlds carry their features; the report groups by footprint.
   jq -e 'select(.world_features.footprint == null)' "$dir/local/results.jsonl" > /dev/null && fail "a result has no world features"
   [ "$(jq '.groups.footprint | length' "$dir/local/campaign.json")" -ge 1 ] || fail "no footprint groups"
