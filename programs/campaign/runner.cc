@@ -261,6 +261,7 @@ RunnerOutcome RunCampaign(const Manifest& m, const std::vector<Run>& runs, const
       r.interrupted = true;
       fs::remove(job.out, ec);
       fs::remove(job.err, ec);
+      fs::remove_all(job.report, ec);
       continue;
     }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
