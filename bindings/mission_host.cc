@@ -234,6 +234,8 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   range_down_ = in.range_down;
   lua_pushboolean(L, in.inside);
   lua_setfield(L, ctx, "inside");
+  lua_pushboolean(L, in.landed);
+  lua_setfield(L, ctx, "landed");
   lua_pushstring(L, in.lidar_mode);
   lua_setfield(L, ctx, "lidar_mode");
   lua_pushinteger(L, in.dark_gaps);
@@ -414,9 +416,6 @@ int MissionHost::CmdHover(lua_State* L) {
 // cmd:land([speed]): straight down to kLandHeight above the ground below (the altitude
 // filter's height), heading kept, and hold there; a mission then finishes.
 int MissionHost::CmdLand(lua_State* L) {
-  // [m] the 0.45 m frame's half-height plus the altitude filter's error near the ground
-  // (held 6 cm low at 0.25 m in the simulator): above the ground, not on it.
-  constexpr double kLandHeight = 0.35;
   MissionHost* self = Self(L);
   const double speed = luaL_optnumber(L, 2, 0.3);
   luaL_argcheck(L, std::isfinite(speed) && speed > 0 && speed <= 1.0, 2, "landing speed must be in (0, 1] m/s");

@@ -22,6 +22,10 @@
 
 namespace uavm::lua {
 
+// [m] cmd:land's goal above what is below: the 0.45 m frame's half-height plus the
+// altitude filter's error near the ground (held 6 cm low at 0.25 m in the simulator).
+constexpr double kLandHeight = 0.35;
+
 struct MissionInput {
   double t = 0.0;
   Pose pose;
@@ -31,6 +35,7 @@ struct MissionInput {
   double altitude = 0.0;
   double range_down = 0.0;  // [m] the lower rangefinder, unfiltered, NaN: none
   bool inside = false;
+  bool landed = false;      // down at kLandHeight above what is below, not moving (ctx.landed)
   const char* lidar_mode = "stability";
   int dark_gaps = 0;  // gaps refused as possibly covered, waiting for a look in the indoor mode
   // What the mission knows beforehand: the a-priori windows (width, height, altitude of the
@@ -58,6 +63,8 @@ class MissionHost {
 
   // One tick. On any failure the command is a hover and last_error() says why.
   const MissionCommand& Tick(const MissionInput& in);
+  // ctx brought up to date without a tick (the mission paused by an operator request).
+  void Refresh(const MissionInput& in) { UpdateContext(in); }
 
   // Hot reload: when the mission file changed on disk since it was (re)loaded, compile
   // and initialise the new version and swap it in at this tick boundary. The old

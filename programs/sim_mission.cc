@@ -27,6 +27,7 @@ runtime::EngineLoopConfig LoopConfig(const SimMissionOptions& o, const sim::Worl
   c.mission = o.mission;
   c.library_dirs = o.library_dirs;
   c.params = o.params;
+  c.max_mission_errors = o.max_mission_errors;
   c.sandbox.call_budget_s = o.lua_budget;
   c.sandbox.memory_bytes = static_cast<std::size_t>(o.lua_memory_mb * 1024 * 1024);
   return c;
@@ -142,6 +143,7 @@ void SimMission::RecordTick(const MissionCommand& cmd) {
   seen_refused_ = st.commands_refused, seen_cut_ = st.trajectories_cut, seen_reloads_ = host.reloads();
   for (; seen_log_ < host.log().size(); ++seen_log_) recorder_->Event(t, "log", host.log()[seen_log_], p);
   if (cmd.finished) recorder_->Event(t, "finish", (cmd.success ? "success: " : "failure: ") + cmd.message, p);
+  recorder_->OnCommand(cmd, s.truth().yaw, loop_->pipeline().altitude());
   const std::string state = recorder_->SampleDue(t) ? host.StateName() : std::string();
   recorder_->OnTick(s, loop_->pipeline(), state, driver_->taken().rangefinders);
 }
@@ -162,7 +164,7 @@ report::FlightRecord SimMission::Record() const {
   table.push_back({"sim_time_s", num(r.sim_time_s, 2)});
   table.push_back({"wall_time_s", num(r.wall_time_s, 3)});
   table.push_back({"real_time_factor", num(r.real_time_factor, 1)});
-  table.push_back({"windows_entered", std::to_string(r.windows_entered)});
+  table.push_back({"windows_entered", std::to_string(r.windows_entered) + " passages: " + r.PassageCounts()});
   std::string passages;
   for (const sim::Passage& p : r.passages)
     passages += std::string(passages.empty() ? "" : "; ") + sim::ToString(p.direction) + " through " + p.name + " at " + num(p.t, 1) + " s";
@@ -229,6 +231,16 @@ Json PassagesJson(const std::vector<sim::Passage>& passages) {
   return a;
 }
 }  // namespace
+
+std::string SimSummary::PassageCounts() const {
+  int in = 0, out = 0, through = 0;
+  for (const sim::Passage& p : passages)
+    (p.direction == sim::Passage::Direction::kIn ? in : p.direction == sim::Passage::Direction::kOut ? out : through)++;
+  if (in + out + through == 0) return "none";
+  std::string s = std::to_string(in) + " in, " + std::to_string(out) + " out";
+  if (through > 0) s += ", " + std::to_string(through) + " between rooms";
+  return s;
+}
 
 Json SimSummary::ToJson() const {
   Json j = SummarySkeleton();

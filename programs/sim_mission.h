@@ -45,6 +45,7 @@ struct SimMissionOptions {
   double lua_memory_mb = 64;
   bool bumper = true;
   bool record = false;                       // keep a FlightRecord for a report
+  int max_mission_errors = 0;                // --max-mission-errors: fail after N failing ticks in a row
   std::vector<std::string> library_dirs;     // after the mission's own directory
   // --config: pipeline, bumper, limits, wall-following defaults, input checks (the mode and
   // the bumper switch are the fields above; a-priori windows when the world has none).
@@ -69,6 +70,8 @@ struct SimSummary {
   unsigned long seed = 0;
   std::string last_error;  // the mission's last error (for people; not in the JSON)
   Json ToJson() const;
+  // The passages counted by direction, for people: "1 in, 1 out" ("none" without any).
+  std::string PassageCounts() const;
 };
 
 class SimMission {

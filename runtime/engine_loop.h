@@ -7,6 +7,19 @@
 // cuts a trajectory short before a LiDAR return (Bumper). A refused command becomes a
 // hover in the same tick. The returned command is what the driver must send; the loop
 // keeps no I/O.
+//
+// Operator requests (Operator(): hold, resume, land, home, abort) work whatever the
+// mission: while one is active the mission is not ticked (it is paused where it was) and
+// the loop flies the request's own references through the same command check —
+//   hold   hover where the UAV is;
+//   land   straight down to cmd:land's height above what is below, then the mission
+//          finishes (failure: it did not finish on its own) with "landed on the operator's
+//          request";
+//   home   a straight line at the current altitude to above the start, then land;
+//   abort  the mission finishes with failure at once, and the UAV hovers.
+// resume hands the references back to the mission (not after abort or a landing).
+// `max_mission_errors` N > 0: a mission whose tick fails N ticks in a row finishes with
+// failure, its message saying why (fail-fast instead of hovering until the time limit).
 #pragma once
 
 #include <memory>
@@ -33,7 +46,12 @@ struct EngineLoopConfig {
   std::vector<std::pair<std::string, std::string>> params;
   lua::SandboxLimits sandbox;
   int reload_check_ticks = 25;              // look for an edited mission file every 0.5 s
+  int max_mission_errors = 0;               // fail after this many failing ticks in a row; 0 = never
+  double home_speed = 0.5;                  // [m/s] the operator's `home` flight
 };
+
+// The operator request flying the UAV instead of the mission, if any.
+enum class OperatorMode { kNone, kHold, kLand, kHome, kAbort };
 
 // What the host knows at tick time: the UAV state estimate and the sensors' modes.
 struct TickInput {
@@ -74,6 +92,18 @@ class EngineLoop {
   // Ctx as the mission would see it now (for REPL reloads and the first load).
   lua::MissionInput Input(const TickInput& uav) const;
 
+  // An operator request: "hold", "resume", "land", "home" or "abort". Returns "" when
+  // taken, else why not (an unknown request, resume after abort, ...). `t` for messages.
+  std::string Operator(const std::string& request);
+  OperatorMode operator_mode() const { return operator_; }
+  // What the operator override is doing ("hold", "land", "home:fly", "home:land",
+  // "abort", "landed"), "" when the mission flies.
+  std::string OperatorState() const;
+  // The UAV is down at cmd:land's height above what is below and not moving vertically.
+  static bool Landed(const TickInput& uav);
+  // Where the mission started (the `home` request flies back above it).
+  const Eigen::Vector3d& home() const { return home_; }
+
   bool inside() const { return inside_; }
   const EngineLoopStats& stats() const { return stats_; }
   const EnginePipeline& pipeline() const { return pipeline_; }
@@ -88,6 +118,10 @@ class EngineLoop {
 
  private:
   void Check(const Eigen::Vector3d& uav_position, double t);
+  // The operator override's command for this tick (the mission is not asked).
+  void OperatorTick(const TickInput& uav);
+  void LandTick(const TickInput& uav, const char* why);
+  void FailFast(double t);
   EngineLoopConfig config_;
   EnginePipeline pipeline_;
   std::unique_ptr<lua::MissionHost> host_;
@@ -98,6 +132,13 @@ class EngineLoop {
   Pose scan_pose_;
   std::uint64_t scans_ = 0;  // scans handed in (ctx.scan is refreshed when this moves)
   bool inside_ = false;
+  OperatorMode operator_ = OperatorMode::kNone;
+  bool home_landing_ = false;           // home: above the start, landing now
+  bool operator_finished_ = false;      // the override finished the mission (no resume)
+  double home_altitude_ = 0.0;          // [m] z of the `home` line (the altitude when asked)
+  Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
+  int error_streak_ = 0;                // mission ticks failing in a row
+  bool failed_fast_ = false;
 };
 
 }  // namespace uavm::runtime

@@ -266,6 +266,86 @@ void CollectKeys(lua_State* L, std::set<std::string>* keys, int guard = 0) {
   }
 }
 
+// --- Operator requests at the prompt (firsthour): hold(), resume(), land(), home(),
+// abort() work whatever the mission (EngineLoop::Operator); request() without a mission
+// request function says so and points to them; help() lists them.
+int OperatorL(lua_State* L) {
+  auto* loop = static_cast<EngineLoop*>(lua_touserdata(L, lua_upvalueindex(1)));
+  const std::string why = loop->Operator(lua_tostring(L, lua_upvalueindex(2)));
+  if (!why.empty()) return luaL_error(L, "%s", why.c_str());
+  char line[96];
+  std::snprintf(line, sizeof line, "operator: %s (t = %.1f s)", lua_tostring(L, lua_upvalueindex(2)), loop->last_uav().t);
+  lua_pushstring(L, line);
+  return 1;
+}
+
+int OperatorRequestL(lua_State* L) {
+  auto* loop = static_cast<EngineLoop*>(lua_touserdata(L, lua_upvalueindex(1)));
+  loop->host().PushMission();
+  const bool has_request = lua_getfield(L, -1, "request") == LUA_TFUNCTION;
+  lua_pop(L, 2);
+  if (!has_request) {
+    const char* what = luaL_optstring(L, 1, "");
+    return luaL_error(L,
+                      "request(\"%s\"): the mission %s takes no requests (it has no M.request); the operator's "
+                      "hold(), resume(), land(), home() and abort() work in every mission",
+                      what, loop->host().path().c_str());
+  }
+  lua_pushvalue(L, lua_upvalueindex(2));  // the prompt's own request()
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
+
+const char* kOperatorHelp =
+    "hold()       operator: hover where the UAV is (the mission is paused)\n"
+    "resume()     operator: hand back to the mission\n"
+    "land()       operator: land here (the mission then finishes: failure)\n"
+    "home()       operator: fly back above the start at this altitude, then land\n"
+    "abort()      operator: finish the mission with failure, and hover\n";
+
+int OperatorHelpL(lua_State* L) {
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_call(L, 0, 0);
+  lua_pushstring(L, kOperatorHelp);
+  return PrintL(L);
+}
+
+// status() with the operator override's state (status().operator, nil when the mission flies).
+int OperatorStatusL(lua_State* L) {
+  auto* loop = static_cast<EngineLoop*>(lua_touserdata(L, lua_upvalueindex(1)));
+  lua_pushvalue(L, lua_upvalueindex(2));
+  lua_call(L, 0, 1);
+  const std::string state = loop->OperatorState();
+  if (lua_istable(L, -1) && !state.empty()) {
+    lua_pushstring(L, state.c_str());
+    lua_setfield(L, -2, "operator");
+  }
+  return 1;
+}
+
+// Into the prompt's globals table at `env`.
+void InstallOperatorGlobals(lua_State* L, int env, EngineLoop* loop) {
+  for (const char* name : {"hold", "resume", "land", "home", "abort"}) {
+    lua_pushlightuserdata(L, loop);
+    lua_pushstring(L, name);
+    lua_pushcclosure(L, OperatorL, 2);
+    lua_setfield(L, env, name);
+  }
+  lua_pushlightuserdata(L, loop);
+  lua_getfield(L, env, "request");
+  lua_pushcclosure(L, OperatorRequestL, 2);
+  lua_setfield(L, env, "request");
+  lua_pushlightuserdata(L, loop);
+  lua_getfield(L, env, "status");
+  lua_pushcclosure(L, OperatorStatusL, 2);
+  lua_setfield(L, env, "status");
+  lua_getfield(L, env, "help");
+  lua_pushcclosure(L, OperatorHelpL, 1);
+  lua_setfield(L, env, "help");
+}
+// --- end of the operator requests (firsthour)
+
 }  // namespace
 
 ReplEvaluator::ReplEvaluator(EngineLoop* loop) : loop_(loop) { InstallEnvironment(); }
@@ -279,6 +359,7 @@ void ReplEvaluator::InstallEnvironment() {
   lua_pushlightuserdata(L, this);
   lua_pushlightuserdata(L, loop_);
   luaL_setfuncs(L, fns, 2);
+  InstallOperatorGlobals(L, env, loop_);  // hold(), land(), home(), ... (firsthour)
   lua_newtable(L);  // metatable: ctx and mission are looked up live, then the mission's globals
   lua_pushlightuserdata(L, loop_);
   lua_pushcclosure(

@@ -354,3 +354,12 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# firsthour (issue 16): operator requests in every mission, fail-fast, the REPL's operator
+# globals, the flight's CSV, the report's legend and titles, the docs' missions flown.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_firsthour_tests firsthour/operator_test.cc)
+  target_link_libraries(uavm_firsthour_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_firsthour_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(uavm_firsthour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

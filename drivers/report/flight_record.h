@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +33,12 @@ struct PathSample {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero();     // where the UAV was
   Eigen::Vector3d estimate = Eigen::Vector3d::Zero();  // where it thought it was
   int state = 0;                                       // index into FlightRecord::states
+  // For the CSV export (flight.csv): heading, the tracker's reference at that moment (NaN
+  // when hovering), what was commanded, the altitude filter's output.
+  double yaw = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d reference = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::string command;                                 // "trajectory", "hover", "none"
+  double altitude = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EstimateSample {

@@ -67,6 +67,23 @@ void FlightRecorder::OnLidarMode(double t, const std::string& mode) {
   if (record_.lidar_mode.empty() || record_.lidar_mode.back().second != mode) record_.lidar_mode.push_back({t, mode});
 }
 
+void FlightRecorder::OnCommand(const MissionCommand& command, double yaw, double altitude) {
+  extras_.yaw = yaw;
+  extras_.altitude = altitude;
+  extras_.reference = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  switch (command.kind) {
+    case MissionCommand::Kind::kTrajectory:
+      extras_.command = "trajectory";
+      if (!command.trajectory.empty()) {
+        const TrajectoryPoint& p = command.trajectory.points[0];
+        extras_.reference = {p.x, p.y, p.z};
+      }
+      break;
+    case MissionCommand::Kind::kHover: extras_.command = "hover"; break;
+    case MissionCommand::Kind::kNone: extras_.command = "none"; break;
+  }
+}
+
 void FlightRecorder::UsedWindow(int id) {
   if (id >= 0 && std::find(used_.begin(), used_.end(), id) == used_.end()) used_.push_back(id);
 }
@@ -82,7 +99,9 @@ void FlightRecorder::OnSample(double t, const Eigen::Vector3d& truth, const Eige
     index = static_cast<int>(record_.states.size());
     record_.states.push_back(name);
   }
-  record_.path.push_back({t, truth, estimate, index});
+  PathSample sample = extras_;
+  sample.t = t, sample.truth = truth, sample.estimate = estimate, sample.state = index;
+  record_.path.push_back(sample);
   for (const WindowEstimate& e : estimator.estimates()) {
     EstimateSample es;
     es.t = t;

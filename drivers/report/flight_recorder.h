@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "drivers/report/flight_record.h"
+#include "engine/command/mission_command.h"
 #include "engine/common/pose.h"
 #include "engine/estimation/window_estimator.h"
 #include "engine/perception/laser_scan.h"
@@ -35,6 +36,9 @@ class FlightRecorder {
   bool SampleDue(double t) const { return t >= next_sample_ - 1e-9; }
   void OnSample(double t, const Eigen::Vector3d& truth, const Eigen::Vector3d& estimate, const std::string& state,
                 const WindowEstimator& estimator);
+  // What was commanded in the tick under way and the heading and altitude then: kept
+  // with the next 10 Hz sample (flight.csv).
+  void OnCommand(const MissionCommand& command, double yaw, double altitude);
   void Event(double t, const std::string& kind, const std::string& text, const Eigen::Vector3d& where = Eigen::Vector3d::Zero());
   // A window flown through (estimate id), once.
   void UsedWindow(int estimate_id);
@@ -48,6 +52,7 @@ class FlightRecorder {
   std::vector<int> used_;
   std::unordered_set<std::int64_t> seen_cells_;
   double next_sample_ = 0.0;
+  PathSample extras_;  // the command, heading and altitude for the next sample
   static constexpr double kSamplePeriod = 0.1;  // [s]
   static constexpr double kReturnCell = 0.1;    // [m]
   static constexpr std::size_t kMaxReturns = 200000;

@@ -23,10 +23,13 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
-const char* const kStateColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf",
-                                    "#bcbd22", "#7f7f7f", "#d62728", "#393b79", "#e7ba52", "#637939", "#ad494a",
-                                    "#7b4173", "#3182bd", "#e6550d", "#31a354", "#756bb1", "#636363"};
-const char* StateColor(int i) { return kStateColors[((i % 20) + 20) % 20]; }
+// Mission states: no green (open windows, the start), no red (estimates, the end,
+// collisions), no grey (walls): a state's colour is never read as one of those.
+const char* const kStateColors[] = {"#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                    "#bcbd22", "#393b79", "#e7ba52", "#7b4173", "#6b6ecf", "#bd9e39",
+                                    "#ce6dbd", "#8c6d31", "#5254a3", "#a55194"};
+constexpr int kStateColorCount = sizeof kStateColors / sizeof kStateColors[0];
+const char* StateColor(int i) { return kStateColors[((i % kStateColorCount) + kStateColorCount) % kStateColorCount]; }
 
 std::string Fmt(const char* f, double v) {
   char buf[64];
@@ -83,6 +86,24 @@ std::pair<double, double> FlownAltitudes(const FlightRecord& r) {
   return {lo - 1.0, hi + 1.0};
 }
 
+// [m] from a wall or obstacle of the map: a LiDAR return farther than this hit something
+// the map does not have as a wall — the ground or a floor slab under the tilted scan, mostly.
+constexpr double kReturnOnWall = 0.35;
+
+double DistanceToBox(const MapBox& b, double x, double y) {
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw), dx = x - b.center.x(), dy = y - b.center.y();
+  const double u = std::abs(c * dx + s * dy) - 0.5 * b.size.x(), v = std::abs(-s * dx + c * dy) - 0.5 * b.size.y();
+  return std::hypot(std::max(0.0, u), std::max(0.0, v));
+}
+
+bool OnAWall(const FlightRecord& r, double x, double y) {
+  for (const MapBox& b : r.walls)
+    if (DistanceToBox(b, x, y) < kReturnOnWall) return true;
+  for (const MapBox& b : r.obstacles)
+    if (DistanceToBox(b, x, y) < kReturnOnWall) return true;
+  return false;
+}
+
 // The top-down map over `ext` (data metres).
 std::string MapSvg(const FlightRecord& r, Extent ext, const std::string& title) {
   const auto [z_lo, z_hi] = FlownAltitudes(r);
@@ -100,11 +121,18 @@ std::string MapSvg(const FlightRecord& r, Extent ext, const std::string& title) 
     if (flown(b.z_min, b.z_max)) c.Polygon(PolygonPoints(p, Corners(b)), "fill=\"#b08d57\" fill-opacity=\"0.22\" stroke=\"#b08d57\" stroke-dasharray=\"5,4\"");
   for (const MapBox& b : r.smoke)
     if (flown(b.z_min, b.z_max)) p.AddLegend("smoke", "#b08d57", "band");
-  // LiDAR returns under the walls, so that the walls stay readable.
-  std::vector<double> rx, ry;
-  for (const auto& q : r.returns)
-    if (view.Contains(q.x(), q.y())) rx.push_back(q.x()), ry.push_back(q.y());
-  p.Points(rx, ry, "#5b9bd5", "LiDAR returns", 0.7, 60000);
+  // LiDAR returns under the walls, so that the walls stay readable. With a map, those
+  // off every wall and obstacle (ground and slab hits of the tilted scan) are drawn
+  // faint: they are no walls.
+  std::vector<double> rx, ry, sx, sy;
+  const bool classify = !r.walls.empty();
+  for (const auto& q : r.returns) {
+    if (!view.Contains(q.x(), q.y())) continue;
+    if (!classify || OnAWall(r, q.x(), q.y())) rx.push_back(q.x()), ry.push_back(q.y());
+    else sx.push_back(q.x()), sy.push_back(q.y());
+  }
+  p.Points(sx, sy, "#c9d7e3", "LiDAR returns off the walls (ground, slabs)", 0.5, 30000);
+  p.Points(rx, ry, "#5b9bd5", classify ? "LiDAR returns on walls and obstacles" : "LiDAR returns", 0.7, 60000);
   for (const MapBox& b : r.walls) c.Polygon(PolygonPoints(p, Corners(b)), "fill=\"#a0a0a0\" stroke=\"#707070\" stroke-width=\"0.5\"");
   if (!r.walls.empty()) p.AddLegend("walls", "#a0a0a0", "block");
   for (const MapBox& b : r.obstacles) {
@@ -139,12 +167,19 @@ std::string MapSvg(const FlightRecord& r, Extent ext, const std::string& title) 
     i = j + 1;
   }
   if (!r.path.empty()) {
+    // The markers are in the legend; their labels only where they cannot overlap.
     const auto& a = r.path.front().truth;
     const auto& b = r.path.back().truth;
-    c.Circle(p.X(a.x()), p.Y(a.y()), 6, "fill=\"#2ca02c\" stroke=\"black\"");
-    c.Text(p.X(a.x()) + 8, p.Y(a.y()) - 8, "start", "font-size:12px");
-    c.Rect(p.X(b.x()) - 5, p.Y(b.y()) - 5, 10, 10, "fill=\"#d62728\" stroke=\"black\"");
-    c.Text(p.X(b.x()) - 8, p.Y(b.y()) + 14, "end", "font-size:12px;text-anchor:end");
+    const double ax = p.X(a.x()), ay = p.Y(a.y()), bx = p.X(b.x()), by = p.Y(b.y());
+    c.Circle(ax, ay, 6, "fill=\"#2ca02c\" stroke=\"black\"");
+    c.Rect(bx - 5, by - 5, 10, 10, "fill=\"#d62728\" stroke=\"black\"");
+    p.AddLegend("start", "#2ca02c", "circle");
+    p.AddLegend("end", "#d62728", "square");
+    constexpr double kLabelRoom = 60;  // [px] a label's length and height, with margin
+    if (std::hypot(ax - bx, ay - by) > kLabelRoom) {
+      c.Text(ax + 8, ay - 8, "start", "font-size:12px");
+      c.Text(bx - 8, by + 16, "end", "font-size:12px;text-anchor:end");
+    }
   }
   for (const Event& e : r.events) {
     if (e.kind != "collision") continue;
@@ -262,11 +297,15 @@ std::string EstimatesSvg(const FlightRecord& r, const UsedWindow& used) {
 
 std::string ValidEdgesSvg(const FlightRecord& r) {
   double t1 = r.path.empty() ? 1.0 : r.path.back().t;
-  SvgCanvas c(920, 250);
-  Plot p(&c, 110, 36, 770, 150, {0.0, t1, "t [s]"}, {0.0, 5.0, "", false});
-  p.Axes("Detections over time: depth edges seen, LiDAR pairs");
+  // A flight without depth detections (LiDAR only) gets the LiDAR row alone.
+  const bool depth = std::any_of(r.detections.begin(), r.detections.end(),
+                                 [](const DetectionSample& d) { return d.source == DetectionSample::kDepth; });
+  const int n_rows = depth ? 5 : 1;
+  SvgCanvas c(920, 100 + 30.0 * n_rows);
+  Plot p(&c, 110, 36, 770, 30.0 * n_rows, {0.0, t1, "t [s]"}, {0.0, static_cast<double>(n_rows), "", false});
+  p.Axes(depth ? "Detections over time: depth edges seen, LiDAR pairs" : "LiDAR detections over time (no depth camera)");
   const char* rows[5] = {"LiDAR pair", "depth bottom", "depth right", "depth left", "depth top"};
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < n_rows; ++k) {
     c.Text(104, p.Y(k + 0.5) + 4, rows[k], "font-size:12px;text-anchor:end");
     std::string path;
     int last_px = -1;  // one mark per pixel column: an hour has 50 000 detections
@@ -365,7 +404,35 @@ bool WriteFile(const std::string& path, const std::string& text, std::string* er
   return true;
 }
 
+std::string CsvNumber(double v, const char* f = "%.3f") { return std::isfinite(v) ? Fmt(f, v) : std::string(); }
+
+// A text field for the CSV: quoted, inner quotes doubled.
+std::string CsvText(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+
 }  // namespace
+
+std::string FlightCsv(const FlightRecord& r) {
+  std::string csv =
+      "t,x,y,z,yaw,estimate_x,estimate_y,estimate_z,reference_x,reference_y,reference_z,command,state,altitude,"
+      "lidar_mode\n";
+  std::size_t mode = 0;
+  for (const PathSample& s : r.path) {
+    while (mode + 1 < r.lidar_mode.size() && r.lidar_mode[mode + 1].first <= s.t + 1e-9) ++mode;
+    const std::string state = s.state >= 0 && s.state < static_cast<int>(r.states.size()) ? r.states[s.state] : "";
+    csv += Fmt("%.2f", s.t);
+    for (double v : {s.truth.x(), s.truth.y(), s.truth.z()}) csv += "," + CsvNumber(v);
+    csv += "," + CsvNumber(s.yaw, "%.4f");
+    for (double v : {s.estimate.x(), s.estimate.y(), s.estimate.z(), s.reference.x(), s.reference.y(), s.reference.z()})
+      csv += "," + CsvNumber(v);
+    csv += "," + s.command + "," + CsvText(state) + "," + CsvNumber(s.altitude) + "," +
+           (r.lidar_mode.empty() ? std::string() : r.lidar_mode[mode].second) + "\n";
+  }
+  return csv;
+}
 
 bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* error) {
   if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
@@ -373,6 +440,7 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
     return false;
   }
   std::vector<std::pair<std::string, std::string>> figures;  // file, caption
+  std::map<std::string, std::string> titles;                // file -> the section's heading
   std::map<std::string, std::string> svg;
   svg["map.svg"] = MapSvg(r, WorldExtent(r), "Top-down map");
   figures.push_back({"map.svg", "The flight from above: walls (grey) with their openings as the truth has them, obstacles, "
@@ -408,8 +476,19 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
   svg["timeline.svg"] = TimelineSvg(r);
   figures.push_back({"timeline.svg", "Mission states, the LiDAR's mode, and events: errors, refused and cut commands, "
                                      "reloads, passages, collisions."});
+  titles["map.svg"] = "The flight from above";
+  titles["window.svg"] = "Around the window flown through";
+  titles["valid_edges.svg"] = "Detections over time";
+  titles["altitude.svg"] = "Altitude";
+  titles["timeline.svg"] = "Mission states, LiDAR mode and events";
+  for (std::size_t u = 0; u < 4; ++u)
+    titles[u == 0 ? "estimates.svg" : "estimates_" + std::to_string(u + 1) + ".svg"] =
+        u < r.used.size() ? "The estimate of window " + std::to_string(u + 1) + " flown through (#" +
+                                std::to_string(r.used[u].estimate) + ")"
+                          : "The window estimate";
   for (const auto& [file, text] : svg)
     if (!WriteFile(dir + "/" + file, text, error)) return false;
+  if (!WriteFile(dir + "/flight.csv", FlightCsv(r), error)) return false;
 
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + Escape(r.title) +
@@ -417,7 +496,7 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
       "h1{font-size:22px}h2{font-size:17px;margin-top:28px}table{border-collapse:collapse;font-size:13px}\n"
       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}th{background:#f2f2f2}\n"
       ".ok{color:#2ca02c;font-weight:bold}.bad{color:#d62728;font-weight:bold}figure{margin:0}figcaption{font-size:13px;"
-      "color:#555;max-width:900px}svg{max-width:100%;height:auto}\n</style>\n</head>\n<body>\n<h1>" +
+      "color:#555;max-width:900px}svg{max-width:100%;height:auto}.file{font-size:12px;font-weight:normal;color:#777}\n</style>\n</head>\n<body>\n<h1>" +
       Escape(r.title) + "</h1>\n<table>\n";
   for (const auto& [k, v] : r.summary) {
     std::string cls;
@@ -425,16 +504,24 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
     if (k == "collisions") cls = v == "0" ? " class=\"ok\"" : " class=\"bad\"";
     html += "<tr><th>" + Escape(k) + "</th><td" + cls + ">" + Escape(v) + "</td></tr>\n";
   }
-  html += "</table>\n";
+  html += "</table>\n<p>The flight record as numbers (10 Hz): <a href=\"flight.csv\">flight.csv</a>.</p>\n";
   for (const auto& [file, caption] : figures) {
     std::string body = Prefixed(svg[file], file.substr(0, file.find('.')) + "-");
-    html += "<h2 id=\"" + file.substr(0, file.find('.')) + "\">" + Escape(file) + "</h2>\n<figure>\n" + body + "<figcaption>" + Escape(caption) + "</figcaption>\n</figure>\n";
+    const std::string title = titles.count(file) ? titles[file] : file;
+    html += "<h2 id=\"" + file.substr(0, file.find('.')) + "\">" + Escape(title) + " <small class=\"file\">(" +
+            Escape(file) + ")</small></h2>\n<figure>\n" + body + "<figcaption>" + Escape(caption) +
+            "</figcaption>\n</figure>\n";
   }
   html += "<h2 id=\"events\">Events</h2>\n<table>\n<tr><th>t [s]</th><th>kind</th><th>what</th></tr>\n";
   std::size_t shown = 0;
+  std::string last_time;
   for (const Event& e : r.events) {
     if (++shown > 500) break;
-    html += "<tr><td>" + Fmt("%.2f", e.t) + "</td><td>" + Escape(e.kind) + "</td><td>" + Escape(e.text) + "</td></tr>\n";
+    // Events at the same time (a passage, its log line, the finish) share one time cell.
+    const std::string time = Fmt("%.2f", e.t);
+    html += "<tr><td>" + (time == last_time ? std::string() : time) + "</td><td>" + Escape(e.kind) + "</td><td>" +
+            Escape(e.text) + "</td></tr>\n";
+    last_time = time;
   }
   if (shown > 500) html += "<tr><td colspan=\"3\">… more events in mission.log</td></tr>\n";
   html += "</table>\n</body>\n</html>\n";

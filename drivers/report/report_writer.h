@@ -15,7 +15,8 @@
 //                    window passages (Fig. 5.3)
 //   timeline.svg     mission states, LiDAR mode, and the events (errors, refused and cut
 //                    commands, reloads, passages, collisions)
-// followed by the table of events. Long flights are decimated per plot (an hour's report
+// followed by the table of events. Beside it, flight.csv: the flight record at 10 Hz for
+// one's own plots (FlightCsv). Long flights are decimated per plot (an hour's report
 // stays a few MB).
 #pragma once
 
@@ -27,5 +28,12 @@ namespace uavm::report {
 
 // Writes the report into `dir` (created if missing). False with the reason on an I/O error.
 bool WriteReport(const FlightRecord& record, const std::string& dir, std::string* error);
+
+// The path samples as CSV with a header line: t [s]; x, y, z [m] (the truth); yaw [rad];
+// estimate_x/y/z [m] (where the UAV thought it was); reference_x/y/z [m] (the first point
+// of the commanded trajectory, empty when hovering); command (trajectory, hover, none);
+// state (the mission's M.state(), quoted); altitude [m] (the altitude filter's output);
+// lidar_mode (stability, sensitivity). Empty fields: not known.
+std::string FlightCsv(const FlightRecord& record);
 
 }  // namespace uavm::report

@@ -281,6 +281,10 @@ void Plot::Legend(bool below) {
     const double y = y0 + 4 + row * (static_cast<int>(i) % rows) + row / 2;
     if (l.kind == "dot") {
       c.Rect(x + 14, y - 3, 6, 6, "fill=\"" + l.color + "\"");
+    } else if (l.kind == "circle") {  // a marker: the start of a path
+      c.Circle(x + 17, y, 5, "fill=\"" + l.color + "\" stroke=\"black\"");
+    } else if (l.kind == "square") {  // a marker: the end of a path
+      c.Rect(x + 12, y - 5, 10, 10, "fill=\"" + l.color + "\" stroke=\"black\"");
     } else if (l.kind == "band" || l.kind == "block") {
       c.Rect(x + 6, y - 5, 22, 10, "fill=\"" + l.color + "\" fill-opacity=\"" + (l.kind == "band" ? "0.35" : "1") + "\"");
     } else {

@@ -80,7 +80,8 @@ class Plot {
   double left_, top_, width_, height_;
   AxisSpec x_, y_;
   struct LegendItem {
-    std::string label, color, kind;  // kind: line, dashed, dot, band (translucent), block (opaque)
+    std::string label, color, kind;  // kind: line, dashed, dot, band (translucent), block (opaque),
+                                     // circle, square (markers)
   };
   std::vector<LegendItem> legend_;
 };

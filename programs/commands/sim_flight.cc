@@ -44,6 +44,10 @@ void AddFlightOptions(CLI::App* app, SimOptions* o) {
   app->add_option("--lua-memory-mb", m.lua_memory_mb, "memory cap of the mission's Lua state (default 64)")
       ->type_name("MB")
       ->check(FiniteIn(1, 65536, "megabytes"));
+  app->add_option("--max-mission-errors", m.max_mission_errors,
+                  "finish with failure when the mission's tick fails N ticks in a row (default 0: never)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1000000));
   app->add_flag("--no-bumper", o->no_bumper, "do not cut trajectories at LiDAR returns (tests of the missions' own margins)");
   app->add_option("--config", o->config,
                   "the engine configuration (docs/configuration.md; every key with its default: "
@@ -89,8 +93,9 @@ bool FinishFlightOptions(SimOptions* o, std::string* error) {
 
 void PrintSummary(const SimOptions& o, const SimSummary& r) {
   std::printf("uavm %s: %s in %s, mode %s, seed %lu\n", o.command.c_str(), r.mission.c_str(), r.world.c_str(), r.mode.c_str(), r.seed);
-  std::printf("  %s after %.1f s (%.0fx real time); %d collisions, min clearance %.2f m; %d windows entered\n",
-              r.message.c_str(), r.sim_time_s, r.real_time_factor, r.collisions, r.min_clearance_m, r.windows_entered);
+  std::printf("  %s after %.1f s (%.0fx real time); %d collisions, min clearance %.2f m; passages: %s\n",
+              r.message.c_str(), r.sim_time_s, r.real_time_factor, r.collisions, r.min_clearance_m,
+              r.PassageCounts().c_str());
   for (const sim::Passage& p : r.passages)
     std::printf("  passage %s through %s at %.1f s\n", sim::ToString(p.direction), p.name.c_str(), p.t);
   if (r.false_safe_estimates > 0)
