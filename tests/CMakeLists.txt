@@ -362,4 +362,8 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_firsthour_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
   target_compile_definitions(uavm_firsthour_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(uavm_firsthour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME firsthour_report_points
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/check_report_firsthour.sh $<TARGET_FILE:uavm>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink>)
+  set_tests_properties(firsthour_report_points PROPERTIES PASS_REGULAR_EXPRESSION "report points ok" TIMEOUT 240)
 endif()

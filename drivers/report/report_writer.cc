@@ -504,7 +504,7 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
     if (k == "collisions") cls = v == "0" ? " class=\"ok\"" : " class=\"bad\"";
     html += "<tr><th>" + Escape(k) + "</th><td" + cls + ">" + Escape(v) + "</td></tr>\n";
   }
-  html += "</table>\n<p>The flight record as numbers (10 Hz): <a href=\"flight.csv\">flight.csv</a>.</p>\n";
+  html += "</table>\n<p>The flight record as numbers (10 Hz), for one's own plots: flight.csv beside this page.</p>\n";
   for (const auto& [file, caption] : figures) {
     std::string body = Prefixed(svg[file], file.substr(0, file.find('.')) + "-");
     const std::string title = titles.count(file) ? titles[file] : file;
