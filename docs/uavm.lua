@@ -43,12 +43,41 @@
 ---@field best uavm.Window|nil
 ---@field altitude number
 ---@field inside boolean
+---@field landed boolean         @down at cmd:land's height and not moving vertically
 ---@field lidar_mode "stability"|"sensitivity"
 ---@field dark_gaps integer      @facade gaps waiting for a look in the indoor LiDAR mode
 ---@field apriori uavm.AprioriWindow[] @the a-priori windows the mission knows beforehand
 ---@field range_down number     @[m] the lower rangefinder, unfiltered (NaN without a reading)
 ---@field scan uavm.Scan|nil     @the latest scan (UAV frame)
 ---@field scan_pose uavm.Pose|nil @where it was taken
+
+---@class uavm.Mission
+---@field tick fun(ctx: uavm.Context, cmd: uavm.Command) @every 20 ms
+---@field init? fun(ctx: uavm.Context, params: table<string, number|boolean|string>) @once, with --param k=v
+---@field state? fun(): string            @what it is doing (status(), the report's path colours)
+---@field request? fun(what: string, ...: any): any @asked from the REPL: request("cancel"), ...
+---@field on_reload? fun(old: uavm.Mission, ctx: uavm.Context) @hot reload: take over the old version's data
+---@field params? table<string, any>       @defaults; after init the values in use (lib/params.lua)
+---@field test? uavm.TestTable             @makes the file a `uavm test` test
+
+---@class uavm.TestTable
+---@field world string         @a world file, relative to the test file (else the installed examples/worlds)
+---@field seed? integer
+---@field mode? "lidar+apriori"|"realsense+lidar"|"realsense+lidar+apriori"
+---@field time_limit? number   @[s] simulated
+---@field params? table<string, number|boolean|string> @the mission's init params
+---@field config? string       @an engine configuration file, relative to the test file
+---@field expect? uavm.TestExpect
+
+---@class uavm.TestExpect
+---@field success? boolean
+---@field passages? integer|("in"|"out"|"through")[] @a count, or the directions in order
+---@field max_position_m? number @largest window position error
+---@field max_yaw_rad? number
+---@field min_mission_errors? integer
+---@field max_mission_errors? integer
+---@field max_false_safe_estimates? integer
+---@field hover_after_error? boolean
 
 ---@class uavm.LineOptions
 ---@field speed? number    @[m/s], default 0.5

@@ -366,4 +366,20 @@ if(UAVM_BUILD_TESTS)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/check_report_firsthour.sh $<TARGET_FILE:uavm>
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink>)
   set_tests_properties(firsthour_report_points PROPERTIES PASS_REGULAR_EXPRESSION "report points ok" TIMEOUT 240)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    # The docs' examples as written: docs/first-mission.md and lua-api.md's first mission
+    # flown, docs/repl.md's walkthrough replayed against `uavm repl`.
+    add_test(NAME firsthour_docs_missions
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} missions)
+    set_tests_properties(firsthour_docs_missions PROPERTIES PASS_REGULAR_EXPRESSION "docs missions ok" TIMEOUT 300)
+    add_test(NAME firsthour_docs_repl
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} repl)
+    set_tests_properties(firsthour_docs_repl PROPERTIES PASS_REGULAR_EXPRESSION "repl walkthrough ok" TIMEOUT 300)
+  else()
+    uavm_missing_tool_test(firsthour_docs_missions "python3 not found")
+    uavm_missing_tool_test(firsthour_docs_repl "python3 not found")
+  endif()
 endif()
