@@ -366,6 +366,13 @@ if(UAVM_BUILD_TESTS)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/check_report_firsthour.sh $<TARGET_FILE:uavm>
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink>)
   set_tests_properties(firsthour_report_points PROPERTIES PASS_REGULAR_EXPRESSION "report points ok" TIMEOUT 240)
+  add_test(NAME firsthour_fail_fast
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/fail_fast_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_fail_fast PROPERTIES PASS_REGULAR_EXPRESSION "fail-fast ok" TIMEOUT 120)
+  # lcm-spy and scripts: the Java and Python message types, the launcher (skipped without a JDK).
+  uavm_skippable_test(firsthour_lcm_types ${PROJECT_SOURCE_DIR}/tests/firsthour/check_lcm_types.sh ${CMAKE_BINARY_DIR}
+                      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_lcm_types PROPERTIES TIMEOUT 120)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
     # The docs' examples as written: docs/first-mission.md and lua-api.md's first mission

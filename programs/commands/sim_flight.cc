@@ -139,7 +139,8 @@ int RunSim(const SimOptions& options, SimResult* result) {
   while (sim->Tick() && !g_interrupted) {
     if (server) server->Serve(evaluator.get(), 0.005);
     if (clock) clock->WaitNext();
-    progress.Update(sim->loop().host().StateName(), sim->simulator().time());
+    const std::string op = sim->loop().OperatorState();  // an operator request flying: that is the phase
+    progress.Update(op.empty() ? sim->loop().host().StateName() : "operator: " + op, sim->simulator().time());
   }
   progress.Clear();
   if (g_interrupted && !o.embedded) std::fprintf(stderr, "[uavm]: interrupted\n");
