@@ -15,9 +15,10 @@ if [ ! -f "$jar" ]; then
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
+unzip -l "$jar" > "$dir/jar.txt"
 for t in "$src"/drivers/lcm/types/*.lcm; do
   name=$(basename "$t" .lcm)
-  unzip -l "$jar" | grep -q "uavm_lcm/$name.class" || fail "$name.class not in uavm_lcm.jar"
+  grep -q "uavm_lcm/$name.class" "$dir/jar.txt" || fail "$name.class not in uavm_lcm.jar"
   [ -f "$build/generated/python/uavm_lcm/$name.py" ] || fail "no Python type $name"
 done
 # Python encodes an odometry message ...
@@ -48,7 +49,7 @@ out=$(java -cp "$jar:/usr/share/java/lcm.jar" "$dir/Decode.java" "$dir/odometry.
 # its window).
 spy=$build/bin/uavm-lcm-spy
 [ -x "$spy" ] || fail "no bin/uavm-lcm-spy"
-! grep -q Xincgc "$spy" || fail "the launcher passes -Xincgc"
+! grep -v '^#' "$spy" | grep -q Xincgc || fail "the launcher passes -Xincgc"
 set +e
 JAVA_TOOL_OPTIONS=-Djava.awt.headless=true timeout 20 "$spy" --lcm-url=memq:// > "$dir/spy.out" 2>&1
 set -e

@@ -15,7 +15,7 @@ set -e
 [ "$rc" = 1 ] || fail "exit $rc, expected 1 (failed): $out"
 echo "$out" | grep -q '"message": "the mission failed 50 ticks in a row (max_mission_errors 50), last error: .*attempt to index a nil value' \
   || fail "the summary does not say why: $out"
-echo "$out" | grep -q '"sim_time_s": 4.0[0-9]' || fail "not 50 ticks (1 s) after the first error at 3 s: $out"
+echo "$out" | grep -q '"sim_time_s": 4\.0[0-9,]' || fail "not 50 ticks (1 s) after the first error at 3 s: $out"
 set +e
 out=$("$uavm" sim "$mission" --world "$world" --time-limit 20 --quiet 2>/dev/null)
 set -e
