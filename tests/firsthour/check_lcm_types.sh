@@ -2,7 +2,7 @@
 # check_lcm_types.sh BUILD_DIR SOURCE_DIR — the message types for lcm-spy and scripts:
 # a Java class per .lcm type in uavm_lcm.jar, Python types that encode, Java decoding
 # what Python encoded (one wire format), and bin/uavm-lcm-spy starting lcm.spy.Spy on this
-# JVM (headless: it gets as far as opening its window) where Debian's lcm-spy script is
+# JVM and finding every type (headless: it gets as far as opening its window) where Debian's lcm-spy script is
 # refused for -Xincgc. Exit 77 (skipped) without a JDK or lcm.jar.
 set -euo pipefail
 build=$1
@@ -53,12 +53,15 @@ spy=$build/bin/uavm-lcm-spy
 set +e
 JAVA_TOOL_OPTIONS=-Djava.awt.headless=true timeout 20 "$spy" --lcm-url=memq:// > "$dir/spy.out" 2>&1
 set -e
-! grep -q "Unrecognized VM option\|Could not create the Java Virtual Machine" "$dir/spy.out" || fail "the JVM refused the launcher: $(cat "$dir/spy.out")"
-grep -q "HeadlessException\|lcm.spy.Spy" "$dir/spy.out" || fail "lcm.spy.Spy did not start: $(cat "$dir/spy.out")"
+! grep -q "Unrecognized option\|Unrecognized VM option\|Could not create the Java Virtual Machine" "$dir/spy.out" || fail "the JVM refused the launcher: $(cat "$dir/spy.out")"
+n=$(ls "$src"/drivers/lcm/types/*.lcm | wc -l)
+grep -q "Found $n LCM types" "$dir/spy.out" || fail "lcm-spy did not find our $n types: $(cat "$dir/spy.out")"
 if [ -x /usr/bin/lcm-spy ]; then
   set +e
   JAVA_TOOL_OPTIONS=-Djava.awt.headless=true timeout 20 /usr/bin/lcm-spy --lcm-url=memq:// > "$dir/debian.out" 2>&1
   set -e
-  grep -q "Unrecognized VM option 'Xincgc'" "$dir/debian.out" && echo "(Debian's lcm-spy script: Unrecognized VM option 'Xincgc', as the launcher works around)"
+  if grep -q "Unrecognized option: -Xincgc" "$dir/debian.out"; then
+    echo "(Debian's lcm-spy script here: 'Unrecognized option: -Xincgc', which the launcher works around)"
+  fi
 fi
 echo "lcm types ok: $out"
