@@ -142,6 +142,9 @@ void SimMission::RecordTick(const MissionCommand& cmd) {
   if (host.reloads() > seen_reloads_) recorder_->Event(t, "reload", host.path() + " reloaded", p);
   seen_refused_ = st.commands_refused, seen_cut_ = st.trajectories_cut, seen_reloads_ = host.reloads();
   for (; seen_log_ < host.log().size(); ++seen_log_) recorder_->Event(t, "log", host.log()[seen_log_], p);
+  const std::string op = loop_->OperatorState();
+  if (op != seen_operator_) recorder_->Event(t, "operator", op.empty() ? "resume: the mission flies" : op, p);
+  seen_operator_ = op;
   if (cmd.finished) recorder_->Event(t, "finish", (cmd.success ? "success: " : "failure: ") + cmd.message, p);
   recorder_->OnCommand(cmd, s.truth().yaw, loop_->pipeline().altitude());
   const std::string state = recorder_->SampleDue(t) ? host.StateName() : std::string();

@@ -127,6 +127,7 @@ class SimMission {
   std::unique_ptr<SimRecorder> recorder_;
   int seen_errors_ = 0, seen_refused_ = 0, seen_cut_ = 0, seen_reloads_ = 0;
   std::size_t seen_log_ = 0;
+  std::string seen_operator_;  // the operator override's state at the last tick (events when it changes)
   void RecordTick(const MissionCommand& cmd);
 };
 

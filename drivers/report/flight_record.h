@@ -73,7 +73,7 @@ struct AltitudeSample {
 
 struct Event {
   double t = 0.0;
-  std::string kind;  // passage, collision, error, refused, cut, reload, log, finish
+  std::string kind;  // passage, collision, error, refused, cut, reload, log, finish, operator
   std::string text;
   Eigen::Vector3d where = Eigen::Vector3d::Zero();
 };

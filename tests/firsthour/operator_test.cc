@@ -3,9 +3,11 @@
 // fail-fast option (--max-mission-errors).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 
+#include "drivers/report/report_writer.h"
 #include "programs/sim_mission.h"
 #include "runtime/engine_loop.h"
 #include "runtime/repl_evaluator.h"
@@ -154,6 +156,7 @@ struct Flight {
     o.library_dirs = {std::string(UAVM_SOURCE_DIR) + "/missions"};
     o.params = std::move(params);
     o.time_limit = 120;
+    o.record = true;
     sim = std::make_unique<programs::SimMission>(o);
     std::string error;
     EXPECT_TRUE(sim->Start(&error)) << error;
@@ -185,6 +188,17 @@ return M
   EXPECT_LT(end.z(), 0.6) << end.transpose();
   EXPECT_EQ(s.collisions, 0);
   EXPECT_TRUE(EngineLoop::Landed(f.sim->loop().last_uav()));
+  // The report has the request among its events, and flight.csv the way home.
+  const report::FlightRecord r = f.sim->Record();
+  bool asked = false;
+  for (const report::Event& e : r.events) asked = asked || (e.kind == "operator" && e.text == "home:fly");
+  EXPECT_TRUE(asked);
+  const std::string csv = report::FlightCsv(r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,x,y,z,yaw,estimate_x,estimate_y,estimate_z,reference_x,reference_y,reference_z,command,state,altitude,"
+            "lidar_mode");
+  EXPECT_NE(csv.find(",trajectory,\"(mission has no M.state)\","), std::string::npos);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), r.path.size() + 1);
 }
 
 TEST(OperatorFlight, LandInTheInteractiveMissionAndItsParamsInUse) {
