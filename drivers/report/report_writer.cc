@@ -373,7 +373,7 @@ std::string TimelineSvg(const FlightRecord& r) {
   const std::map<std::string, std::string> colors = {{"error", "#d62728"}, {"collision", "#000000"}, {"refused", "#e377c2"},
                                                      {"fault", "#8c564b"}, {"warning", "#bcbd22"},
                                                      {"cut", "#ff7f0e"},   {"reload", "#17becf"},    {"passage", "#2ca02c"},
-                                                     {"finish", "#1f77b4"}, {"operator", "#7b4173"}};
+                                                     {"finish", "#444444"}, {"operator", "#a55194"}};
   for (const Event& e : r.events) {
     const auto it = colors.find(e.kind);
     if (it == colors.end()) continue;
