@@ -70,13 +70,16 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     COMMENT "lcm-gen + javac: Java message types (uavm_lcm.jar, for lcm-spy)"
     VERBATIM)
   add_custom_target(uavm_lcm_java ALL DEPENDS ${UAVM_LCM_JAR})
-  set(UAVM_LCM_SPY_CLASSPATH "${UAVM_LCM_JAR}:${LCM_JAR}")
+  set(UAVM_LCM_SPY_CLASSPATH "${LCM_JAR}")
   if(JCHART2D_JAR)
     string(APPEND UAVM_LCM_SPY_CLASSPATH ":${JCHART2D_JAR}")
   endif()
   configure_file(${PROJECT_SOURCE_DIR}/scripts/uavm-lcm-spy.in ${CMAKE_BINARY_DIR}/bin/uavm-lcm-spy
                  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ
                                   WORLD_EXECUTE @ONLY)
+  include(GNUInstallDirs)
+  install(FILES ${UAVM_LCM_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavm/java COMPONENT runtime)
+  install(PROGRAMS ${CMAKE_BINARY_DIR}/bin/uavm-lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
   set(UAVM_HAVE_LCM_JAVA ON CACHE INTERNAL "Java types for lcm-spy are built")
 else()
   message(STATUS "lcm-spy types: no JDK or lcm.jar (scripts/setup installs liblcm-java, default-jdk-headless)")
