@@ -410,4 +410,38 @@ if(UAVM_BUILD_TESTS)
   set_tests_properties(campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
   uavm_skippable_test(campaign_report_renders_in_chromium ${CAMPAIGN_CHECK} browser)
   set_tests_properties(campaign_report_renders_in_chromium PROPERTIES TIMEOUT 300)
+# firsthour (issue 16): operator requests in every mission, fail-fast, the REPL's operator
+# globals, the flight's CSV, the report's legend and titles, the docs' missions flown.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_firsthour_tests firsthour/operator_test.cc)
+  target_link_libraries(uavm_firsthour_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_firsthour_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(uavm_firsthour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME firsthour_report_points
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/check_report_firsthour.sh $<TARGET_FILE:uavm>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink>)
+  set_tests_properties(firsthour_report_points PROPERTIES PASS_REGULAR_EXPRESSION "report points ok" TIMEOUT 240)
+  add_test(NAME firsthour_fail_fast
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/fail_fast_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_fail_fast PROPERTIES PASS_REGULAR_EXPRESSION "fail-fast ok" TIMEOUT 120)
+  # lcm-spy and scripts: the Java and Python message types, the launcher (skipped without a JDK).
+  uavm_skippable_test(firsthour_lcm_types ${PROJECT_SOURCE_DIR}/tests/firsthour/check_lcm_types.sh ${CMAKE_BINARY_DIR}
+                      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_lcm_types PROPERTIES TIMEOUT 120)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    # The docs' examples as written: docs/first-mission.md and lua-api.md's first mission
+    # flown, docs/repl.md's walkthrough replayed against `uavm repl`.
+    add_test(NAME firsthour_docs_missions
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} missions)
+    set_tests_properties(firsthour_docs_missions PROPERTIES PASS_REGULAR_EXPRESSION "docs missions ok" TIMEOUT 300)
+    add_test(NAME firsthour_docs_repl
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} repl)
+    set_tests_properties(firsthour_docs_repl PROPERTIES PASS_REGULAR_EXPRESSION "repl walkthrough ok" TIMEOUT 300)
+  else()
+    uavm_missing_tool_test(firsthour_docs_missions "python3 not found")
+    uavm_missing_tool_test(firsthour_docs_repl "python3 not found")
+  endif()
 endif()
