@@ -410,6 +410,8 @@ if(UAVM_BUILD_TESTS)
   set_tests_properties(campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
   uavm_skippable_test(campaign_report_renders_in_chromium ${CAMPAIGN_CHECK} browser)
   set_tests_properties(campaign_report_renders_in_chromium PROPERTIES TIMEOUT 300)
+endif()
+
 # firsthour (issue 16): operator requests in every mission, fail-fast, the REPL's operator
 # globals, the flight's CSV, the report's legend and titles, the docs' missions flown.
 if(UAVM_BUILD_TESTS)
