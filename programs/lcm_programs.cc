@@ -302,7 +302,7 @@ int ReplayLog(const RunOptions& o, Json* json, std::string* error) {
     ++events;
     if (e->channel == lcmio::kWindowEstimates) {
       uavm_lcm::window_estimates_t m{};
-      if (m.decode(e->data, 0, e->datalen) == e->datalen) recorded = m, have_recorded = true;
+      if (lcmio::DecodeRecordedEstimates(e->data, e->datalen, &m)) recorded = m, have_recorded = true;
       continue;
     }
     flight.driver.Push(e->channel, e->data, e->datalen);

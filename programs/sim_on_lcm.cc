@@ -58,7 +58,8 @@ struct Inbox {
   template <typename Msg>
   static std::unique_ptr<Msg> Decode(const lcm::ReceiveBuffer* rbuf) {
     auto m = std::make_unique<Msg>();
-    if (m->decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return nullptr;
+    // Whatever a corrupt message makes lcm-gen's decoder throw is a message dropped.
+    if (!lcmio::DecodeAny(m.get(), rbuf->data, static_cast<int>(rbuf->data_size))) return nullptr;
     return m;
   }
   void OnReference(const lcm::ReceiveBuffer* rbuf, const std::string&) {

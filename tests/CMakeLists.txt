@@ -354,3 +354,10 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# hardening-io (issue 10, causes 5-8): hostile LCM input, commands, worlds.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_lcm_attack_tests lcm/lcm_attack_test.cc)
+  target_link_libraries(uavm_lcm_attack_tests PRIVATE uavm_drivers_lcm uavm_runtime PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_lcm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+endif()

@@ -3,8 +3,11 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "engine/estimation/window_estimator.h"
 #include "uavm_lcm/altitude_t.hpp"
@@ -39,7 +42,7 @@ double MonotonicSeconds() {
 }
 
 LcmDriver::LcmDriver(const LcmDriverConfig& config, lcm::LCM* out) : config_(config), out_(out) {
-  last_input_wall_ = MonotonicSeconds();
+  last_odometry_wall_ = clock_wall_ = MonotonicSeconds();
 }
 
 LcmDriver::~LcmDriver() = default;
@@ -67,9 +70,13 @@ void LcmDriver::OnLive(const lcm::ReceiveBuffer* rbuf, const std::string& channe
 DriverStep LcmDriver::Advance(SensorSink* sink) {
   sink_ = sink;
   DriverStep step;
+  // Live, one call returns within its slice even while messages keep coming (a flood of
+  // junk must not keep the runner from its watchdog or the REPL).
+  const double slice_end = in_ ? MonotonicSeconds() + config_.wait_s : 0.0;
   for (;;) {
     // The ticks the data clock has passed, each at its own time, before the next message.
     if (!odometry_.empty() && next_tick_us_ <= clock_us_) {
+      SkipBacklog();
       step.kind = DriverStep::kTick;
       step.t = Seconds(next_tick_us_);
       next_tick_us_ += kTickUs;
@@ -82,12 +89,76 @@ DriverStep LcmDriver::Advance(SensorSink* sink) {
       continue;
     }
     step.kind = DriverStep::kIdle;
-    if (in_ && in_->handleTimeout(static_cast<int>(config_.wait_s * 1000)) > 0) continue;
-    step.quiet_s = in_ ? MonotonicSeconds() - last_input_wall_ : 0.0;
+    if (in_) {
+      const double left = slice_end - MonotonicSeconds();
+      if (left > 0 && in_->handleTimeout(std::max(1, static_cast<int>(left * 1000))) > 0) continue;
+    }
+    step.quiet_s = in_ ? MonotonicSeconds() - last_odometry_wall_ : 0.0;
     break;
   }
   sink_ = nullptr;
   return step;
+}
+
+ClockWindow LcmDriver::Window() const {
+  ClockWindow w;
+  w.started = clock_started_;
+  if (!clock_started_) return w;
+  double ahead_s = config_.limits.future_s;
+  if (in_) ahead_s += config_.limits.live_rate * std::max(0.0, MonotonicSeconds() - clock_wall_);
+  // Every bound below 2^53 us: no overflow whatever the limits.
+  const double ahead_us = std::min(1e6 * ahead_s, static_cast<double>(kMaxPlausibleUtime));
+  w.latest_us = std::min(kMaxPlausibleUtime, clock_us_ + static_cast<std::int64_t>(ahead_us));
+  w.earliest_us = clock_us_ - static_cast<std::int64_t>(1e6 * std::clamp(config_.limits.past_s, 0.0, 1e9));
+  return w;
+}
+
+bool LcmDriver::Believe(StreamCheck* check, std::int64_t utime, std::int32_t seq, FaultCounts* f) {
+  const StreamCheck::Verdict v = check->Check(utime, seq, Window(), f);
+  if (v == StreamCheck::Verdict::kAccepted) {
+    outside_run_ = 0;
+    return true;
+  }
+  if (v != StreamCheck::Verdict::kOutside) return false;
+  // Stamps that agree with one another but not with the clock: after enough of them in a
+  // row, the clock is what is wrong.
+  const std::int64_t agree_us = static_cast<std::int64_t>(1e6 * config_.limits.future_s);
+  if (outside_run_ > 0 && std::abs(utime - outside_last_us_) <= agree_us) {
+    ++outside_run_;
+    outside_last_us_ = std::max(outside_last_us_, utime);
+  } else {
+    outside_run_ = 1;
+    outside_last_us_ = utime;
+  }
+  if (outside_run_ < std::max(1, config_.limits.rebase_after)) return false;
+  Rebase(outside_last_us_);
+  return false;
+}
+
+void LcmDriver::Rebase(std::int64_t utime) {
+  // The engine's time goes on from where it was: the epoch moves with the clock, so the
+  // next stamps are a few milliseconds after the last tick, not hours.
+  const std::int64_t shift = utime - clock_us_;
+  std::fprintf(stderr, "[LcmDriver]: %d consecutive time stamps %+.3f s from the data clock: the clock follows them\n",
+               outside_run_, 1e-6 * static_cast<double>(shift));
+  first_us_ += shift;
+  next_tick_us_ += shift;
+  clock_us_ = utime;
+  clock_wall_ = MonotonicSeconds();
+  outside_run_ = 0;
+  ++rebases_;
+  odometry_.clear();  // poses on the old clock cannot be matched to stamps on the new one
+  for (StreamCheck* c : {&scan_check_, &odom_check_, &range_check_, &image_check_, &det_check_}) c->Rebase();
+}
+
+void LcmDriver::SkipBacklog() {
+  const std::int64_t backlog_us = clock_us_ - next_tick_us_;
+  const auto max_us = static_cast<std::int64_t>(1e6 * std::clamp(config_.max_backlog_s, 0.0, 3600.0));
+  if (backlog_us <= max_us) return;
+  // Keep the tick grid; go to its last boundary at or before the clock.
+  const std::int64_t skip = (backlog_us / kTickUs) * kTickUs;
+  next_tick_us_ += skip;
+  skipped_ticks_ += skip / kTickUs;
 }
 
 void LcmDriver::Forward(const FaultCounts& faults) {
@@ -112,42 +183,48 @@ void LcmDriver::Process(const std::string& channel, const void* data, int size) 
   auto accept = [&](std::int64_t utime) {
     stamp = utime;
     ++accepted_;
-    if (first_us_ == 0) first_us_ = next_tick_us_ = stamp;
-    if (stamp > clock_us_) clock_us_ = stamp;
-    last_input_wall_ = MonotonicSeconds();
+    if (!clock_started_) {
+      clock_started_ = true;
+      first_us_ = next_tick_us_ = clock_us_ = stamp;
+    }
+    if (stamp > clock_us_) {
+      clock_us_ = stamp;
+      clock_wall_ = MonotonicSeconds();
+    }
   };
   if (channel == kOdometry) {
     auto o = DecodeOdometry(data, size, &f, &seq);
-    if (o && odom_check_.Accept(o->utime, seq, clock_us_, config_.limits, &f)) {
+    if (o && Believe(&odom_check_, o->utime, seq, &f)) {
       accept(o->utime);
+      last_odometry_wall_ = MonotonicSeconds();
       odometry_.push_back(*o);
       while (odometry_.size() > 2 && odometry_.back().utime - odometry_.front().utime > 1000000) odometry_.pop_front();
       sink_->OnOdometry({Seconds(o->utime), o->pose, o->velocity});
     }
   } else if (channel == kLaserScan) {
     auto s = DecodeScan(data, size, config_.limits, &f, &seq);
-    if (s && scan_check_.Accept(s->utime, seq, clock_us_, config_.limits, &f)) {
+    if (s && Believe(&scan_check_, s->utime, seq, &f)) {
       accept(s->utime);
       sink_->OnLidarMode(s->sensitivity);
       if (const OdometryInput* o = OdometryAt(s->utime)) sink_->OnScan(Seconds(s->utime), s->scan, o->pose, s->sensitivity);
     }
   } else if (channel == kRangefinders) {
     auto r = DecodeRangefinders(data, size, &f, &seq);
-    if (r && range_check_.Accept(r->utime, seq, clock_us_, config_.limits, &f)) {
+    if (r && Believe(&range_check_, r->utime, seq, &f)) {
       accept(r->utime);
       const OdometryInput* o = OdometryAt(r->utime);
       sink_->OnRangefinders(Seconds(r->utime), r->lower, r->upper, o ? o->pose.roll : 0.0, o ? o->pose.pitch : 0.0);
     }
   } else if (channel == kDepthImage) {
     auto d = DecodeDepthImage(data, size, config_.limits, &f, &seq);
-    if (d && image_check_.Accept(d->utime, seq, clock_us_, config_.limits, &f)) {
+    if (d && Believe(&image_check_, d->utime, seq, &f)) {
       accept(d->utime);
       if (const OdometryInput* o = OdometryAt(d->utime))
         sink_->OnDepthFrame(Seconds(d->utime), d->image, d->intrinsics, CameraPose::FromUav(o->pose, d->camera_offset));
     }
   } else if (channel == kDepthDetections) {
     auto d = DecodeDepthDetections(data, size, config_.limits, &f, &seq);
-    if (d && det_check_.Accept(d->utime, seq, clock_us_, config_.limits, &f)) {
+    if (d && Believe(&det_check_, d->utime, seq, &f)) {
       accept(d->utime);
       sink_->OnDepthDetections(Seconds(d->utime), d->detections);
     }

@@ -10,6 +10,15 @@
 // (or just before) its time stamp. Outputs: the trajectory reference (a hover is one
 // point at the latest odometry), the sensor modes when they change, the estimates, the
 // best one, the altitude, log lines, and the mission status when the runner says it is due.
+//
+// The data clock believes a time stamp only inside a window around it (InputLimits:
+// future_s ahead, widened live by the wall time since it last moved; past_s behind), so a
+// single absurd stamp (INT64_MAX, -2^62, `1` first) is a counted fault, never a jump of
+// the clock; a run of consistent stamps outside the window moves the clock to them
+// (Rebase) without a jump of the engine's time. However far the clock moves, at most
+// max_backlog of ticks is replayed. A live Advance returns within its slice however much
+// traffic arrives, with `quiet_s` the wall time since the last accepted odometry: junk,
+// duplicates and other channels do not hide odometry silence from the runner's failsafe.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +39,9 @@ namespace uavm::lcmio {
 struct LcmDriverConfig {
   InputLimits limits;
   double wait_s = 0.02;  // [s] live: how long one Advance waits for a message
+  // [s] the most ticks replayed at once after the data clock moved: older ones are
+  // skipped (counted in skipped_ticks), as a paced clock skips missed deadlines.
+  double max_backlog_s = 1.0;
 };
 
 class LcmDriver : public Driver {
@@ -54,6 +66,10 @@ class LcmDriver : public Driver {
   std::int64_t first_utime() const { return first_us_; }
   // Input messages that passed every check (handed over, or waiting for a pose).
   std::int64_t accepted() const { return accepted_; }
+  // How often the data clock was moved to a run of consistent stamps outside its window,
+  // and the ticks skipped because the clock moved more than max_backlog_s at once.
+  std::int64_t rebases() const { return rebases_; }
+  std::int64_t skipped_ticks() const { return skipped_ticks_; }
 
  private:
   struct Queued {
@@ -63,6 +79,12 @@ class LcmDriver : public Driver {
   void OnLive(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void Process(const std::string& channel, const void* data, int size);
   void Forward(const FaultCounts& faults);
+  // The window the next time stamp must be in (lcm_driver.h header comment).
+  ClockWindow Window() const;
+  // What a stream check said about a decoded message's stamp: true when it may be used.
+  bool Believe(StreamCheck* check, std::int64_t utime, std::int32_t seq, FaultCounts* f);
+  void Rebase(std::int64_t utime);
+  void SkipBacklog();
   const OdometryInput* OdometryAt(std::int64_t utime) const;
   void PublishReference(std::int64_t t_us, const TrajectoryReference& trajectory);
   void PublishHover(std::int64_t t_us);
@@ -76,8 +98,14 @@ class LcmDriver : public Driver {
   std::deque<Queued> queue_;
   StreamCheck scan_check_, odom_check_, range_check_, image_check_, det_check_;
   std::deque<OdometryInput> odometry_;  // the last second, for poses at scan times
+  bool clock_started_ = false;
   std::int64_t clock_us_ = 0, first_us_ = 0, next_tick_us_ = 0;
-  double last_input_wall_ = 0.0;
+  double clock_wall_ = 0.0;          // wall time [s] the data clock last moved
+  double last_odometry_wall_ = 0.0;  // wall time [s] of the last accepted odometry
+  // The current run of stamps outside the window (Rebase after rebase_after of them).
+  int outside_run_ = 0;
+  std::int64_t outside_last_us_ = 0;
+  std::int64_t rebases_ = 0, skipped_ticks_ = 0;
   bool lidar_sensitivity_ = false;  // the mode last asked for (published with the modes)
   std::int32_t trajectory_id_ = 0;
   std::int64_t accepted_ = 0;

@@ -9,47 +9,147 @@
 #include "uavm_lcm/laser_scan_t.hpp"
 #include "uavm_lcm/odometry_t.hpp"
 #include "uavm_lcm/rangefinders_t.hpp"
+#include "uavm_lcm/window_estimates_t.hpp"
 
 namespace uavm::lcmio {
 
-bool StreamCheck::Accept(std::int64_t utime, std::int32_t seq, std::int64_t clock_us, const InputLimits& limits,
-                         FaultCounts* faults) {
+StreamCheck::Verdict StreamCheck::Check(std::int64_t utime, std::int32_t seq, const ClockWindow& window,
+                                        FaultCounts* faults) {
+  // Not a time at all (INT64_MAX, -2^62): refused before it can touch any state.
+  if (utime < 0) {
+    ++(*faults)[InputFault::kOutOfOrder];
+    return Verdict::kRefused;
+  }
+  if (utime >= kMaxPlausibleUtime) {
+    ++(*faults)[InputFault::kFuture];
+    return Verdict::kRefused;
+  }
   // Sequence numbers count up by one: numbers skipped (by every message received, even
   // those refused below) are messages lost on the way. A restarted sender starts again
-  // from a smaller number: no loss counted.
-  if (seen_any_ && seq > max_seq_ + 1) (*faults)[InputFault::kDropped] += seq - max_seq_ - 1;
+  // from a smaller number: no loss counted. (64-bit: a jump across the whole int32 range
+  // cannot overflow.)
+  if (seen_any_ && seq > max_seq_ + std::int64_t{1})
+    (*faults)[InputFault::kDropped] += std::int64_t{seq} - max_seq_ - 1;
   if (!seen_any_ || seq > max_seq_) max_seq_ = seq;
-  if (!seen_any_ || seq < max_seq_ - 1000) max_seq_ = seq;  // restarted
+  if (!seen_any_ || std::int64_t{seq} < std::int64_t{max_seq_} - 1000) max_seq_ = seq;  // restarted
   seen_any_ = true;
   if (seen_) {
     if (seq == last_seq_ && utime == last_utime_) {
       ++(*faults)[InputFault::kDuplicate];
-      return false;
-    }
-    if (utime < last_utime_) {
-      ++(*faults)[InputFault::kOutOfOrder];
-      return false;
+      return Verdict::kRefused;
     }
   }
-  if (clock_us > 0 && utime > clock_us + static_cast<std::int64_t>(limits.future_s * 1e6)) {
+  // Outside the data clock's window before the channel's own order: a run of these may
+  // mean the clock (or this channel's last stamp) was the bogus one.
+  if (window.started && utime > window.latest_us) {
     ++(*faults)[InputFault::kFuture];
-    return false;
+    return Verdict::kOutside;
+  }
+  if (window.started && utime < window.earliest_us) {
+    ++(*faults)[InputFault::kOutOfOrder];
+    return Verdict::kOutside;
+  }
+  if (seen_ && utime < last_utime_) {
+    ++(*faults)[InputFault::kOutOfOrder];
+    return Verdict::kRefused;
   }
   seen_ = true;
   last_utime_ = utime;
   last_seq_ = seq;
-  return true;
+  return Verdict::kAccepted;
 }
 
 namespace {
 
+std::uint32_t BigEndian32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+}
+
+// Where a message's one variable-length array sits on the wire: `header` bytes (type hash
+// and the fixed fields, the count last among them), then `count` elements of `element`
+// bytes. Measured from lcm-gen's own encoder (sizes of the message with 0 and 1 element),
+// so a changed .lcm type cannot make this disagree with the decoder.
+struct ArrayLayout {
+  int header = 0, element = 0;
+};
+
+template <typename Msg, typename SetCount>
+ArrayLayout Measure(SetCount set_count) {
+  Msg m{};
+  set_count(&m, 0);
+  ArrayLayout a;
+  a.header = m.getEncodedSize();
+  set_count(&m, 1);
+  a.element = m.getEncodedSize() - a.header;
+  return a;
+}
+
+// Before anything is allocated: the type hash, the count within [0, max_count] (else
+// bad_size), and the buffer exactly as long as the count says (else malformed).
 template <typename Msg>
-bool Decode(Msg* msg, const void* data, int size, FaultCounts* faults) {
-  if (!data || size <= 0 || msg->decode(data, 0, size) != size) {
+bool PrecheckArray(const void* data, int size, const ArrayLayout& layout, std::int64_t max_count, FaultCounts* faults) {
+  if (!data || size < layout.header) {
+    ++(*faults)[InputFault::kMalformed];
+    return false;
+  }
+  const auto* b = static_cast<const std::uint8_t*>(data);
+  const std::uint64_t hash = (std::uint64_t{BigEndian32(b)} << 32) | BigEndian32(b + 4);
+  if (hash != static_cast<std::uint64_t>(Msg::getHash())) {
+    ++(*faults)[InputFault::kMalformed];
+    return false;
+  }
+  const auto count = static_cast<std::int32_t>(BigEndian32(b + layout.header - 4));
+  if (count < 0 || count > max_count) {
+    ++(*faults)[InputFault::kBadSize];
+    return false;
+  }
+  if (std::int64_t{size} != std::int64_t{layout.header} + std::int64_t{count} * layout.element) {
     ++(*faults)[InputFault::kMalformed];
     return false;
   }
   return true;
+}
+
+const ArrayLayout& ScanLayout() {
+  static const ArrayLayout a = Measure<uavm_lcm::laser_scan_t>([](uavm_lcm::laser_scan_t* m, int n) {
+    m->nranges = n;
+    m->ranges.assign(static_cast<std::size_t>(n), 0.0f);
+  });
+  return a;
+}
+const ArrayLayout& ImageLayout() {
+  static const ArrayLayout a = Measure<uavm_lcm::depth_image_t>([](uavm_lcm::depth_image_t* m, int n) {
+    m->ndepth = n;
+    m->depth.assign(static_cast<std::size_t>(n), 0.0f);
+  });
+  return a;
+}
+const ArrayLayout& DetectionsLayout() {
+  static const ArrayLayout a = Measure<uavm_lcm::depth_detections_t>([](uavm_lcm::depth_detections_t* m, int n) {
+    m->ndetections = n;
+    m->detections.assign(static_cast<std::size_t>(n), uavm_lcm::depth_detection_t{});
+  });
+  return a;
+}
+const ArrayLayout& EstimatesLayout() {
+  static const ArrayLayout a = Measure<uavm_lcm::window_estimates_t>([](uavm_lcm::window_estimates_t* m, int n) {
+    m->nestimates = n;
+    m->estimates.assign(static_cast<std::size_t>(n), uavm_lcm::window_estimate_t{});
+  });
+  return a;
+}
+
+// lcm-gen's decode, with whatever it throws (bad_alloc, length_error) a malformed message.
+template <typename Msg>
+bool Decode(Msg* msg, const void* data, int size, FaultCounts* faults) {
+  bool ok = false;
+  try {
+    ok = data && size > 0 && msg->decode(data, 0, size) == size;
+  } catch (...) {
+    ok = false;
+  }
+  if (!ok) ++(*faults)[InputFault::kMalformed];
+  return ok;
 }
 
 bool Finite(std::initializer_list<double> values) {
@@ -67,6 +167,7 @@ bool PoseFinite(const uavm_lcm::pose_t& p) {
 std::optional<ScanInput> DecodeScan(const void* data, int size, const InputLimits& limits, FaultCounts* faults,
                                     std::int32_t* seq) {
   uavm_lcm::laser_scan_t m;
+  if (!PrecheckArray<uavm_lcm::laser_scan_t>(data, size, ScanLayout(), limits.max_beams, faults)) return std::nullopt;
   if (!Decode(&m, data, size, faults)) return std::nullopt;
   if (m.nranges < 1 || m.nranges > limits.max_beams || static_cast<int>(m.ranges.size()) != m.nranges) {
     ++(*faults)[InputFault::kBadSize];
@@ -124,6 +225,7 @@ std::optional<RangefinderInput> DecodeRangefinders(const void* data, int size, F
 std::optional<DepthImageInput> DecodeDepthImage(const void* data, int size, const InputLimits& limits,
                                                 FaultCounts* faults, std::int32_t* seq) {
   uavm_lcm::depth_image_t m;
+  if (!PrecheckArray<uavm_lcm::depth_image_t>(data, size, ImageLayout(), limits.max_pixels, faults)) return std::nullopt;
   if (!Decode(&m, data, size, faults)) return std::nullopt;
   if (m.width < 1 || m.height < 1 || m.ndepth != static_cast<int>(m.width) * m.height || m.ndepth > limits.max_pixels ||
       static_cast<int>(m.depth.size()) != m.ndepth) {
@@ -151,6 +253,8 @@ std::optional<DepthImageInput> DecodeDepthImage(const void* data, int size, cons
 std::optional<DepthDetectionsInput> DecodeDepthDetections(const void* data, int size, const InputLimits& limits,
                                                           FaultCounts* faults, std::int32_t* seq) {
   uavm_lcm::depth_detections_t m;
+  if (!PrecheckArray<uavm_lcm::depth_detections_t>(data, size, DetectionsLayout(), limits.max_detections, faults))
+    return std::nullopt;
   if (!Decode(&m, data, size, faults)) return std::nullopt;
   if (m.ndetections < 0 || m.ndetections > limits.max_detections ||
       static_cast<int>(m.detections.size()) != m.ndetections) {
@@ -177,6 +281,13 @@ std::optional<DepthDetectionsInput> DecodeDepthDetections(const void* data, int 
   }
   *seq = m.seq;
   return out;
+}
+
+bool DecodeRecordedEstimates(const void* data, int size, uavm_lcm::window_estimates_t* out) {
+  FaultCounts ignored;
+  constexpr std::int64_t kMaxEstimates = 4096;
+  return PrecheckArray<uavm_lcm::window_estimates_t>(data, size, EstimatesLayout(), kMaxEstimates, &ignored) &&
+         Decode(out, data, size, &ignored);
 }
 
 }  // namespace uavm::lcmio

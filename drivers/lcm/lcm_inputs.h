@@ -19,6 +19,10 @@
 #include "engine/perception/laser_scan.h"
 #include "engine/perception/window_detections.h"
 
+namespace uavm_lcm {
+class window_estimates_t;
+}
+
 namespace uavm::lcmio {
 
 // The input channels and what goes on them (docs/lcm.md).
@@ -38,18 +42,45 @@ inline constexpr const char* kLog = "UAVM_LOG";                       // log_lin
 
 struct InputLimits {
   double future_s = 1.0;            // [s] ahead of the data clock that is still believed
+  double past_s = 1.0;              // [s] behind the data clock that is still believed
+  // Live: the data clock may run this many times faster than the wall clock (a simulator
+  // sped up); the window for the next time stamp widens with the wall time since the
+  // clock last moved, so a link that was silent for a while is believed again.
+  double live_rate = 100.0;
+  // This many consecutive time stamps outside the window that agree with one another
+  // (each within future_s of the last), with nothing accepted in between, mean the data
+  // clock itself was wrong (a bogus first stamp, a sender restarted on another clock):
+  // the clock is moved to them, the engine's time going on without a jump.
+  int rebase_after = 25;
   int max_beams = 16384;
   int max_pixels = 1280 * 720;
   int max_detections = 64;
 };
 
-// Checks one channel's stream: order, duplicates and gaps by sequence number.
+// Time stamps [us] that can be a time at all: not negative, and below 2^53 (the year
+// 2255 on the Unix epoch; doubles of seconds stay exact to the microsecond below it).
+inline constexpr std::int64_t kMaxPlausibleUtime = std::int64_t{1} << 53;
+
+// Where a time stamp must lie to be believed: [earliest_us, latest_us]; before the data
+// clock has started, anywhere plausible.
+struct ClockWindow {
+  bool started = false;
+  std::int64_t earliest_us = 0, latest_us = kMaxPlausibleUtime;
+};
+
+// Checks one channel's stream: order, duplicates and gaps by sequence number, and the
+// time stamp against the data clock's window.
 class StreamCheck {
  public:
-  // False (and counts why) when the message must be dropped. `clock_us` is the engine's
-  // data clock (the newest accepted time stamp on any channel; 0 before the first).
-  bool Accept(std::int64_t utime, std::int32_t seq, std::int64_t clock_us, const InputLimits& limits,
-              FaultCounts* faults);
+  enum class Verdict {
+    kAccepted,
+    kRefused,   // duplicate, out of order on its channel, or not a time at all
+    kOutside,   // a time, but outside the data clock's window (counted as future or out of order)
+  };
+  // Counts why when the message must be dropped.
+  Verdict Check(std::int64_t utime, std::int32_t seq, const ClockWindow& window, FaultCounts* faults);
+  // The data clock was moved: the order on this channel starts again.
+  void Rebase() { seen_ = false; }
   std::int64_t last_utime() const { return last_utime_; }
   bool seen() const { return seen_; }
 
@@ -87,7 +118,11 @@ struct DepthDetectionsInput {
 };
 
 // Decoders with checks: nullopt when the message is dropped (the fault counted). The
-// sequence and time checks are the caller's (StreamCheck), after decoding.
+// sequence and time checks are the caller's (StreamCheck), after decoding. Array counts
+// are checked against the buffer's length before lcm-gen's decoder sees it (it allocates
+// from the count first), and whatever the decoder throws is caught: a corrupt message is
+// `malformed` (a wrong length or type hash) or `bad_size` (a count out of range), never an
+// abort.
 std::optional<ScanInput> DecodeScan(const void* data, int size, const InputLimits& limits, FaultCounts* faults,
                                     std::int32_t* seq);
 std::optional<OdometryInput> DecodeOdometry(const void* data, int size, FaultCounts* faults, std::int32_t* seq);
@@ -96,5 +131,20 @@ std::optional<DepthImageInput> DecodeDepthImage(const void* data, int size, cons
                                                 FaultCounts* faults, std::int32_t* seq);
 std::optional<DepthDetectionsInput> DecodeDepthDetections(const void* data, int size, const InputLimits& limits,
                                                           FaultCounts* faults, std::int32_t* seq);
+
+// The estimates recorded in a log (uavm replay compares them): checked as the inputs are.
+bool DecodeRecordedEstimates(const void* data, int size, uavm_lcm::window_estimates_t* out);
+
+// Any other lcm-gen type (the replay's recorded estimates): the type hash, and every
+// exception from the decoder caught. False when `msg` must not be used.
+template <typename Msg>
+bool DecodeAny(Msg* msg, const void* data, int size) noexcept {
+  if (!data || size < 8) return false;
+  try {
+    return msg->decode(data, 0, size) == size;
+  } catch (...) {
+    return false;
+  }
+}
 
 }  // namespace uavm::lcmio
