@@ -411,9 +411,17 @@ const ParamStruct<CommandLimits>& Description<CommandLimits>() {
                 {"", "Geofence: every point must be at or above these {x, y, z}.",
                  "The world's bounds in the simulator; on a real UAV, from the configuration."}),
           Reals("fence_max", &P::fence_max, "m", AnyFinite(), {"", "Geofence: every point must be at or below these {x, y, z}.", ""}),
+          Real("dt_min", &P::dt_min, "s", Closed(0.001, 10),
+               {"", "Smallest sampling step of a trajectory: a smaller dt is refused (the tracker divides by it).", ""}),
+          Real("dt_max", &P::dt_max, "s", Closed(0.001, 60), {"", "Largest sampling step of a trajectory.", ""}),
+          Real("ground_clearance", &P::ground_clearance, "m", Closed(0, 10),
+               {"", "Every point at least this far above the ground the altitude filter and the lower rangefinder know.",
+                "Refused below it; nothing is checked before the first rangefinder reading."}),
+          Real("ceiling_clearance", &P::ceiling_clearance, "m", Closed(0, 10),
+               {"", "Inside, every point at least this far below the ceiling the upper rangefinder sees.", ""}),
       },
-      {{"fence_min <= fence_max",
-        [](const P& p) { return (p.fence_min.array() <= p.fence_max.array()).all(); }}}};
+      {{"fence_min <= fence_max", [](const P& p) { return (p.fence_min.array() <= p.fence_max.array()).all(); }},
+       {"dt_min <= dt_max", [](const P& p) { return p.dt_min <= p.dt_max; }}}};
   return d;
 }
 

@@ -64,9 +64,8 @@ class EngineLoop {
   void OnScan(const LaserScan& scan, const Pose& pose, bool sensitivity = false);
   void OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera);
   // Rangefinder readings into the altitude filter; returns its output.
-  double OnRangefinders(double lower, double upper, double roll, double pitch) {
-    return pipeline_.OnRangefinders(lower, upper, roll, pitch);
-  }
+  // The command check's ground and ceiling move with them (CommandSurroundings).
+  double OnRangefinders(double lower, double upper, double roll, double pitch);
 
   // One tick; the command to send (hover when the mission's command was refused).
   const MissionCommand& Tick(const TickInput& uav);
@@ -88,10 +87,17 @@ class EngineLoop {
 
  private:
   void Check(const Eigen::Vector3d& uav_position, double t);
+  // Cuts with the bumpers: the latest scan, and the latest sensitivity-mode scan while it is
+  // recent (the stability mode cannot see black covers). The first violation, or -1.
+  BumperResult CutWithBumpers(const Eigen::Vector3d& uav_position);
   EngineLoopConfig config_;
   EnginePipeline pipeline_;
   std::unique_ptr<lua::MissionHost> host_;
   Bumper bumper_;
+  Bumper sensitivity_bumper_;            // the latest scan that sees black
+  std::uint64_t sensitivity_scan_ = 0;   // its number (scans_), 0 before the first
+  CommandSurroundings around_;           // ground and ceiling as the rangefinders last saw them
+  bool have_uav_ = false;                // a pose is known (Start or a tick)
   MissionCommand command_;
   EngineLoopStats stats_;
   TickInput last_uav_;

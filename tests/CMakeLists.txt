@@ -359,5 +359,22 @@ endif()
 if(UAVM_BUILD_TESTS)
   add_executable(uavm_lcm_attack_tests lcm/lcm_attack_test.cc)
   target_link_libraries(uavm_lcm_attack_tests PRIVATE uavm_drivers_lcm uavm_runtime PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_lcm_attack_tests PRIVATE UAVM_BINARY="$<TARGET_FILE:uavm>")
+  add_dependencies(uavm_lcm_attack_tests uavm)
   gtest_discover_tests(uavm_lcm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  add_executable(uavm_command_attack_tests engine/command_attack_test.cc)
+  target_link_libraries(uavm_command_attack_tests PRIVATE uavm_runtime uavm_drivers_synthetic PkgConfig::LUA
+                        GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_command_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  add_executable(uavm_world_attack_tests sim/world_attack_test.cc)
+  target_link_libraries(uavm_world_attack_tests PRIVATE uavm_drivers_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_world_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  uavm_mission_test(attack_tiny_dt_and_reference_into_the_floor
+    ARGS ${MISSIONS}/attack_tiny_dt_and_ground.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0)
+  set_tests_properties(mission_attack_tiny_dt_and_reference_into_the_floor PROPERTIES TIMEOUT 120)
+  uavm_mission_test(attack_absurd_world_size_is_refused
+    ARGS ${MISSIONS}/attack_tiny_dt_and_ground.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/absurd_wall_size.lua --quiet
+    CHECKS -DEXPECT_EXIT=2 "-DEXPECT_STDERR=absurd_wall_size.lua: walls.1..size.1.: expected a number in .0, 1000. m, got 1e.09")
+  set_tests_properties(mission_attack_absurd_world_size_is_refused PROPERTIES TIMEOUT 60)
 endif()

@@ -8,6 +8,27 @@
 
 namespace uavm::sim {
 
+namespace {
+
+// The roof grid's bounds: cells and (cell, box) entries. Worlds of any extent get a grid
+// of at most a few megabytes; the cell grows from 2 m until both fit.
+constexpr double kMaxRoofCells = 1 << 18;
+constexpr double kMaxRoofEntries = 1 << 22;
+
+double RoofCell(const std::vector<std::array<double, 4>>& boxes2d, double x_extent, double y_extent) {
+  double cell = 2.0;
+  for (int k = 0; k < 200; ++k, cell *= 2.0) {
+    const double cells = (std::ceil(x_extent / cell) + 1) * (std::ceil(y_extent / cell) + 1);
+    if (!(cells <= kMaxRoofCells)) continue;
+    double entries = 0;
+    for (const auto& a : boxes2d) entries += (std::ceil((a[1] - a[0]) / cell) + 1) * (std::ceil((a[3] - a[2]) / cell) + 1);
+    if (entries <= kMaxRoofEntries) return cell;
+  }
+  return cell;
+}
+
+}  // namespace
+
 Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
   bvh_.Build(compiled_.solids);
   for (const SmokeVolume& v : compiled_.smoke)
@@ -34,6 +55,7 @@ Scene::Scene(const World& world) : world_(world), compiled_(Compile(world)) {
     }
     roof_.x0 = x_lo;
     roof_.y0 = y_lo;
+    roof_.cell = RoofCell(boxes2d, x_hi - x_lo, y_hi - y_lo);
     roof_.nx = std::max(1, static_cast<int>(std::ceil((x_hi - x_lo) / roof_.cell)));
     roof_.ny = std::max(1, static_cast<int>(std::ceil((y_hi - y_lo) / roof_.cell)));
     roof_.boxes.assign(static_cast<std::size_t>(roof_.nx) * roof_.ny, {});

@@ -16,7 +16,14 @@ void UavModel::Reset(const Eigen::Vector3d& position, double yaw) {
 }
 
 void UavModel::SetReference(const TrajectoryReference& ref, double t) {
-  if (ref.empty()) return;
+  // A reference the engine would have refused (the engine checks; this is the tracker's
+  // own guard, as a real tracker has): the previous one stays.
+  if (ref.empty() || ref.size > TrajectoryReference::kMaxPoints || !std::isfinite(t)) return;
+  if (!std::isfinite(ref.dt) || ref.dt < kMinReferenceDt || ref.dt > kMaxReferenceDt) return;
+  for (int i = 0; i < ref.size; ++i) {
+    const TrajectoryPoint& q = ref.points[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.heading)) return;
+  }
   ref_ = ref;
   ref_time_ = t;
 }
@@ -29,17 +36,19 @@ void UavModel::Hold(const Eigen::Vector3d& position, double yaw) {
 
 void UavModel::Desired(double t, Eigen::Vector3d* p, Eigen::Vector3d* v, double* heading) const {
   const double s = std::max(0.0, (t - ref_time_) / ref_.dt);
-  const int i = static_cast<int>(std::floor(s));
   auto at = [&](int k) {
     const TrajectoryPoint& q = ref_.points[std::clamp(k, 0, ref_.size - 1)];
     return Eigen::Vector3d(q.x, q.y, q.z);
   };
-  if (i + 1 >= ref_.size) {
+  // Past the last point (or no number at all): hold it. Compared as a double, so the
+  // index below is never a double out of int's range.
+  if (!(s < static_cast<double>(ref_.size - 1))) {
     *p = at(ref_.size - 1);
     v->setZero();
     *heading = ref_.back().heading;
     return;
   }
+  const int i = static_cast<int>(std::floor(s));
   const double f = s - i;
   const Eigen::Vector3d a = at(i), b = at(i + 1);
   *p = a + f * (b - a);
@@ -50,6 +59,11 @@ void UavModel::Desired(double t, Eigen::Vector3d* p, Eigen::Vector3d* v, double*
 
 void UavModel::Step(double t, double dt, const Eigen::Vector3d& estimate, double yaw_estimate,
                     const Eigen::Vector3d& disturbance) {
+  // A step of no time, of no number or of more than a second is not physics.
+  if (!(dt > 0.0) || !std::isfinite(t) || !estimate.allFinite() || !std::isfinite(yaw_estimate) ||
+      !disturbance.allFinite())
+    return;
+  dt = std::min(dt, kMaxStep);
   Eigen::Vector3d p_des, v_des;
   double heading = 0.0;
   Desired(t, &p_des, &v_des, &heading);

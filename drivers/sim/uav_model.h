@@ -33,6 +33,11 @@ struct UavState {
 
 class UavModel {
  public:
+  // References with a sampling step outside these are ignored (the previous one is kept).
+  static constexpr double kMinReferenceDt = 1e-3;  // [s]
+  static constexpr double kMaxReferenceDt = 60.0;  // [s]
+  static constexpr double kMaxStep = 1.0;          // [s] longer Steps are cut to this
+
   explicit UavModel(const UavLimits& limits = {}) : limits_(limits) {}
 
   void Reset(const Eigen::Vector3d& position, double yaw);
@@ -41,7 +46,7 @@ class UavModel {
   // Hold the given position and heading.
   void Hold(const Eigen::Vector3d& position, double yaw);
 
-  // Advances by dt. `estimate` is where the UAV believes it is (the truth plus
+  // Advances by dt (nothing when dt is not > 0 or an input not finite). `estimate` is where the UAV believes it is (the truth plus
   // localisation error); `disturbance` an external acceleration (wind) [m/s^2].
   void Step(double t, double dt, const Eigen::Vector3d& estimate, double yaw_estimate,
             const Eigen::Vector3d& disturbance);

@@ -4,6 +4,7 @@
 #include <lua5.4/lua.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -16,6 +17,14 @@ namespace uavm::sim {
 namespace {
 
 constexpr int kInstructionBudget = 50'000'000;  // a world file that runs longer is stuck
+
+// Every read of the world's tables is raw: a table with a raising or endless __index,
+// __len or __pairs runs nothing here (the file ran under its budget; its tables are data).
+void RawField(lua_State* L, int idx, const char* key) {
+  idx = lua_absindex(L, idx);
+  lua_pushstring(L, key);
+  lua_rawget(L, idx);
+}
 
 std::string Describe(lua_State* L, int idx) {
   switch (lua_type(L, idx)) {
@@ -43,7 +52,7 @@ class Reader {
 
   bool Has(const char* key) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     const bool has = !lua_isnil(L_, -1);
     lua_pop(L_, 1);
     return has;
@@ -52,7 +61,7 @@ class Reader {
   double Number(const char* key, std::optional<double> def, const char* constraint = nullptr,
                 const std::function<bool(double)>& ok = nullptr) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, std::string("missing (a number") + (constraint ? std::string(" ") + constraint : "") + ")");
@@ -75,7 +84,7 @@ class Reader {
 
   bool Bool(const char* key, bool def) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return def;
@@ -92,7 +101,7 @@ class Reader {
 
   std::string String(const char* key, std::optional<std::string> def, const std::vector<std::string>& allowed = {}) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, "missing (a string)");
@@ -133,20 +142,20 @@ class Reader {
                                   const char* constraint, const std::function<bool(double)>& ok) {
     const std::string what = N == 3 ? "a list of three numbers {x, y, z}" : "a list of two numbers {x, y}";
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, "missing (" + what + ")");
       return *def;
     }
-    if (!lua_istable(L_, -1) || luaL_len(L_, -1) != N) {
+    if (!lua_istable(L_, -1) || lua_rawlen(L_, -1) != static_cast<lua_Unsigned>(N)) {
       const std::string got = Describe(L_, -1);
       lua_pop(L_, 1);
       Fail(key, "expected " + what + ", got " + got);
     }
     Eigen::Matrix<double, N, 1> v;
     for (int i = 1; i <= N; ++i) {
-      lua_geti(L_, -1, i);
+      lua_rawgeti(L_, -1, i);
       if (lua_type(L_, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L_, -1)) ||
           (ok && !ok(lua_tonumber(L_, -1)))) {
         const std::string got = Describe(L_, -1);
@@ -175,7 +184,7 @@ class Reader {
   template <typename F>
   bool Table(const char* key, F&& read) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return false;
@@ -194,9 +203,9 @@ class Reader {
 
   // A list of tables: read(element_reader, index starting at 1).
   template <typename F>
-  void List(const char* key, F&& read) {
+  void List(const char* key, F&& read, int max_count = 1000) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(L_, idx_, key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return;
@@ -206,7 +215,12 @@ class Reader {
       lua_pop(L_, 1);
       Fail(key, "expected a list of tables, got " + got);
     }
-    const lua_Integer n = luaL_len(L_, -1);
+    // Raw length: a world's table runs no metamethod here.
+    const auto n = static_cast<lua_Integer>(lua_rawlen(L_, -1));
+    if (n > max_count) {
+      lua_pop(L_, 1);
+      Fail(key, std::to_string(n) + " entries is more than " + std::to_string(max_count));
+    }
     // Keys other than 1..n mean a mistake like walls = { w1 = {...} }.
     lua_pushnil(L_);
     while (lua_next(L_, -2)) {
@@ -218,7 +232,7 @@ class Reader {
       }
     }
     for (lua_Integer i = 1; i <= n; ++i) {
-      lua_geti(L_, -1, i);
+      lua_rawgeti(L_, -1, i);
       const std::string where = std::string(key) + "[" + std::to_string(i) + "]";
       if (!lua_istable(L_, -1)) {
         const std::string got = Describe(L_, -1);
@@ -255,8 +269,26 @@ class Reader {
   std::set<std::string> used_;
 };
 
+// Ranges of everything a world gives (a world that passes them cannot make the simulator
+// exhaust memory or lose precision: docs/fuzzing.md).
+constexpr double kMaxCoordinate = 1e4;  // [m] positions, offsets, bounds
+constexpr double kMaxSize = 1000.0;     // [m] box sizes, opening widths and heights
+constexpr double kMaxYaw = 100.0;       // [rad]
+constexpr double kMaxDensity = 1000.0;  // [1/m] smoke
+constexpr int kMaxBoxes = 20000;        // walls, floors, ceilings, obstacles (each list)
+constexpr int kMaxOpenings = 1000;      // per wall
+constexpr int kMaxSmoke = 1000;
+constexpr int kMaxApriori = 100;
+constexpr std::size_t kMemoryCap = std::size_t{256} << 20;  // [bytes] the world file's Lua heap
+
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
+const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxCoordinate; };
+const auto kSize = [](double v) { return v > 0.0 && v <= kMaxSize; };
+const auto kYaw = [](double v) { return std::abs(v) <= kMaxYaw; };
+constexpr const char* kCoordinateText = "in [-10000, 10000] m";
+constexpr const char* kSizeText = "in (0, 1000] m";
+constexpr const char* kYawText = "in [-100, 100] rad";
 
 Surface ReadSurface(Reader& r) {
   const std::string s = r.String("surface", std::string("white"), {"white", "dark", "black"});
@@ -265,9 +297,9 @@ Surface ReadSurface(Reader& r) {
 
 Box ReadBox(Reader& r, bool with_surface = true) {
   Box b;
-  b.center = r.Vec3("center");
-  b.size = r.Vec3("size", std::nullopt, "> 0", kPositive);
-  b.yaw = r.Number("yaw", 0.0);
+  b.center = r.Vec3("center", std::nullopt, kCoordinateText, kCoordinate);
+  b.size = r.Vec3("size", std::nullopt, kSizeText, kSize);
+  b.yaw = r.Number("yaw", 0.0, kYawText, kYaw);
   if (with_surface) {
     b.surface = ReadSurface(r);
     b.sunlit = r.Bool("sunlit", false);
@@ -281,60 +313,64 @@ World ReadWorld(lua_State* L, const std::string& file) {
   Reader root(L, -1, "", file);
   w.name = root.String("name", std::string("unnamed"));
   w.sun = root.Bool("sun", false);
+  int openings = 0;  // over all walls: each one splits its wall into more solids
   root.List("walls", [&](Reader& r, int i) {
     Wall wall;
     wall.box = ReadBox(r);
     r.List("openings", [&](Reader& o, int k) {
       Opening op;
       op.name = o.String("name", "walls[" + std::to_string(i) + "].openings[" + std::to_string(k) + "]");
-      op.offset = o.Number("offset", 0.0);
-      op.z = o.Number("z", std::nullopt);
-      op.width = o.Number("width", std::nullopt, "> 0", kPositive);
-      op.height = o.Number("height", std::nullopt, "> 0", kPositive);
+      op.offset = o.Number("offset", 0.0, kCoordinateText, kCoordinate);
+      op.z = o.Number("z", std::nullopt, kCoordinateText, kCoordinate);
+      op.width = o.Number("width", std::nullopt, kSizeText, kSize);
+      op.height = o.Number("height", std::nullopt, kSizeText, kSize);
       const std::string st = o.String("state", std::string("open"), {"open", "closed", "covered"});
       op.state = st == "open" ? OpeningState::kOpen : st == "closed" ? OpeningState::kClosed : OpeningState::kCovered;
+      if (++openings > kMaxBoxes)
+        o.Fail("name", "more than " + std::to_string(kMaxBoxes) + " openings in the world");
       wall.openings.push_back(op);
-    });
+    }, kMaxOpenings);
     w.walls.push_back(wall);
-  });
-  root.List("floors", [&](Reader& r, int) { w.floors.push_back(ReadBox(r)); });
-  root.List("ceilings", [&](Reader& r, int) { w.ceilings.push_back(ReadBox(r)); });
-  root.List("obstacles", [&](Reader& r, int) { w.obstacles.push_back(ReadBox(r)); });
+  }, kMaxBoxes);
+  root.List("floors", [&](Reader& r, int) { w.floors.push_back(ReadBox(r)); }, kMaxBoxes);
+  root.List("ceilings", [&](Reader& r, int) { w.ceilings.push_back(ReadBox(r)); }, kMaxBoxes);
+  root.List("obstacles", [&](Reader& r, int) { w.obstacles.push_back(ReadBox(r)); }, kMaxBoxes);
   root.List("smoke", [&](Reader& r, int) {
     SmokeVolume s;
     s.box = ReadBox(r, false);
-    s.density = r.Number("density", std::nullopt, ">= 0 (extinction per metre)", kNonNegative);
+    s.density = r.Number("density", std::nullopt, "in [0, 1000] (extinction per metre)",
+                         [](double v) { return v >= 0 && v <= kMaxDensity; });
     w.smoke.push_back(s);
-  });
+  }, kMaxSmoke);
   // ground = false removes the ground plane; a table sets its altitude and surface.
   if (root.Has("ground")) {
-    lua_getfield(L, -1, "ground");
+    RawField(L, -1, "ground");
     const bool is_false = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
     lua_pop(L, 1);
     if (is_false) {
       w.ground = false;
     } else {
       root.Table("ground", [&](Reader& g) {
-        w.ground_z = g.Number("z", 0.0);
+        w.ground_z = g.Number("z", 0.0, kCoordinateText, kCoordinate);
         w.ground_surface = ReadSurface(g);
       });
     }
   }
   if (!root.Table("start", [&](Reader& s) {
-        w.start.position = s.Vec3("position");
-        w.start.yaw = s.Number("yaw", 0.0);
+        w.start.position = s.Vec3("position", std::nullopt, kCoordinateText, kCoordinate);
+        w.start.yaw = s.Number("yaw", 0.0, kYawText, kYaw);
       }))
     root.Fail("start", "missing (a table {position = {x, y, z}, yaw = ...})");
   root.List("apriori_windows", [&](Reader& r, int) {
     AprioriWindow a;
-    a.width = r.Number("width", std::nullopt, "> 0", kPositive);
-    a.height = r.Number("height", std::nullopt, "> 0", kPositive);
-    a.altitude = r.Number("altitude", std::nullopt);
+    a.width = r.Number("width", std::nullopt, "in (0, 50] m", [](double v) { return v > 0 && v <= 50; });
+    a.height = r.Number("height", std::nullopt, "in (0, 50] m", [](double v) { return v > 0 && v <= 50; });
+    a.altitude = r.Number("altitude", std::nullopt, "in [-1000, 1000] m", [](double v) { return std::abs(v) <= 1000; });
     w.apriori.push_back(a);
-  });
+  }, kMaxApriori);
   root.Table("bounds", [&](Reader& b) {
-    w.bounds_min = b.Vec3("min");
-    w.bounds_max = b.Vec3("max");
+    w.bounds_min = b.Vec3("min", std::nullopt, kCoordinateText, kCoordinate);
+    w.bounds_max = b.Vec3("max", std::nullopt, kCoordinateText, kCoordinate);
   });
   // Conditions a user would test (simulator.h's WindConfig and LocalisationConfig take
   // them); absent keys keep the defaults of WindSpec and LocalisationSpec.
@@ -374,8 +410,29 @@ int Traceback(lua_State* L) {
   return 1;
 }
 
+// The world file's heap, capped: a file that builds a huge table fails with Lua's own
+// "not enough memory", caught by the protected call like any other error.
+struct CappedHeap {
+  std::size_t used = 0, limit = kMemoryCap;
+};
+
+void* CappedAlloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) {
+  auto* heap = static_cast<CappedHeap*>(ud);
+  const std::size_t old = ptr ? osize : 0;
+  if (nsize == 0) {
+    heap->used -= old;
+    std::free(ptr);
+    return nullptr;
+  }
+  if (nsize > old && heap->used - old + nsize > heap->limit) return nullptr;
+  void* p = std::realloc(ptr, nsize);
+  if (p) heap->used = heap->used - old + nsize;
+  return p;
+}
+
 World Load(const std::string& source, bool is_file, const std::string& name) {
-  std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
+  CappedHeap heap;
+  std::unique_ptr<lua_State, void (*)(lua_State*)> state(lua_newstate(CappedAlloc, &heap), lua_close);
   lua_State* L = state.get();
   if (!L) throw WorldError(name + ": cannot create a Lua state");
   for (const auto& lib : std::vector<std::pair<const char*, lua_CFunction>>{
@@ -400,6 +457,7 @@ World Load(const std::string& source, bool is_file, const std::string& name) {
   lua_insert(L, -2);
   if (lua_pcall(L, 0, 1, -2) != LUA_OK) throw WorldError(lua_tostring(L, -1) ? lua_tostring(L, -1) : name + ": error");
   lua_sethook(L, nullptr, 0, 0);
+  heap.limit = heap.used + (std::size_t{64} << 20);  // room for reading what it returned
   if (!lua_istable(L, -1)) throw WorldError(name + ": the world file must return a table, it returned " + Describe(L, -1));
   return ReadWorld(L, name);
 }

@@ -1,11 +1,21 @@
 // command_check.h — The engine's check of a trajectory before any driver sends it.
 //
-// Every point finite, inside the geofence, no step faster than the speed limit, and the
-// first point near the UAV. A trajectory that fails becomes a hover in the same tick; the
-// reason is kept for the mission status and the report.
+// Every point finite, inside the geofence, no step faster than the speed limit, the first
+// point near the UAV, the sampling step `dt` finite and within [dt_min, dt_max] (a tracker
+// that divides by dt must never see 1e-300), and, where the engine knows them, every point
+// above the ground and below the ceiling (CommandSurroundings). A trajectory that fails
+// becomes a hover in the same tick; the reason is kept for the mission status and the
+// report.
+//
+// Not checked here (yet): a trajectory into an opening known to be closed. The estimator
+// keeps no "covered" state and the dark-gap verifier counts the gaps it refused but keeps
+// no positions for them, so there is nothing to check against; the bumper fed by the
+// latest sensitivity-mode scan (runtime/engine_loop.cc) is what stops a line into a black
+// cover the stability mode cannot see.
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "engine/planning/trajectory.h"
@@ -17,9 +27,27 @@ struct CommandLimits {
   double max_first_jump = 1.0; // [m] first point from the UAV
   Eigen::Vector3d fence_min = Eigen::Vector3d::Constant(-1e4);
   Eigen::Vector3d fence_max = Eigen::Vector3d::Constant(1e4);
+  double dt_min = 0.01;        // [s] smallest sampling step of a trajectory
+  double dt_max = 10.0;        // [s] largest
+  double ground_clearance = 0.2;   // [m] every point at least this far above the known ground
+  double ceiling_clearance = 0.2;  // [m] and this far below a known ceiling (inside)
+};
+
+// What the engine knows of the space around the UAV now; NaN where it knows nothing.
+struct CommandSurroundings {
+  // [m, world z] the ground: the UAV's height minus the altitude filter's output (which
+  // holds the floor through sills and obstacles).
+  double ground_z = std::numeric_limits<double>::quiet_NaN();
+  // [m, world z] the top of what is right below the UAV (the lower rangefinder), and the
+  // horizontal radius [m] around the UAV it stands for.
+  double below_z = std::numeric_limits<double>::quiet_NaN();
+  double below_radius = 0.3;
+  // [m, world z] the ceiling above the UAV (the upper rangefinder, inside only).
+  double ceiling_z = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Empty when the trajectory may be flown; otherwise why not.
-std::string CheckTrajectory(const TrajectoryReference& ref, const Eigen::Vector3d& uav, const CommandLimits& limits);
+std::string CheckTrajectory(const TrajectoryReference& ref, const Eigen::Vector3d& uav, const CommandLimits& limits,
+                            const CommandSurroundings& around = {});
 
 }  // namespace uavm

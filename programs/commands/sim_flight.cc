@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <optional>
 
 #include "drivers/report/report_writer.h"
@@ -117,6 +118,8 @@ int RunSim(const SimOptions& options, SimResult* result) {
     sim = std::make_unique<SimMission>(o.mission);
   } catch (const sim::WorldError& e) {
     return fail(e.what());
+  } catch (const std::bad_alloc&) {  // the world's bounds should make this unreachable
+    return fail(o.mission.world + ": not enough memory to build the world");
   }
   std::string error;
   if (!sim->Start(&error)) return fail(error);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sys/wait.h>
 #include <thread>
 
 #include "drivers/lcm/lcm_driver.h"
@@ -289,6 +290,56 @@ TEST(LcmAttack, OdometrySilenceGivesTheFailsafeWhateverElseArrives) {
   EXPECT_GT(runner.summary().failsafe_ticks, 0);
   EXPECT_GT(runner.summary().faults[InputFault::kDuplicate], 0);
   EXPECT_GT(runner.summary().faults[InputFault::kMalformed], 0);
+}
+
+// `uavm replay` over a log with every attack above in it: it ends by itself (ctest's
+// timeout is the hang check), with an exit code, not a signal.
+TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
+  const std::string path = ::testing::TempDir() + "/hostile.lcmlog";
+  {
+    lcm::LogFile log(path, "w");
+    ASSERT_TRUE(log.good());
+    std::int64_t event = 0;
+    const std::int64_t t0 = 1'700'000'000'000'000;
+    auto write = [&](const char* channel, const std::vector<std::uint8_t>& b, std::int64_t t) {
+      lcm::LogEvent e{};
+      e.eventnum = event++;
+      e.timestamp = t;
+      e.channel = channel;
+      e.datalen = static_cast<std::int32_t>(b.size());
+      e.data = const_cast<std::uint8_t*>(b.data());
+      log.writeEvent(&e);
+    };
+    write(kOdometry, Bytes(Odom(std::numeric_limits<std::int64_t>::max(), 1)), t0);
+    write(kOdometry, Bytes(Odom(1, 1)), t0);
+    uavm_lcm::laser_scan_t empty = Scan(t0, 1);
+    empty.nranges = 0;
+    empty.ranges.clear();
+    const std::size_t at = CountOffset(empty);
+    std::mt19937 rng(7);
+    for (int k = 0; k < 300; ++k) {
+      const std::int64_t t = t0 + 20000LL * k;
+      write(kOdometry, Bytes(Odom(t, k + 2)), t);
+      auto scan = Bytes(Scan(t, k + 1));
+      if (k % 3 == 0) PatchInt32(&scan, at, k % 2 ? -1 : std::numeric_limits<std::int32_t>::max());
+      write(kLaserScan, scan, t);
+      std::vector<std::uint8_t> junk(64 + rng() % 64);
+      for (auto& x : junk) x = static_cast<std::uint8_t>(rng());
+      std::memcpy(junk.data(), scan.data(), 8);
+      write(kDepthImage, junk, t);
+      write(kWindowEstimates, junk, t);
+      if (k == 150) write(kRangefinders, Bytes(uavm_lcm::rangefinders_t{-(std::int64_t{1} << 62), 1, 1.0, 1.0}), t);
+    }
+  }
+  const std::string out = ::testing::TempDir() + "/hostile_replay.out";
+  const std::string command = std::string(UAVM_BINARY) + " replay " + path + " --quiet > " + out + " 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << status;
+  // 1: the log ended before the (interactive) mission finished; not 2 (bad input), not 134.
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"success\": false"), std::string::npos) << text;
 }
 
 }  // namespace
