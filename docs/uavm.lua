@@ -409,6 +409,10 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field max_first_jump? number [m] (0, 100], default 1. Largest distance of a trajectory's first point from the UAV.
 ---@field fence_min? number[] [m] default {-10000, -10000, -10000}. Geofence: every point must be at or above these {x, y, z}.
 ---@field fence_max? number[] [m] default {10000, 10000, 10000}. Geofence: every point must be at or below these {x, y, z}.
+---@field dt_min? number [s] [0.001, 10], default 0.01. Smallest sampling step of a trajectory: a smaller dt is refused (the tracker divides by it).
+---@field dt_max? number [s] [0.001, 60], default 10. Largest sampling step of a trajectory.
+---@field ground_clearance? number [m] [0, 10], default 0.2. Every point at least this far above the ground the altitude filter and the lower rangefinder know.
+---@field ceiling_clearance? number [m] [0, 10], default 0.2. Inside, every point at least this far below the ceiling the upper rangefinder sees.
 
 ---@class uavm.WallFollowParams
 ---@field counter_clockwise? boolean default true. Counter-clockwise keeps the wall on the UAV's right; clockwise on its left. (5.2)

@@ -115,6 +115,10 @@ return {
     max_first_jump = 1,  -- [m] (0, 100] Largest distance of a trajectory's first point from the UAV.
     fence_min = {-10000, -10000, -10000},  -- [m] Geofence: every point must be at or above these {x, y, z}.
     fence_max = {10000, 10000, 10000},  -- [m] Geofence: every point must be at or below these {x, y, z}.
+    dt_min = 0.01,  -- [s] [0.001, 10] Smallest sampling step of a trajectory: a smaller dt is refused (the tracker divides by it).
+    dt_max = 10,  -- [s] [0.001, 60] Largest sampling step of a trajectory.
+    ground_clearance = 0.2,  -- [m] [0, 10] Every point at least this far above the ground the altitude filter and the lower rangefinder know.
+    ceiling_clearance = 0.2,  -- [m] [0, 10] Inside, every point at least this far below the ceiling the upper rangefinder sees.
   },
   wall_follow = {  -- WallFollowParams
     counter_clockwise = true,  -- Counter-clockwise keeps the wall on the UAV's right; clockwise on its left. (5.2)
