@@ -1,6 +1,8 @@
 // tick_clock.cc — Absolute-deadline sleeping (see tick_clock.h).
 #include "runtime/tick_clock.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <ctime>
 
@@ -14,16 +16,26 @@ double TickClock::MonotonicNow() {
 
 namespace {
 void SleepUntilMonotonic(double t) {
+  if (!std::isfinite(t) || t < 0 || t > 1e12) return;  // no time to sleep to
   timespec ts;
   ts.tv_sec = static_cast<time_t>(std::floor(t));
   ts.tv_nsec = static_cast<long>((t - std::floor(t)) * 1e9);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  // Again only when a signal interrupted the sleep: any other error must not spin here.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }
 }  // namespace
 
+double TickClock::Step(double period_s, double speed) {
+  // A period or speed that is no number, or absurd, is clamped: the schedule below divides
+  // by the step and counts missed deadlines in an int.
+  if (!std::isfinite(period_s) || period_s <= 0) period_s = 0.02;
+  if (!std::isfinite(speed) || speed <= 0) speed = 1.0;
+  return std::clamp(period_s / speed, 1e-6, 3600.0);
+}
+
 TickClock::TickClock(double period_s, double speed, Now now, SleepUntil sleep_until)
-    : step_(period_s / speed),
+    : step_(Step(period_s, speed)),
       now_(now ? std::move(now) : Now(MonotonicNow)),
       sleep_until_(sleep_until ? std::move(sleep_until) : SleepUntil(SleepUntilMonotonic)),
       start_(now_()) {}
@@ -36,7 +48,7 @@ int TickClock::WaitNext() {
   if (now > deadline + step_) {
     // Deadlines k .. k + missed - 1 all passed: the next one still ahead is taken. (Late
     // by less than a period, the tick runs at once and the schedule holds.)
-    missed = static_cast<int>(std::ceil((now - deadline) / step_));
+    missed = static_cast<int>(std::min(std::ceil((now - deadline) / step_), 1e9));
     k_ += missed;
     missed_ += missed;
     deadline = start_ + static_cast<double>(k_) * step_;

@@ -28,6 +28,9 @@ class TickClock {
   double next_deadline() const { return start_ + static_cast<double>(k_ + 1) * step_; }
 
   static double MonotonicNow();
+  // The step between deadlines [s]: period / speed, with a period or speed that is not a
+  // positive number taken as 20 ms or 1, and the result clamped to [1 us, 1 h].
+  static double Step(double period_s, double speed);
 
  private:
   double step_;

@@ -15,6 +15,7 @@
 #include "drivers/lcm/lcm_driver.h"
 #include "runtime/engine_loop.h"
 #include "runtime/engine_runner.h"
+#include "runtime/tick_clock.h"
 #include "uavm_lcm/depth_detections_t.hpp"
 #include "uavm_lcm/depth_image_t.hpp"
 #include "uavm_lcm/laser_scan_t.hpp"
@@ -340,6 +341,23 @@ TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"success\": false"), std::string::npos) << text;
+}
+
+// The pacing clock of `uavm sim --speed` and live runs: a speed or period that is no
+// number gives a finite schedule, never a division by zero or an int overflow.
+TEST(LcmAttack, TickClockWithAbsurdSpeedsKeepsAFiniteSchedule) {
+  for (double speed : {0.0, -1.0, std::nan(""), HUGE_VAL, 1e300, 1e-300}) {
+    double now = 100.0;
+    runtime::TickClock clock(0.02, speed, [&] { return now; }, [&](double t) { now = t; });
+    for (int k = 0; k < 5; ++k) {
+      now += 1e6;  // a late tick: a million seconds of missed deadlines
+      clock.WaitNext();
+    }
+    EXPECT_TRUE(std::isfinite(clock.next_deadline())) << speed;
+    EXPECT_GE(clock.missed(), 0) << speed;
+  }
+  EXPECT_DOUBLE_EQ(runtime::TickClock::Step(0.02, 10.0), 0.002);
+  EXPECT_DOUBLE_EQ(runtime::TickClock::Step(std::nan(""), 1.0), 0.02);
 }
 
 }  // namespace
