@@ -362,6 +362,9 @@ if(UAVM_BUILD_TESTS)
   target_compile_definitions(uavm_lcm_attack_tests PRIVATE UAVM_BINARY="$<TARGET_FILE:uavm>")
   add_dependencies(uavm_lcm_attack_tests uavm)
   gtest_discover_tests(uavm_lcm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  uavm_skippable_test(lcm_live_attack_netns ${PROJECT_SOURCE_DIR}/tests/lcm/live_attack_check.sh $<TARGET_FILE:uavm>
+                      $<TARGET_FILE:uavm_lcm_attack_tests> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lcm_live_attack_netns PROPERTIES PASS_REGULAR_EXPRESSION "live attack ok" TIMEOUT 90)
   add_executable(uavm_command_attack_tests engine/command_attack_test.cc)
   target_link_libraries(uavm_command_attack_tests PRIVATE uavm_runtime uavm_drivers_synthetic PkgConfig::LUA
                         GTest::gtest GTest::gtest_main)
