@@ -281,8 +281,6 @@ constexpr int kMaxSmoke = 1000;
 constexpr int kMaxApriori = 100;
 constexpr std::size_t kMemoryCap = std::size_t{256} << 20;  // [bytes] the world file's Lua heap
 
-const auto kPositive = [](double v) { return v > 0.0; };
-const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxCoordinate; };
 const auto kSize = [](double v) { return v > 0.0 && v <= kMaxSize; };
 const auto kYaw = [](double v) { return std::abs(v) <= kMaxYaw; };
