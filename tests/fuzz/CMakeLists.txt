@@ -14,3 +14,17 @@ target_link_libraries(uavm_fuzz_lcm_decode PRIVATE uavm_drivers_lcm)
 target_link_libraries(uavm_fuzz_lcm_driver PRIVATE uavm_drivers_lcm)
 add_executable(uavm_fuzz_seeds seeds.cc)
 target_link_libraries(uavm_fuzz_seeds PRIVATE uavm_lcm_types)
+
+# A short run of each target (seconds) as a test of the fuzz build: the seeds and what the
+# run finds go into the build tree, the repository's corpus is only read.
+foreach(target world_loader lcm_decode lcm_driver)
+  set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+  if(target STREQUAL "world_loader")
+    set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/world)
+  endif()
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/corpus_${target})
+  add_test(NAME fuzz_${target}_short
+           COMMAND sh -c "mkdir -p '${scratch}' && exec \"$0\" -max_total_time=10 -timeout=10 -rss_limit_mb=3072 '${scratch}' '${seeds}'"
+                   $<TARGET_FILE:uavm_fuzz_${target}>)
+  set_tests_properties(fuzz_${target}_short PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "Done [0-9]+ runs")
+endforeach()
