@@ -2,6 +2,7 @@
 #include "bindings/lua_engine_objects.h"
 
 #include "bindings/engine_config.h"
+#include "bindings/lua_sandbox.h"
 
 #include <lua5.4/lua.hpp>
 
@@ -111,24 +112,60 @@ std::vector<AprioriWindow> AprioriField(lua_State* L, int arg) {
   return out;
 }
 
+// [bytes] what an engine object is charged to the mission's memory beyond its userdata
+// block: its buffers, which grow with use (a scan's beams and a depth image are charged
+// as they are).
+constexpr std::size_t kObjectBytes = 16 << 10;
+
+// Memory an object holds that grows with its input, charged as it grows.
+std::size_t GrownBytes(const LaserScan& s) { return s.ranges.capacity() * sizeof(double); }
+struct DepthDetectorUd;
+std::size_t GrownBytes(const DepthDetectorUd& d);
+struct EstimatorUd;
+std::size_t GrownBytes(const EstimatorUd& e);
+template <typename T>
+std::size_t GrownBytes(const T&) { return 0; }
+
+// What a T is charged when made (a scan: its block; its beams as they grow).
+template <typename T>
+constexpr std::size_t BaseBytes() { return kObjectBytes; }
+template <>
+constexpr std::size_t BaseBytes<LaserScan>() { return sizeof(LaserScan); }
+
+// A userdata T charged BaseBytes (given back by its __gc with what it grew by); the charge
+// is made first, so that a refused one leaves nothing behind. No user values: they would
+// misalign the block for Eigen's fixed-size members.
 template <typename T>
 T* NewObject(lua_State* L, const char* meta) {
+  Sandbox::ChargeOrRaise(L, BaseBytes<T>(), meta);
   void* mem = lua_newuserdatauv(L, sizeof(T), 0);
   T* obj = new (mem) T();
   luaL_setmetatable(L, meta);
   return obj;
 }
 
+// __gc: unreachable from scripts (the metatables are locked), and safe anyway: only on a
+// live T of this class, once (the metatable goes with the object).
 template <typename T>
 int Gc(lua_State* L) {
-  static_cast<T*>(lua_touserdata(L, 1))->~T();
+  void* mem = lua_touserdata(L, 1);
+  if (!mem || !lua_getmetatable(L, 1)) return 0;
+  lua_pop(L, 1);
+  T* obj = static_cast<T*>(mem);
+  const std::size_t charged = BaseBytes<T>() + GrownBytes(*obj);
+  if (Sandbox* sb = Sandbox::Of(L)) sb->Release(charged);
+  obj->~T();
+  lua_pushnil(L);
+  lua_setmetatable(L, 1);
   return 0;
 }
 
 
 void SetNumber(lua_State* L, int t, const char* key, double v) {
+  t = lua_absindex(L, t);
+  lua_pushstring(L, key);
   lua_pushnumber(L, v);
-  lua_setfield(L, t, key);
+  lua_rawset(L, t);  // raw: ctx.windows entries are the script's tables
 }
 
 // --- Scan -----------------------------------------------------------------------------
@@ -142,8 +179,10 @@ int NewScanL(lua_State* L) {
                      Num("range_min", &s.range_min), Num("range_max", &s.range_max)},
               {"ranges"});
   if (lua_getfield(L, 1, "ranges") != LUA_TTABLE) return luaL_argerror(L, 1, "field 'ranges' must be a list of numbers");
-  const lua_Integer n = luaL_len(L, -1);
+  const lua_Integer n = static_cast<lua_Integer>(lua_rawlen(L, -1));
   if (n < 1) return luaL_argerror(L, 1, "field 'ranges' is empty");
+  Sandbox::ChargeOrRaise(L, static_cast<std::size_t>(n) * sizeof(double), "a uavm.Scan's beams");
+  s.ranges.reserve(static_cast<std::size_t>(n));
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, -1, i);
     if (lua_type(L, -1) != LUA_TNUMBER)
@@ -153,7 +192,7 @@ int NewScanL(lua_State* L) {
   }
   lua_pop(L, 1);
   if (!(s.angle_increment > 0)) return luaL_argerror(L, 1, "field 'angle_increment' must be > 0");
-  *NewObject<LaserScan>(L, kScanMeta) = std::move(s);
+  *NewObject<LaserScan>(L, kScanMeta) = std::move(s);  // the beams are charged above
   return 1;
 }
 
@@ -307,6 +346,8 @@ struct DepthDetectorUd {
   std::vector<DepthWindowDetection> out;
 };
 
+std::size_t GrownBytes(const DepthDetectorUd& d) { return d.image.depth.capacity() * sizeof(float); }
+
 int NewDepthDetectorL(lua_State* L) {
   DepthDetectorParams p;
   ReadDescribedOptions(L, 1, &p);
@@ -323,12 +364,15 @@ int DepthDetectL(lua_State* L) {
   luaL_checktype(L, 2, LUA_TTABLE);
   const double w = NumberField(L, 2, "width", 2), h = NumberField(L, 2, "height", 2);
   luaL_argcheck(L, w >= 1 && h >= 1 && w == std::floor(w) && h == std::floor(h), 2, "width and height must be whole numbers >= 1");
+  luaL_argcheck(L, w <= 10000 && h <= 10000 && w * h <= 1e7, 2, "width and height must be at most 10000 and width * height at most 10^7");
   d->image.width = static_cast<int>(w);
   d->image.height = static_cast<int>(h);
   if (lua_getfield(L, 2, "depth") != LUA_TTABLE) return luaL_argerror(L, 2, "field 'depth' must be a list of numbers");
-  const lua_Integer n = luaL_len(L, -1);
+  const lua_Integer n = static_cast<lua_Integer>(lua_rawlen(L, -1));
   if (n != static_cast<lua_Integer>(w * h))
     return luaL_argerror(L, 2, lua_pushfstring(L, "depth has %d values, width * height is %d", static_cast<int>(n), static_cast<int>(w * h)));
+  if (static_cast<std::size_t>(n) > d->image.depth.capacity())
+    Sandbox::ChargeOrRaise(L, (static_cast<std::size_t>(n) - d->image.depth.capacity()) * sizeof(float), "a depth image");
   d->image.depth.resize(static_cast<std::size_t>(n));
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, -1, i);
@@ -388,6 +432,12 @@ struct EstimatorUd {
   std::optional<WindowEstimator> estimator;
 };
 
+// Its queues are reserved at max_queued (bounded by the parameter's description).
+std::size_t QueueBytes(const WindowEstimatorParams& p) {
+  return 4 * static_cast<std::size_t>(std::max(1, p.max_queued)) * sizeof(LidarWindowDetection);
+}
+std::size_t GrownBytes(const EstimatorUd& e) { return e.estimator ? QueueBytes(e.estimator->params()) : 0; }
+
 int NewWindowEstimatorL(lua_State* L) {
   WindowEstimatorParams p;
   ReadDescribedOptions(L, 1, &p, {"mode", "apriori"});
@@ -400,7 +450,9 @@ int NewWindowEstimatorL(lua_State* L) {
     lua_pop(L, 1);
   }
   std::vector<AprioriWindow> apriori = AprioriField(L, 1);
-  NewObject<EstimatorUd>(L, kEstimatorMeta)->estimator.emplace(mode, p, std::move(apriori));
+  EstimatorUd* e = NewObject<EstimatorUd>(L, kEstimatorMeta);
+  Sandbox::ChargeOrRaise(L, QueueBytes(p), "a uavm.WindowEstimator's queues");
+  e->estimator.emplace(mode, p, std::move(apriori));
   return 1;
 }
 
@@ -585,8 +637,9 @@ int LineL(lua_State* L) {
 
 void SetEstimateFields(lua_State* L, int w, const WindowEstimate& e) {
   w = lua_absindex(L, w);
+  lua_pushstring(L, "id");
   lua_pushinteger(L, e.id);
-  lua_setfield(L, w, "id");
+  lua_rawset(L, w);
   SetNumber(L, w, "x", e.x[kCx]);
   SetNumber(L, w, "y", e.x[kCy]);
   SetNumber(L, w, "z", e.x[kCz]);
@@ -596,10 +649,12 @@ void SetEstimateFields(lua_State* L, int w, const WindowEstimate& e) {
   SetNumber(L, w, "var_x", e.P(kCx, kCx));
   SetNumber(L, w, "var_y", e.P(kCy, kCy));
   SetNumber(L, w, "updated", e.last_correction_time);
+  lua_pushstring(L, "detections");
   lua_pushinteger(L, e.detections);
-  lua_setfield(L, w, "detections");
+  lua_rawset(L, w);
+  lua_pushstring(L, "safe");
   lua_pushboolean(L, e.safe);
-  lua_setfield(L, w, "safe");
+  lua_rawset(L, w);
 }
 
 void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,
@@ -615,6 +670,8 @@ void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CF
   lua_setfield(L, -2, "__gc");
   lua_pushcfunction(L, tostring);
   lua_setfield(L, -2, "__tostring");
+  lua_pushstring(L, meta);  // getmetatable(object) gives the class name: __gc and the
+  lua_setfield(L, -2, "__metatable");  // methods table are the engine's, not the script's
   if (len) {
     lua_pushcfunction(L, len);
     lua_setfield(L, -2, "__len");

@@ -1,20 +1,32 @@
 // lua_sandbox.h — A Lua 5.4 state that mission code cannot use to hurt the engine.
 //
 // Only safe libraries are opened (no io, os.execute, io.popen, dofile, loadfile, load of
-// binary chunks, C modules); `require` resolves Lua files under the mission directories.
-// Memory is capped through the allocator. CPU time per call is capped by a watchdog
-// thread that wakes once per budget period and, when the same call is still running and
-// the calling thread has spent its budget of CPU time (not wall time: a tick preempted on
-// a busy machine is not at fault), installs a hook (lua_sethook may be called
-// asynchronously) that raises the error at the next instruction. Arming and disarming a
-// call is an uncontended mutex, no system call: ticks pay nothing for the watchdog. A script within its budget runs with no hook at all:
-// in Lua 5.4 any count hook sends every instruction through the slow path (~1.8x).
+// binary chunks, C modules, coroutines); `require` resolves Lua files under the mission
+// directories. Memory is capped through the allocator, and what the script makes the engine
+// allocate outside the Lua heap (scans, engine objects) is charged against the same cap.
+// CPU time per call is capped by a watchdog thread that wakes once per budget period and,
+// when the same call is still running and the calling thread has spent its budget of CPU
+// time (not wall time: a tick preempted on a busy machine is not at fault), installs a hook
+// (lua_sethook may be called asynchronously) that raises the error at the next instruction.
+// Arming and disarming a call is an uncontended mutex, no system call: ticks pay nothing
+// for the watchdog. A script within its budget runs with no hook at all: in Lua 5.4 any
+// count hook sends every instruction through the slow path (~1.8x).
+//
+// The budget cannot be escaped (docs/safety.md): once spent, the hook stays and raises
+// again at every instruction, and the script's pcall/xpcall re-raise a spent budget rather
+// than return (an xpcall handler is skipped: handlers run with hooks off); finalizers run
+// with hooks off too, so scripts may not set __gc; long C calls are bounded before they
+// start (patterns whose worst case is too long for their subject, string.rep and table.move
+// over more elements than the memory cap could hold); nested calls (the REPL's reload())
+// run under the outer call's budget. The string metatable is locked (__metatable).
 // The collector runs in generational mode and is stepped by the host between ticks.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <time.h>
@@ -45,7 +57,31 @@ class Sandbox {
   // Calls the function below `nargs` arguments on the stack with a traceback handler and
   // the CPU budget armed. Returns true on success (results on the stack); false with the
   // message and traceback in *error, the stack cleaned.
+  // A call made while another is running (a C function the script called, such as the
+  // REPL's reload()) runs under the outer call's budget and leaves it armed.
   bool Call(int nargs, int nresults, std::string* error);
+
+  // Runs `body` as a protected call under the budget (as Call), with the `nargs` values on
+  // top of the stack as its arguments (at 1..nargs in body's frame): engine code that
+  // touches script-controlled tables (ctx, the mission table, values printed at the
+  // prompt) goes through here, so that a raising or endless metamethod is an error, never
+  // an abort or a hang. `body` may raise Lua errors; it should hold no objects with
+  // destructors then. A C++ exception from `body` becomes a Lua error.
+  bool Run(int nargs, const std::function<void(lua_State*)>& body, std::string* error);
+
+  // True from the moment the running call's budget was found spent until the outermost
+  // call returns.
+  bool budget_spent() const { return spent_.load(std::memory_order_relaxed); }
+
+  // Memory the script made the engine allocate outside the Lua heap, counted against the
+  // same cap: Charge is false (nothing charged) when it would exceed the cap.
+  bool Charge(std::size_t bytes);
+  void Release(std::size_t bytes);
+  // The sandbox of a state it created, null for other states (stock lua5.4's require "uavm").
+  static Sandbox* Of(lua_State* L);
+  // Charges `bytes` to the sandbox of L (none: nothing) after a full collection if need be,
+  // or raises the memory-cap error naming `what`.
+  static void ChargeOrRaise(lua_State* L, std::size_t bytes, const char* what);
 
   std::size_t memory_used() const { return used_; }
   bool memory_exhausted() const { return exhausted_; }
@@ -56,6 +92,8 @@ class Sandbox {
   static void Hook(lua_State* L, lua_Debug* ar);
 
   void Watchdog();
+  bool Arm();      // true when this call is the outermost one (and now armed)
+  void Disarm();
 
   lua_State* L_ = nullptr;
   SandboxLimits limits_;
@@ -66,6 +104,8 @@ class Sandbox {
   std::condition_variable wake_;
   bool armed_ = false, stop_ = false, fired_ = false;
   long call_id_ = 0;
+  int depth_ = 0;                  // calls under way (nested ones run under the outer budget)
+  std::atomic<bool> spent_{false};  // the outermost call's budget is spent
   clockid_t cpu_clock_{};   // CPU clock of the thread making the calls
   std::thread watchdog_;
 };

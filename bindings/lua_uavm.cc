@@ -13,6 +13,7 @@
 
 #include "bindings/engine_config.h"
 #include "bindings/lua_engine_objects.h"
+#include "bindings/lua_sandbox.h"
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
 #include "engine/planning/flythrough_goals.h"
@@ -99,6 +100,7 @@ int AngleDiffL(lua_State* L) {
 // --- WallFollower objects -------------------------------------------------------------
 
 constexpr const char* kWallFollowerMeta = "uavm.WallFollower";
+constexpr std::size_t kWallFollowerBytes = 16 << 10;  // its buffers, charged to the mission's memory
 constexpr const char* kScanKey = "uavm.planning_scan";
 constexpr const char* kScanPoseKey = "uavm.planning_pose";
 
@@ -125,6 +127,7 @@ const PreparedScan* PlanningScan(lua_State* L, const Pose** pose) {
 int NewWallFollowerL(lua_State* L) {
   WallFollowParams p = WallFollowDefaults(L);
   ReadDescribedOptions(L, 1, &p);
+  Sandbox::ChargeOrRaise(L, kWallFollowerBytes, "a uavm.WallFollower");
   auto* ud = static_cast<WallFollowerUd*>(lua_newuserdatauv(L, sizeof(WallFollowerUd), 0));
   new (ud) WallFollowerUd{p, WallApproach(p), WallFollower(p), RoundCompletion(p.done_radius, p.round_tolerance)};
   luaL_setmetatable(L, kWallFollowerMeta);
@@ -185,8 +188,14 @@ int RoundDoneL(lua_State* L) {
   return 2;
 }
 
+// Unreachable from scripts (the metatable is locked); once, on a live object only.
 int WallFollowerGcL(lua_State* L) {
-  CheckWallFollower(L)->~WallFollowerUd();
+  auto* wf = static_cast<WallFollowerUd*>(luaL_testudata(L, 1, kWallFollowerMeta));
+  if (!wf) return 0;
+  wf->~WallFollowerUd();
+  if (Sandbox* sb = Sandbox::Of(L)) sb->Release(kWallFollowerBytes);
+  lua_pushnil(L);
+  lua_setmetatable(L, 1);
   return 0;
 }
 

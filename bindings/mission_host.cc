@@ -16,19 +16,33 @@ namespace uavm::lua {
 namespace {
 
 constexpr const char* kCommandMeta = "uavm.Command";
+constexpr std::size_t kMaxLogLines = 10000;   // cmd:log lines kept; later ones are counted, not kept
+constexpr std::size_t kMaxLogLineBytes = 1000;  // a longer line is cut
+constexpr int kAbandonAfterTicks = 250;       // consecutive failed ticks (5 s at 50 Hz)
+
+// The host writes ctx with raw access: a metatable the script gives ctx or its sub-tables
+// never runs on the host's writes. t[key] = the value on top (popped).
+void RawSetField(lua_State* L, int table, const char* key) {
+  table = lua_absindex(L, table);
+  lua_pushstring(L, key);
+  lua_insert(L, -2);
+  lua_rawset(L, table);
+}
 
 void SetNumber(lua_State* L, int table, const char* key, double v) {
   lua_pushnumber(L, v);
-  lua_setfield(L, table, key);
+  RawSetField(L, table, key);
 }
 
 // t[key] as a table (created once), left on the stack.
 void SubTable(lua_State* L, int table, const char* key) {
-  if (lua_getfield(L, table, key) != LUA_TTABLE) {
+  table = lua_absindex(L, table);
+  lua_pushstring(L, key);
+  if (lua_rawget(L, table) != LUA_TTABLE) {
     lua_pop(L, 1);
     lua_newtable(L);
     lua_pushvalue(L, -1);
-    lua_setfield(L, table, key);
+    RawSetField(L, table, key);
   }
 }
 
@@ -70,6 +84,8 @@ MissionHost::MissionHost(const std::string& mission_path, const std::vector<std:
   lua_setfield(L, -2, "__index");
   lua_pushstring(L, "uavm command");
   lua_setfield(L, -2, "__name");
+  lua_pushstring(L, "uavm command");  // getmetatable(cmd) gives this, not the table
+  lua_setfield(L, -2, "__metatable");
   lua_pop(L, 1);
   auto** ud = static_cast<MissionHost**>(lua_newuserdatauv(L, sizeof(MissionHost*), 0));
   *ud = this;
@@ -101,7 +117,8 @@ bool MissionHost::Load(const std::vector<std::pair<std::string, std::string>>& p
 }
 
 // Compiles and runs the file, calls init, and on success makes it the mission (carrying
-// the old version's data over when there was one).
+// the old version's data over when there was one). Everything after the file's own chunk
+// touches tables the script controls: it runs as one protected, budgeted call.
 bool MissionHost::LoadVersion(const MissionInput& first, std::string* error) {
   lua_State* L = sandbox_->L();
   const int top = lua_gettop(L);
@@ -117,65 +134,71 @@ bool MissionHost::LoadVersion(const MissionInput& first, std::string* error) {
     lua_settop(L, top);
     return false;
   }
-  lua_getfield(L, -1, "tick");
-  const bool has_tick = lua_isfunction(L, -1);
-  lua_pop(L, 1);
+  bool has_tick = false;
+  lua_pushvalue(L, -1);
+  if (!sandbox_->Run(1, [&](lua_State* L) {
+        lua_getfield(L, 1, "tick");
+        has_tick = lua_isfunction(L, -1);
+      }, error)) {
+    lua_settop(L, top);
+    return false;
+  }
   if (!has_tick) {
     *error = path_ + ": the mission table has no tick(ctx, cmd) function";
     lua_settop(L, top);
     return false;
   }
-  const int fresh = lua_gettop(L);
-  UpdateContext(first);
-  lua_getfield(L, fresh, "init");
-  if (lua_isfunction(L, -1)) {
-    lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
-    lua_newtable(L);  // params: numbers where they parse as numbers, else strings
-    for (const auto& [k, v] : params_) {
-      char* end = nullptr;
-      const double num = std::strtod(v.c_str(), &end);
-      if (!v.empty() && end && *end == '\0') lua_pushnumber(L, num);
-      else if (v == "true" || v == "false") lua_pushboolean(L, v == "true");
-      else lua_pushstring(L, v.c_str());
-      lua_setfield(L, -2, k.c_str());
-    }
-    if (!sandbox_->Call(2, 0, error)) {
-      lua_settop(L, top);
-      return false;
-    }
-  } else {
-    lua_pop(L, 1);
-  }
-  if (mission_ref_ >= 0) {
-    // Carry the old version's state over.
-    lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
-    const int old = lua_gettop(L);
-    lua_getfield(L, fresh, "on_reload");
-    if (lua_isfunction(L, -1)) {
-      lua_pushvalue(L, old);
+  // The fresh table (1) and the old one (2) or nil; the fresh one stays below them.
+  lua_pushvalue(L, -1);
+  if (mission_ref_ >= 0) lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
+  else lua_pushnil(L);
+  const bool ok = sandbox_->Run(2, [&](lua_State* L) {
+    UpdateContext(first);
+    if (lua_getfield(L, 1, "init") == LUA_TFUNCTION) {
       lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
-      if (!sandbox_->Call(2, 0, error)) {
-        lua_settop(L, top);
-        return false;
+      lua_newtable(L);  // params: numbers where they parse as numbers, else strings
+      for (const auto& [k, v] : params_) {
+        char* end = nullptr;
+        const double num = std::strtod(v.c_str(), &end);
+        if (!v.empty() && end && *end == '\0') lua_pushnumber(L, num);
+        else if (v == "true" || v == "false") lua_pushboolean(L, v == "true");
+        else lua_pushstring(L, v.c_str());
+        lua_setfield(L, -2, k.c_str());
       }
+      lua_call(L, 2, 0);
     } else {
       lua_pop(L, 1);
-      lua_pushnil(L);
-      while (lua_next(L, old)) {
-        if (!lua_isfunction(L, -1)) {
-          lua_pushvalue(L, -2);
-          lua_insert(L, -2);
-          lua_settable(L, fresh);
-        } else {
-          lua_pop(L, 1);
+    }
+    if (lua_istable(L, 2)) {  // carry the old version's state over
+      if (lua_getfield(L, 1, "on_reload") == LUA_TFUNCTION) {
+        lua_pushvalue(L, 2);
+        lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+        lua_call(L, 2, 0);
+      } else {
+        lua_pop(L, 1);
+        lua_pushnil(L);
+        while (lua_next(L, 2)) {  // raw, as is the copy
+          if (!lua_isfunction(L, -1)) {
+            lua_pushvalue(L, -2);
+            lua_insert(L, -2);
+            lua_rawset(L, 1);
+          } else {
+            lua_pop(L, 1);
+          }
         }
       }
     }
-    lua_settop(L, fresh);
-    luaL_unref(L, LUA_REGISTRYINDEX, mission_ref_);
+  }, error);
+  if (!ok) {
+    lua_settop(L, top);
+    return false;
   }
-  mission_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+  if (mission_ref_ >= 0) luaL_unref(L, LUA_REGISTRYINDEX, mission_ref_);
+  mission_ref_ = luaL_ref(L, LUA_REGISTRYINDEX);  // the fresh table, still on top
   lua_settop(L, top);
+  failed_ticks_ = 0;
+  abandoned_ = false;
+  state_failed_ = false;
   return true;
 }
 
@@ -188,15 +211,17 @@ void MissionHost::KeepError(const std::string& error) {
 }
 
 std::string MissionHost::StateName() {
-  lua_State* L = sandbox_->L();
-  const int top = lua_gettop(L);
+  if (abandoned_ || state_failed_ || mission_ref_ < 0) return "";
+  std::string name, error;
   PushMission();
-  std::string name;
-  if (lua_istable(L, -1) && lua_getfield(L, -1, "state") == LUA_TFUNCTION) {
-    std::string error;
-    if (sandbox_->Call(0, 1, &error) && lua_type(L, -1) == LUA_TSTRING) name = lua_tostring(L, -1);
-  }
-  lua_settop(L, top);
+  // A state() that fails once is not asked again (until a reload): it would cost a
+  // budget at every status line.
+  if (!sandbox_->Run(1, [&](lua_State* L) {
+        if (lua_getfield(L, 1, "state") != LUA_TFUNCTION) return;
+        lua_call(L, 0, 1);
+        if (lua_type(L, -1) == LUA_TSTRING) name = lua_tostring(L, -1);
+      }, &error))
+    state_failed_ = true;
   return name;
 }
 
@@ -233,11 +258,11 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   SetNumber(L, ctx, "range_down", in.range_down);
   range_down_ = in.range_down;
   lua_pushboolean(L, in.inside);
-  lua_setfield(L, ctx, "inside");
+  RawSetField(L, ctx, "inside");
   lua_pushstring(L, in.lidar_mode);
-  lua_setfield(L, ctx, "lidar_mode");
+  RawSetField(L, ctx, "lidar_mode");
   lua_pushinteger(L, in.dark_gaps);
-  lua_setfield(L, ctx, "dark_gaps");
+  RawSetField(L, ctx, "dark_gaps");
   if (!apriori_set_) {  // fixed for the flight: written once
     apriori_set_ = true;
     const int n = in.apriori ? static_cast<int>(in.apriori->size()) : 0;
@@ -250,7 +275,7 @@ void MissionHost::UpdateContext(const MissionInput& in) {
       SetNumber(L, lua_gettop(L), "altitude", a.altitude);
       lua_rawseti(L, -2, i + 1);
     }
-    lua_setfield(L, ctx, "apriori");
+    RawSetField(L, ctx, "apriori");
   }
   SubTable(L, ctx, "pose");
   const int pose = lua_gettop(L);
@@ -270,7 +295,7 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   const int windows = lua_gettop(L);
   const int n = in.windows ? static_cast<int>(in.windows->size()) : 0;
   lua_pushnil(L);
-  lua_setfield(L, ctx, "best");
+  RawSetField(L, ctx, "best");
   for (int i = 0; i < n; ++i) {
     const WindowEstimate& e = (*in.windows)[i];
     if (lua_rawgeti(L, windows, i + 1) != LUA_TTABLE) {
@@ -283,7 +308,7 @@ void MissionHost::UpdateContext(const MissionInput& in) {
     SetEstimateFields(L, w, e);
     if (e.id == in.best_id) {
       lua_pushvalue(L, w);
-      lua_setfield(L, ctx, "best");
+      RawSetField(L, ctx, "best");
     }
     lua_pop(L, 1);
   }
@@ -309,8 +334,11 @@ void MissionHost::UpdateContext(const MissionInput& in) {
     LaserScan* s = static_cast<LaserScan*>(lua_touserdata(L, -1));
     s->angle_min = in.scan->angle_min;
     s->angle_increment = in.scan->angle_increment;
+    const std::size_t before = s->ranges.capacity();
     s->ranges.assign(in.scan->ranges.begin(), in.scan->ranges.end());  // capacity reused
-    lua_setfield(L, ctx, "scan");
+    // Counted in the mission's memory like any scan (released by the scan's __gc).
+    if (s->ranges.capacity() > before) sandbox_->Charge((s->ranges.capacity() - before) * sizeof(double));
+    RawSetField(L, ctx, "scan");
     SubTable(L, ctx, "scan_pose");
     SetNumber(L, lua_gettop(L), "x", in.scan_pose.position.x());
     SetNumber(L, lua_gettop(L), "y", in.scan_pose.position.y());
@@ -323,17 +351,24 @@ void MissionHost::UpdateContext(const MissionInput& in) {
 
 const MissionCommand& MissionHost::Tick(const MissionInput& in) {
   command_.Reset();
+  if (abandoned_) {  // the engine hovers; a hot reload brings a fresh version in
+    command_.kind = MissionCommand::Kind::kHover;
+    return command_;
+  }
   lua_State* L = sandbox_->L();
-  UpdateContext(in);
   scan_pose_ = in.scan_pose;
-  SetPlanningScan(L, in.scan, in.scan ? &scan_pose_ : nullptr);
-  lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
-  lua_getfield(L, -1, "tick");
-  lua_remove(L, -2);
-  lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
-  lua_rawgeti(L, LUA_REGISTRYINDEX, cmd_ref_);
   std::string error;
-  if (!sandbox_->Call(2, 0, &error)) {
+  // ctx's update, the read of M.tick and the tick itself: one protected, budgeted call.
+  const bool ok = sandbox_->Run(0, [&](lua_State* L) {
+    UpdateContext(in);
+    SetPlanningScan(L, in.scan, in.scan ? &scan_pose_ : nullptr);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, mission_ref_);
+    lua_getfield(L, -1, "tick");
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ctx_ref_);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, cmd_ref_);
+    lua_call(L, 2, 0);
+  }, &error);
+  if (!ok) {
     ++errors_;
     KeepError(error);
     if (errors_ <= 20 || errors_ % 500 == 0)  // rate-limited: the error repeats every tick
@@ -341,6 +376,16 @@ const MissionCommand& MissionHost::Tick(const MissionInput& in) {
     if (sandbox_->memory_exhausted()) lua_gc(L, LUA_GCCOLLECT);
     command_.Reset();
     command_.kind = MissionCommand::Kind::kHover;
+    if (++failed_ticks_ >= kAbandonAfterTicks) {
+      abandoned_ = true;
+      KeepError("mission abandoned after " + std::to_string(failed_ticks_) +
+                " failed ticks in a row (the engine hovers; a fixed version is picked up by hot reload); last error: " +
+                error);
+      std::fprintf(stderr, "[MissionHost]: t=%.2f s: mission abandoned after %d failed ticks in a row: hovering\n",
+                   in.t, failed_ticks_);
+    }
+  } else {
+    failed_ticks_ = 0;
   }
   // Collection in small steps between ticks: bounded pauses.
   lua_gc(L, LUA_GCSTEP, 0);
@@ -473,10 +518,24 @@ int MissionHost::CmdFinish(lua_State* L) {
 
 int MissionHost::CmdLog(lua_State* L) {
   MissionHost* self = Self(L);
-  const char* msg = luaL_checkstring(L, 2);
-  char line[64];
-  std::snprintf(line, sizeof line, "[%8.2f] ", self->now_);
-  if (self->log_.size() < 10000) self->log_.push_back(std::string(line) + msg);
+  std::size_t length = 0;
+  const char* msg = luaL_checklstring(L, 2, &length);
+  char stamp[64];
+  std::snprintf(stamp, sizeof stamp, "[%8.2f] ", self->now_);
+  if (self->log_.size() + 1 < kMaxLogLines) {
+    const std::size_t kept = std::min(length, kMaxLogLineBytes);
+    Sandbox::ChargeOrRaise(L, kept + sizeof(std::string) + 16, "a cmd:log line");
+    std::string line = std::string(stamp) + std::string(msg, kept);
+    if (kept < length) line += " ... (" + std::to_string(length - kept) + " bytes cut)";
+    self->log_.push_back(std::move(line));
+    return 0;
+  }
+  // Full: the last line counts what was dropped.
+  ++self->log_dropped_;
+  std::string note = std::string(stamp) + "cmd:log: " + std::to_string(self->log_dropped_) +
+                     " more lines dropped (at most " + std::to_string(kMaxLogLines) + " lines are kept)";
+  if (self->log_dropped_ == 1) self->log_.push_back(std::move(note));
+  else self->log_.back() = std::move(note);
   return 0;
 }
 

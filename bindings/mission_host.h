@@ -5,7 +5,9 @@
 // per tick): time, pose, velocity, window estimates and the best one, altitude, inside.
 // `cmd` is a userdata whose methods fill a MissionCommand. A Lua error, a spent CPU
 // budget or the memory cap ends the tick with a hover and the error (with traceback)
-// kept; the engine keeps ticking. Docs: docs/lua-api.md.
+// kept; the engine keeps ticking. Every entry into the script (ctx's update, reads of the
+// mission table, init, on_reload, state) is one protected call under the CPU budget, and
+// ctx is written with raw access. Docs: docs/lua-api.md, docs/safety.md.
 #pragma once
 
 #include <Eigen/Core>
@@ -72,6 +74,11 @@ class MissionHost {
 
   const std::string& last_error() const { return last_error_; }
   int errors() const { return errors_; }
+  // After 250 failed ticks in a row the mission is no longer called: every tick is a hover
+  // (and last_error() says so) until a hot reload brings in a version that starts.
+  bool abandoned() const { return abandoned_; }
+  // cmd:log lines dropped once the log was full (10 000 lines; the last line counts them).
+  std::size_t log_dropped() const { return log_dropped_; }
   // The last few errors (with tracebacks), oldest first, for the REPL.
   const std::vector<std::string>& recent_errors() const { return recent_errors_; }
   // Pushes the mission table / the ctx table onto the state's stack.
@@ -111,7 +118,11 @@ class MissionHost {
   std::string last_error_;
   std::vector<std::string> recent_errors_;
   int errors_ = 0;
+  int failed_ticks_ = 0;     // in a row
+  bool abandoned_ = false;
+  bool state_failed_ = false;  // M.state() failed: not asked again until a reload
   std::vector<std::string> log_;
+  std::size_t log_dropped_ = 0;
   double now_ = 0.0;
   Pose scan_pose_;
 };

@@ -36,7 +36,9 @@ EngineLoop* Loop(lua_State* L) { return static_cast<EngineLoop*>(lua_touserdata(
 
 int ReloadL(lua_State* L) {
   EngineLoop* loop = Loop(L);
+  // Runs nested, under this chunk's budget (the sandbox leaves the outer call armed).
   const bool ok = loop->host().Reload(loop->Input(loop->last_uav()));
+  if (loop->host().sandbox().budget_spent()) return luaL_error(L, "reload(): the CPU budget of this input was spent");
   lua_pushboolean(L, ok);
   if (ok) return 1;
   lua_pushstring(L, loop->host().last_error().c_str());
@@ -63,13 +65,11 @@ int StatusL(lua_State* L) {
   lua_setfield(L, -2, "t");
   lua_pushstring(L, host.path().c_str());
   lua_setfield(L, -2, "mission");
-  host.PushMission();
-  if (lua_getfield(L, -1, "state") == LUA_TFUNCTION && lua_pcall(L, 0, 1, 0) == LUA_OK) {
-    lua_setfield(L, -3, "state");
-  } else {
-    lua_pop(L, 1);
+  const std::string state = loop->host().StateName();  // nested, under this chunk's budget
+  if (!state.empty()) {
+    lua_pushstring(L, state.c_str());
+    lua_setfield(L, -2, "state");
   }
-  lua_pop(L, 1);
   lua_pushinteger(L, host.errors());
   lua_setfield(L, -2, "errors");
   if (!host.last_error().empty()) {
@@ -332,16 +332,22 @@ ReplResult ReplEvaluator::Evaluate(const std::string& chunk) {
   std::string out;
   g_out = &out;
   std::string error;
-  const bool ok = loop_->host().sandbox().Call(0, LUA_MULTRET, &error);
+  bool ok = loop_->host().sandbox().Call(0, LUA_MULTRET, &error);
   if (ok) {
+    // Printing runs __tostring and __name of the script's values: a protected call of its
+    // own under the budget, like the chunk.
     const int n = lua_gettop(L) - top;
     std::string line;
-    for (int i = 1; i <= n; ++i) {
-      if (i > 1) line += "\t";
-      std::vector<const void*> seen;
-      PrettyValue(L, top + i, 0, 3, &seen, &line);
-    }
-    if (n > 0) out += line + "\n";
+    std::vector<const void*> seen;
+    ok = loop_->host().sandbox().Run(n, [&](lua_State* L) {
+      for (int i = 1; i <= n; ++i) {
+        if (i > 1) line += "\t";
+        seen.clear();
+        PrettyValue(L, i, 0, 3, &seen, &line);
+      }
+    }, &error);
+    if (ok && n > 0) out += line + "\n";
+    if (!ok) error = "printing the result failed: " + error;
   }
   g_out = nullptr;
   lua_settop(L, top);
@@ -363,12 +369,16 @@ std::string ReplEvaluator::Pretty(lua_State* L, int index, int max_depth) {
 std::vector<std::string> ReplEvaluator::Complete(const std::string& word) {
   lua_State* L = loop_->host().sandbox().L();
   const int top = lua_gettop(L);
+  std::set<std::string> keys;
   // Split "a.b:c" into the path ("a", "b"), the separator before the last part and the part.
   const std::size_t cut = word.find_last_of(".:");
   const std::string head = cut == std::string::npos ? "" : word.substr(0, cut + 1);
   const std::string part = cut == std::string::npos ? word : word.substr(cut + 1);
+  // A protected call under the budget: a path through the script's tables may meet a
+  // metamethod (the globals' __index), which then cannot abort or hang the engine.
+  std::string error;
+  loop_->host().sandbox().Run(0, [&](lua_State* L) {
   lua_rawgeti(L, LUA_REGISTRYINDEX, env_ref_);
-  std::set<std::string> keys;
   if (cut == std::string::npos) {
     // The prompt's names, the live ones and the mission's globals.
     for (const char* k : {"ctx", "mission"}) keys.insert(k);
@@ -387,19 +397,21 @@ std::vector<std::string> ReplEvaluator::Complete(const std::string& word) {
       const std::size_t end = word.find_first_of(".:", start);
       const std::string name = word.substr(start, end - start);
       const int holder = lua_gettop(L);
-      if (holder == top + 1 && (name == "ctx" || name == "mission")) {
+      if (holder == 1 && (name == "ctx" || name == "mission")) {
         name == "ctx" ? loop_->host().PushContext() : loop_->host().PushMission();
       } else if (lua_istable(L, holder)) {
         lua_pushstring(L, name.c_str());
         lua_rawget(L, holder);
-        if (lua_isnil(L, -1) && holder == top + 1) {
+        if (lua_isnil(L, -1) && holder == 1) {
           lua_pop(L, 1);
           lua_pushglobaltable(L);
-          lua_getfield(L, -1, name.c_str());
+          lua_pushstring(L, name.c_str());
+          lua_rawget(L, -2);
           lua_remove(L, -2);
         }
       } else if (luaL_getmetafield(L, holder, "__index") == LUA_TTABLE) {
-        lua_getfield(L, -1, name.c_str());
+        lua_pushstring(L, name.c_str());
+        lua_rawget(L, -2);
         lua_remove(L, -2);
       } else {
         ok = false;
@@ -410,6 +422,7 @@ std::vector<std::string> ReplEvaluator::Complete(const std::string& word) {
     }
     if (ok) CollectKeys(L, &keys);
   }
+  }, &error);
   lua_settop(L, top);
   std::vector<std::string> out;
   for (const auto& k : keys)

@@ -24,6 +24,11 @@ namespace uavm::runtime {
 namespace {
 
 constexpr std::size_t kMaxPayload = 1 << 20;
+// A TCP peer has this long to present its token: a half-open or silent peer is dropped,
+// never holding a place the operator needs.
+constexpr std::chrono::milliseconds kAuthTimeout{2000};
+constexpr int kMaxPending = 16;  // peers not yet authenticated; the oldest goes for a new one
+constexpr std::size_t kMaxOutgoing = 8u << 20;  // a client that does not read is dropped
 
 bool SameToken(const std::string& a, const std::string& b) {
   // Length is not secret; the bytes are compared without an early exit.
@@ -199,6 +204,7 @@ void ReplServer::Run() {
     int fd;
     std::string in, out;
     bool authenticated;
+    std::chrono::steady_clock::time_point since;  // accepted at
   };
   std::map<int, Client> clients;  // by id
   int next_id = 1;
@@ -207,6 +213,16 @@ void ReplServer::Run() {
     close(clients[id].fd);
     clients.erase(id);
     clients_ = static_cast<int>(clients.size());
+  };
+  auto refuse = [](int fd, const char* why) {
+    std::string refusal;
+    EncodeFrame('X', why, &refusal);
+    (void)!send(fd, refusal.data(), refusal.size(), MSG_NOSIGNAL);
+  };
+  auto count = [&](bool authenticated) {
+    int n = 0;
+    for (const auto& [id, c] : clients) n += c.authenticated == authenticated;
+    return n;
   };
   while (!stop_) {
     {
@@ -223,7 +239,16 @@ void ReplServer::Run() {
       fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
       ids.push_back(id);
     }
-    if (poll(fds.data(), fds.size(), 500) < 0 && errno != EINTR) break;
+    if (poll(fds.data(), fds.size(), 200) < 0 && errno != EINTR) break;
+    // Peers past their time to authenticate, and peers that do not read their replies.
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<int> late;
+    for (const auto& [id, c] : clients)
+      if ((!c.authenticated && now - c.since > kAuthTimeout) || c.out.size() > kMaxOutgoing) late.push_back(id);
+    for (const int id : late) {
+      refuse(clients[id].fd, clients[id].authenticated ? "replies not read" : "no token within 2 s");
+      drop(id);
+    }
     if (fds[1].revents & POLLIN) {
       std::uint64_t n;
       (void)!read(wake_fd_, &n, sizeof n);
@@ -231,19 +256,26 @@ void ReplServer::Run() {
     if (fds[0].revents & POLLIN) {
       const int fd = accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (fd >= 0) {
-        if (static_cast<int>(clients.size()) >= options_.max_clients) {
-          std::string refusal;
-          EncodeFrame('X', "too many clients attached", &refusal);
-          (void)!write(fd, refusal.data(), refusal.size());
+        if (count(true) >= options_.max_clients) {
+          refuse(fd, "too many clients attached");
           close(fd);
         } else {
-          clients[next_id++] = Client{fd, "", "", !tcp};
+          if (tcp && count(false) >= kMaxPending) {  // the oldest pending peer makes room
+            for (const auto& [id, c] : clients)
+              if (!c.authenticated) {
+                refuse(c.fd, "no token in time");
+                drop(id);
+                break;
+              }
+          }
+          clients[next_id++] = Client{fd, "", "", !tcp, std::chrono::steady_clock::now()};
           clients_ = static_cast<int>(clients.size());
         }
       }
     }
     for (std::size_t k = 2; k < fds.size(); ++k) {
       const int id = ids[k - 2];
+      if (!clients.count(id)) continue;  // dropped above
       Client& c = clients[id];
       bool closed = false;
       if (fds[k].revents & POLLOUT) {
@@ -262,6 +294,11 @@ void ReplServer::Run() {
           while (auto f = DecodeFrame(&c.in, kMaxPayload, &bad)) {
             if (!c.authenticated) {
               if (f->kind == 'A' && SameToken(f->payload, options_.token)) {
+                if (count(true) >= options_.max_clients) {
+                  refuse(c.fd, "too many clients attached");
+                  closed = true;
+                  break;
+                }
                 c.authenticated = true;
                 continue;
               }

@@ -1,7 +1,9 @@
 // repl_server.h — The attach socket: REPL clients talk to a running engine through it.
 //
 // A Unix socket created with mode 0600 (only the engine's user may attach), or, only when
-// asked for explicitly, a TCP socket on which a client must first present a token. One
+// asked for explicitly, a TCP socket on which a client must first present a token, within
+// 2 s of connecting (up to 16 peers may be pending; a new one displaces the oldest, so
+// half-open peers never lock the operator out; max_clients counts authenticated ones). One
 // I/O thread moves bytes; requests are queued, and the engine thread answers them
 // between ticks (Serve), so input is evaluated where the mission lives and the tick loop
 // never waits for a client.

@@ -4,6 +4,7 @@
 #include <lua5.4/lua.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -16,6 +17,27 @@ namespace uavm::sim {
 namespace {
 
 constexpr int kInstructionBudget = 50'000'000;  // a world file that runs longer is stuck
+constexpr std::size_t kMemoryCap = 256u << 20;  // [bytes] a world file's Lua heap
+
+// The allocator of a world's state: capped while the file runs (Lua raises "not enough
+// memory", which names the file), uncapped afterwards while the engine reads the table.
+struct CappedHeap {
+  std::size_t used = 0;
+  std::size_t cap = kMemoryCap;
+  static void* Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) {
+    auto* h = static_cast<CappedHeap*>(ud);
+    const std::size_t old = ptr ? osize : 0;
+    if (nsize == 0) {
+      h->used -= old;
+      std::free(ptr);
+      return nullptr;
+    }
+    if (nsize > old && h->used + (nsize - old) > h->cap) return nullptr;
+    void* p = std::realloc(ptr, nsize);
+    if (p) h->used = h->used - old + nsize;
+    return p;
+  }
+};
 
 std::string Describe(lua_State* L, int idx) {
   switch (lua_type(L, idx)) {
@@ -41,9 +63,16 @@ class Reader {
   }
   std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
+  // t[key] with raw access: reading a world runs none of its code (it has no metatables
+  // to run anyway: setmetatable is not offered).
+  int RawField(const char* key) {
+    lua_pushstring(L_, key);
+    return lua_rawget(L_, idx_);
+  }
+
   bool Has(const char* key) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     const bool has = !lua_isnil(L_, -1);
     lua_pop(L_, 1);
     return has;
@@ -52,7 +81,7 @@ class Reader {
   double Number(const char* key, std::optional<double> def, const char* constraint = nullptr,
                 const std::function<bool(double)>& ok = nullptr) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, std::string("missing (a number") + (constraint ? std::string(" ") + constraint : "") + ")");
@@ -75,7 +104,7 @@ class Reader {
 
   bool Bool(const char* key, bool def) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return def;
@@ -92,7 +121,7 @@ class Reader {
 
   std::string String(const char* key, std::optional<std::string> def, const std::vector<std::string>& allowed = {}) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, "missing (a string)");
@@ -133,20 +162,20 @@ class Reader {
                                   const char* constraint, const std::function<bool(double)>& ok) {
     const std::string what = N == 3 ? "a list of three numbers {x, y, z}" : "a list of two numbers {x, y}";
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       if (!def) Fail(key, "missing (" + what + ")");
       return *def;
     }
-    if (!lua_istable(L_, -1) || luaL_len(L_, -1) != N) {
+    if (!lua_istable(L_, -1) || static_cast<lua_Integer>(lua_rawlen(L_, -1)) != N) {
       const std::string got = Describe(L_, -1);
       lua_pop(L_, 1);
       Fail(key, "expected " + what + ", got " + got);
     }
     Eigen::Matrix<double, N, 1> v;
     for (int i = 1; i <= N; ++i) {
-      lua_geti(L_, -1, i);
+      lua_rawgeti(L_, -1, i);
       if (lua_type(L_, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L_, -1)) ||
           (ok && !ok(lua_tonumber(L_, -1)))) {
         const std::string got = Describe(L_, -1);
@@ -175,7 +204,7 @@ class Reader {
   template <typename F>
   bool Table(const char* key, F&& read) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return false;
@@ -196,7 +225,7 @@ class Reader {
   template <typename F>
   void List(const char* key, F&& read) {
     used_.insert(key);
-    lua_getfield(L_, idx_, key);
+    RawField(key);
     if (lua_isnil(L_, -1)) {
       lua_pop(L_, 1);
       return;
@@ -206,7 +235,7 @@ class Reader {
       lua_pop(L_, 1);
       Fail(key, "expected a list of tables, got " + got);
     }
-    const lua_Integer n = luaL_len(L_, -1);
+    const lua_Integer n = static_cast<lua_Integer>(lua_rawlen(L_, -1));
     // Keys other than 1..n mean a mistake like walls = { w1 = {...} }.
     lua_pushnil(L_);
     while (lua_next(L_, -2)) {
@@ -218,7 +247,7 @@ class Reader {
       }
     }
     for (lua_Integer i = 1; i <= n; ++i) {
-      lua_geti(L_, -1, i);
+      lua_rawgeti(L_, -1, i);
       const std::string where = std::string(key) + "[" + std::to_string(i) + "]";
       if (!lua_istable(L_, -1)) {
         const std::string got = Describe(L_, -1);
@@ -308,7 +337,8 @@ World ReadWorld(lua_State* L, const std::string& file) {
   });
   // ground = false removes the ground plane; a table sets its altitude and surface.
   if (root.Has("ground")) {
-    lua_getfield(L, -1, "ground");
+    lua_pushliteral(L, "ground");
+    lua_rawget(L, -2);
     const bool is_false = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
     lua_pop(L, 1);
     if (is_false) {
@@ -375,7 +405,8 @@ int Traceback(lua_State* L) {
 }
 
 World Load(const std::string& source, bool is_file, const std::string& name) {
-  std::unique_ptr<lua_State, void (*)(lua_State*)> state(luaL_newstate(), lua_close);
+  CappedHeap heap;
+  std::unique_ptr<lua_State, void (*)(lua_State*)> state(lua_newstate(&CappedHeap::Alloc, &heap), lua_close);
   lua_State* L = state.get();
   if (!L) throw WorldError(name + ": cannot create a Lua state");
   for (const auto& lib : std::vector<std::pair<const char*, lua_CFunction>>{
@@ -384,9 +415,21 @@ World Load(const std::string& source, bool is_file, const std::string& name) {
     luaL_requiref(L, lib.first, lib.second, 1);
     lua_pop(L, 1);
   }
-  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage"}) {
+  // What a data file has no use for and could escape the instruction budget with: pcall
+  // (would swallow the budget's error), metatables (__gc runs unhooked at lua_close), long
+  // C calls the hook cannot stop (patterns, string.rep, table.move).
+  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage", "pcall", "xpcall",
+                             "setmetatable", "getmetatable"}) {
     lua_pushnil(L);
     lua_setglobal(L, unsafe);
+  }
+  for (const auto& [lib, fn] : std::vector<std::pair<const char*, const char*>>{
+           {LUA_STRLIBNAME, "find"}, {LUA_STRLIBNAME, "match"}, {LUA_STRLIBNAME, "gmatch"}, {LUA_STRLIBNAME, "gsub"},
+           {LUA_STRLIBNAME, "rep"}, {LUA_TABLIBNAME, "move"}}) {
+    lua_getglobal(L, lib);
+    lua_pushnil(L);
+    lua_setfield(L, -2, fn);
+    lua_pop(L, 1);
   }
   lua_sethook(L, Budget, LUA_MASKCOUNT, kInstructionBudget);
   const int status = is_file ? luaL_loadfilex(L, source.c_str(), "t")
@@ -400,6 +443,7 @@ World Load(const std::string& source, bool is_file, const std::string& name) {
   lua_insert(L, -2);
   if (lua_pcall(L, 0, 1, -2) != LUA_OK) throw WorldError(lua_tostring(L, -1) ? lua_tostring(L, -1) : name + ": error");
   lua_sethook(L, nullptr, 0, 0);
+  heap.cap = static_cast<std::size_t>(-1);  // reading the table allocates a little: never fail there
   if (!lua_istable(L, -1)) throw WorldError(name + ": the world file must return a table, it returned " + Describe(L, -1));
   return ReadWorld(L, name);
 }

@@ -82,7 +82,8 @@ class Fields {
  private:
   template <typename F>
   bool Get(const char* key, int type, const char* expected, F read) {
-    const int t = lua_getfield(L_, index_, key);
+    lua_pushstring(L_, key);
+    const int t = lua_rawget(L_, index_);  // raw: reading the test table runs none of its code
     bool ok = true;
     if (t == LUA_TNIL) {
     } else if (t != type) {
@@ -127,7 +128,8 @@ bool ReadExpect(Fields f, TestSpec* spec) {
   if (n) spec->max_false_safe_estimates = static_cast<int>(*n);
   // passages: a count, or the directions in order.
   lua_State* L = f.L();
-  const int t = lua_getfield(L, f.index(), "passages");
+  lua_pushliteral(L, "passages");
+  const int t = lua_rawget(L, f.index());
   bool ok = true;
   if (t == LUA_TNUMBER) {
     if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 0) ok = f.Fail(f.path() + ".passages", "expected a count >= 0 or a list of \"in\" / \"out\" / \"through\"");
@@ -197,7 +199,7 @@ bool ReadTestSpec(const std::string& file, TestSpec* spec, std::string* error) {
     return false;
   }
   if (!probe.sandbox().Call(0, 1, error)) return false;
-  if (!lua_istable(L, -1) || lua_getfield(L, -1, "test") != LUA_TTABLE) {
+  if (!lua_istable(L, -1) || (lua_pushliteral(L, "test"), lua_rawget(L, -2)) != LUA_TTABLE) {
     *error = file + ": a test mission needs a `test` table (world, params, expect)";
     return false;
   }
