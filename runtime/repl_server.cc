@@ -143,7 +143,7 @@ bool ReplServer::Listen(const ReplListenOptions& options, std::string* error) {
                                              : ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port);
     address_ = host + ":" + std::to_string(p);
   }
-  if (listen(listen_fd_, 4) != 0) {
+  if (listen(listen_fd_, 64) != 0) {  // room for peers that connect and say nothing (they are timed out)
     *error = std::string("listen: ") + std::strerror(errno);
     return false;
   }

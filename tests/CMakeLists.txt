@@ -354,3 +354,60 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# hardening-lua: the attack suite (tests/attacks, issue 10 causes 1-4). Each hostile
+# mission is flown in the simulator; the engine must end as documented (exit 0/1/2, never
+# a signal), within the TIMEOUT (no hang), hovering from the failing tick on, with the
+# error naming the attack's file and line. Plus the REPL, world and sandbox attacks in C++.
+if(UAVM_BUILD_TESTS)
+  set(ATTACKS ${PROJECT_SOURCE_DIR}/tests/attacks)
+  function(uavm_attack_test name)
+    cmake_parse_arguments(T "" "TIME_LIMIT" "CHECKS" ${ARGN})
+    if(NOT T_TIME_LIMIT)
+      set(T_TIME_LIMIT 5)
+    endif()
+    add_test(NAME attack_${name}
+             COMMAND ${CMAKE_COMMAND} -DUAVM=$<TARGET_FILE:uavm>
+                     "-DARGS=sim|${ATTACKS}/${name}.lua|--world|${PROJECT_SOURCE_DIR}/examples/worlds/desert_hut.lua|--seed|1|--time-limit|${T_TIME_LIMIT}|--lua-memory-mb|16|--quiet"
+                     ${T_CHECKS} -P ${ATTACKS}/check_attack.cmake)
+    set_tests_properties(attack_${name} PROPERTIES TIMEOUT 60)
+  endfunction()
+  # Cause 1: the host's own reads and writes of script tables.
+  uavm_attack_test(ctx_index_raises CHECKS -DMAX_MISSION_ERRORS=0)
+  uavm_attack_test(ctx_index_loops CHECKS -DMAX_MISSION_ERRORS=0 -DMAX_WALL_S=20)
+  uavm_attack_test(mission_table_index
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=mission_table_index.lua:8: mission table read: tick")
+  # Cause 2: escapes from the CPU budget.
+  foreach(a pcall_runaway xpcall_handler_loops sort_hostile)
+    uavm_attack_test(${a}
+      CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=${a}.lua:[0-9]+: CPU budget of")
+  endforeach()
+  uavm_attack_test(pattern_backtracking
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=pattern_backtracking.lua:8: string.find: the pattern could take")
+  uavm_attack_test(rep_and_move
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=rep_and_move.lua:12: table.move: [0-9]+ elements, more than the memory cap")
+  uavm_attack_test(gc_finalizer_loops
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=gc_finalizer_loops.lua:7: setmetatable: __gc is not allowed")
+  # Cause 3: one memory budget, bounded sizes.
+  uavm_attack_test(scan_bomb
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=scan_bomb.lua:11: memory cap reached \\(16777216 bytes\\): a uavm.Scan's beams")
+  uavm_attack_test(log_bomb CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20)
+  uavm_attack_test(estimator_size
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true
+           "-DEXPECT_STDERR=estimator_size.lua:6: .*max_queued: expected an integer in \\[1, 4096\\]")
+  # Cause 4: metatables and __gc out of the script's reach.
+  uavm_attack_test(gc_reachable
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=gc_reachable.lua:1[24]: attempt to call a nil value")
+  uavm_attack_test(shared_metatable
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=shared_metatable.lua:8: attempt to index a string")
+  add_executable(uavm_attack_tests attacks/attacks_test.cc)
+  target_link_libraries(uavm_attack_tests PRIVATE uavm_runtime uavm_drivers_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  # The last resort: a mission failing tick after tick is abandoned, the engine hovers on.
+  uavm_attack_test(keeps_failing TIME_LIMIT 8
+    CHECKS -DEXPECT_ABANDONED=true -DEXPECT_HOVER_AFTER_ERROR=true -DMIN_MISSION_ERRORS=250 -DMAX_MISSION_ERRORS=250)
+endif()

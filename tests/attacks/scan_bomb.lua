@@ -3,7 +3,7 @@
 local M = {}
 local hoard = {}
 local ranges = {}
-for i = 1, 20000 do ranges[i] = 5.0 end
+for i = 1, 2000 do ranges[i] = 5.0 end
 function M.tick(ctx, cmd)
   cmd:hover()
   if ctx.t > 1.0 then
