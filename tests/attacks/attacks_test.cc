@@ -21,6 +21,7 @@
 
 #include "bindings/lua_sandbox.h"
 #include "bindings/mission_host.h"
+#include "engine/command/mission_command.h"
 #include "drivers/sim/world_loader.h"
 #include "runtime/engine_loop.h"
 #include "runtime/repl_evaluator.h"
@@ -151,6 +152,62 @@ TEST(AttackSandbox, EngineObjectsCountAgainstTheMemoryCap) {
   lua_gc(s.host.sandbox().L(), LUA_GCCOLLECT);
   EXPECT_LT(s.host.sandbox().memory_used(), 4u << 20);
   EXPECT_EQ(RunChunk(s.host, "uavm.Scan{ranges = {1, 2}, angle_min = 0, angle_increment = 1}").error, "");
+}
+
+TEST(AttackHost, AFailingMissionIsAbandonedAndAHotReloadBringsItBack) {
+  const std::string path = Write("attack_failing.lua", "return { tick = function(ctx, cmd) error('broken') end }");
+  lua::MissionHost host(path);
+  lua::MissionInput in;
+  std::string error;
+  ASSERT_TRUE(host.Load({}, in, &error)) << error;
+  for (int i = 0; i < 250; ++i) {
+    in.t = 0.02 * i;
+    EXPECT_EQ(host.Tick(in).kind, MissionCommand::Kind::kHover);  // the failsafe hover, in the failing tick
+  }
+  EXPECT_TRUE(host.abandoned());
+  EXPECT_NE(host.last_error().find("mission abandoned after 250 failed ticks in a row"), std::string::npos);
+  EXPECT_EQ(host.Tick(in).kind, MissionCommand::Kind::kHover);
+  EXPECT_EQ(host.errors(), 250);  // no longer called
+  Write("attack_failing.lua", "return { tick = function(ctx, cmd) cmd:line({x = 1, y = 0, z = 1}) end } -- fixed");
+  ASSERT_TRUE(host.CheckReload(in)) << host.last_error();
+  EXPECT_FALSE(host.abandoned());
+  EXPECT_EQ(host.Tick(in).kind, MissionCommand::Kind::kTrajectory);
+}
+
+TEST(AttackHost, MetatablesOnCtxNeverRunOnTheHostsWrites) {
+  const std::string path = Write("attack_ctx.lua", R"(
+    local M = {}
+    function M.tick(ctx, cmd)
+      if not getmetatable(ctx) then
+        ctx.pose, ctx.windows, ctx.best = nil, nil, nil
+        setmetatable(ctx, {__index = function() while true do end end, __newindex = function() error('written') end})
+      end
+      cmd:hover()
+    end
+    return M)");
+  lua::MissionHost host(path);
+  lua::MissionInput in;
+  std::string error;
+  ASSERT_TRUE(host.Load({}, in, &error)) << error;
+  for (int i = 0; i < 5; ++i) host.Tick(in);
+  EXPECT_EQ(host.errors(), 0) << host.last_error();
+}
+
+TEST(AttackHost, LogLinesAreBoundedAndDropsCounted) {
+  const std::string path = Write("attack_log.lua", R"(
+    local line = ("x"):rep(100000)
+    return { tick = function(ctx, cmd) for i = 1, 3000 do cmd:log(line) end cmd:hover() end })");
+  lua::MissionHost host(path, {}, lua::SandboxLimits{64u << 20, 1.0});
+  lua::MissionInput in;
+  std::string error;
+  ASSERT_TRUE(host.Load({}, in, &error)) << error;
+  for (int i = 0; i < 5; ++i) host.Tick(in);
+  EXPECT_EQ(host.errors(), 0) << host.last_error();
+  ASSERT_EQ(host.log().size(), 10000u);
+  EXPECT_LT(host.log().front().size(), 1100u);
+  EXPECT_NE(host.log().front().find("bytes cut"), std::string::npos);
+  EXPECT_EQ(host.log_dropped(), 5u * 3000u - 9999u);
+  EXPECT_NE(host.log().back().find(std::to_string(host.log_dropped()) + " more lines dropped"), std::string::npos);
 }
 
 // --- the REPL --------------------------------------------------------------------------
