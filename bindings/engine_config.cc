@@ -345,9 +345,20 @@ bool LoadConfig(const std::string& source, const std::string& file, EngineConfig
     luaL_requiref(L, lib.first, lib.second, 1);
     lua_pop(L, 1);
   }
-  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage", "print"}) {
+  // Also what could escape the instruction budget (docs/safety.md): pcall swallowing its
+  // error, __gc finalizers (unhooked, at lua_close), C calls the hook cannot stop.
+  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage", "print", "pcall", "xpcall",
+                             "setmetatable", "getmetatable"}) {
     lua_pushnil(L);
     lua_setglobal(L, unsafe);
+  }
+  for (const auto& [lib, fn] : {std::pair<const char*, const char*>{LUA_STRLIBNAME, "find"}, {LUA_STRLIBNAME, "match"},
+                                {LUA_STRLIBNAME, "gmatch"}, {LUA_STRLIBNAME, "gsub"}, {LUA_STRLIBNAME, "rep"},
+                                {LUA_TABLIBNAME, "move"}}) {
+    lua_getglobal(L, lib);
+    lua_pushnil(L);
+    lua_setfield(L, -2, fn);
+    lua_pop(L, 1);
   }
   if (luaL_loadbufferx(L, source.data(), source.size(), ("@" + file).c_str(), "t") != LUA_OK) {
     *error = lua_tostring(L, -1);
