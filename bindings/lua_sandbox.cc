@@ -247,9 +247,12 @@ int GuardedRep(lua_State* L) {
 // The most elements a table in this state can hold (16 bytes a slot at least).
 lua_Integer MaxElements(lua_State* L) { return static_cast<lua_Integer>(SandboxOf(L).limits().memory_bytes / 16); }
 
-[[noreturn]] void RaiseTooMany(lua_State* L, const char* name, lua_Integer count) {
+constexpr lua_Integer kMaxCSort = 1 << 18;  // elements table.sort sorts without a comparator
+
+[[noreturn]] void RaiseTooMany(lua_State* L, const char* name, lua_Integer count, lua_Integer most) {
   PushWhere(L);
-  lua_pushfstring(L, "table.%s: %I elements, more than the memory cap could hold (%I)", name, count, MaxElements(L));
+  lua_pushfstring(L, "table.%s: %I elements, more than %I (the memory cap; table.sort without a comparator: "
+                  "a C call the budget cannot stop)", name, count, most);
   lua_concat(L, 2);
   lua_error(L);
   std::abort();  // not reached
@@ -262,10 +265,13 @@ int GuardedTable(lua_State* L) {
   const char* name = lua_tostring(L, lua_upvalueindex(2));
   if (std::strcmp(name, "move") == 0) {
     const lua_Integer f = luaL_checkinteger(L, 2), e = luaL_checkinteger(L, 3);
-    if (e >= f && (f <= 0 ? e > MaxElements(L) + f : e - f >= MaxElements(L))) RaiseTooMany(L, name, e - f);
+    if (e >= f && (f <= 0 ? e > MaxElements(L) + f : e - f >= MaxElements(L))) RaiseTooMany(L, name, e - f, MaxElements(L));
   } else if (!lua_isnoneornil(L, 1)) {
     const lua_Integer len = luaL_len(L, 1);
-    if (len > MaxElements(L) || len < 0) RaiseTooMany(L, name, len);
+    // Without a comparator, sort runs in C throughout (numbers, strings): ~5e6 comparisons at most.
+    const bool c_sort = std::strcmp(name, "sort") == 0 && lua_isnoneornil(L, 2);
+    const lua_Integer most = c_sort ? std::min<lua_Integer>(MaxElements(L), kMaxCSort) : MaxElements(L);
+    if (len > most || len < 0) RaiseTooMany(L, name, len, most);
   }
   lua_pushvalue(L, lua_upvalueindex(1));
   lua_insert(L, 1);
@@ -327,7 +333,11 @@ Sandbox::Sandbox(const std::vector<std::string>& roots, const SandboxLimits& lim
     lua_setglobal(L_, g);
   }
   // load: text chunks only.
-  luaL_dostring(L_, "local load = load; _G.load = function(chunk, name, mode, env) "
+  // load: text chunks only, and of a size the parser (a C call the hook cannot stop)
+  // gets through in milliseconds; a reader function is called, and stopped, like Lua code.
+  luaL_dostring(L_, "local load, type, error = load, type, error; _G.load = function(chunk, name, mode, env) "
+                    "if type(chunk) == 'string' and #chunk > 1048576 then "
+                    "error('load: a chunk of ' .. #chunk .. ' bytes (at most 1 MB: parsing cannot be stopped)', 2) end "
                     "return load(chunk, name, 't', env) end");
   // Budget escapes closed (see the header).
   Wrap(L_, nullptr, "pcall", GuardedPcall);

@@ -387,7 +387,7 @@ if(UAVM_BUILD_TESTS)
            "-DEXPECT_STDERR=pattern_backtracking.lua:8: string.find: the pattern could take")
   uavm_attack_test(rep_and_move
     CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
-           "-DEXPECT_STDERR=rep_and_move.lua:12: table.move: [0-9]+ elements, more than the memory cap")
+           "-DEXPECT_STDERR=rep_and_move.lua:12: table.move: [0-9]+ elements, more than [0-9]+ .the memory cap")
   uavm_attack_test(gc_finalizer_loops
     CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
            "-DEXPECT_STDERR=gc_finalizer_loops.lua:7: setmetatable: __gc is not allowed")

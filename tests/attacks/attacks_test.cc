@@ -100,10 +100,14 @@ TEST(AttackSandbox, LongCCallsAreBoundedBeforeTheyStart) {
   EXPECT_NE(RunChunk(s.host, "table.move({}, 1, 1 << 50, 2)").error.find("table.move"), std::string::npos);
   EXPECT_NE(RunChunk(s.host, "table.insert(setmetatable({}, {__len = function() return 1 << 60 end}), 1, 0)").error.find("table.insert"),
             std::string::npos);
+  EXPECT_NE(RunChunk(s.host, "load(('x = 1 '):rep(300000))").error.find("load: a chunk of"), std::string::npos);
+  EXPECT_NE(RunChunk(s.host, "local t = {} for i = 1, 300000 do t[i] = -i end table.sort(t)").error.find("table.sort"),
+            std::string::npos);
   // Ordinary use is untouched.
   EXPECT_EQ(RunChunk(s.host, "assert(('key = value'):match('^(%w+)%s*=%s*(%w+)$') == 'key')"
                              "assert(select(2, ('a,b,c'):gsub(',', ';')) == 2)"
                              "local t = {3, 1, 2} table.sort(t) assert(t[1] == 1)"
+                             "assert(load('return 1 + 1')() == 2)"
                              "assert(table.concat({'a', 'b'}, '-') == 'a-b')").error, "");
 }
 
