@@ -279,6 +279,21 @@ int GuardedTable(lua_State* L) {
   return lua_gettop(L);
 }
 
+// os.date with a format of at most 256 bytes (each conversion is a strftime in C).
+int GuardedDate(lua_State* L) {
+  std::size_t n = 0;
+  if (lua_type(L, 1) == LUA_TSTRING && (lua_tolstring(L, 1, &n), n > 256)) {
+    PushWhere(L);
+    lua_pushfstring(L, "os.date: a format of %I bytes (at most 256)", static_cast<lua_Integer>(n));
+    lua_concat(L, 2);
+    return lua_error(L);
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
+
 // Replaces lib[name] by `guard` with the original and the name as upvalues.
 void Wrap(lua_State* L, const char* lib, const char* name, lua_CFunction guard) {
   if (lib) lua_getglobal(L, lib);
@@ -346,6 +361,7 @@ Sandbox::Sandbox(const std::vector<std::string>& roots, const SandboxLimits& lim
   for (const char* f : {"find", "match", "gmatch", "gsub"}) Wrap(L_, LUA_STRLIBNAME, f, GuardedPattern);
   Wrap(L_, LUA_STRLIBNAME, "rep", GuardedRep);
   for (const char* f : {"move", "insert", "remove", "sort"}) Wrap(L_, LUA_TABLIBNAME, f, GuardedTable);
+  Wrap(L_, LUA_OSLIBNAME, "date", GuardedDate);
   // The string metatable is shared by every string, the engine's too: not the script's.
   lua_pushliteral(L_, "");
   lua_getmetatable(L_, -1);

@@ -103,11 +103,12 @@ TEST(AttackSandbox, LongCCallsAreBoundedBeforeTheyStart) {
   EXPECT_NE(RunChunk(s.host, "load(('x = 1 '):rep(300000))").error.find("load: a chunk of"), std::string::npos);
   EXPECT_NE(RunChunk(s.host, "local t = {} for i = 1, 300000 do t[i] = -i end table.sort(t)").error.find("table.sort"),
             std::string::npos);
+  EXPECT_NE(RunChunk(s.host, "os.date(('%c'):rep(1000000))").error.find("os.date: a format of"), std::string::npos);
   // Ordinary use is untouched.
   EXPECT_EQ(RunChunk(s.host, "assert(('key = value'):match('^(%w+)%s*=%s*(%w+)$') == 'key')"
                              "assert(select(2, ('a,b,c'):gsub(',', ';')) == 2)"
                              "local t = {3, 1, 2} table.sort(t) assert(t[1] == 1)"
-                             "assert(load('return 1 + 1')() == 2)"
+                             "assert(load('return 1 + 1')() == 2) assert(#os.date('%Y') == 4)"
                              "assert(table.concat({'a', 'b'}, '-') == 'a-b')").error, "");
 }
 
