@@ -88,6 +88,14 @@ TEST(AttackSandbox, FinalizersAreRefused) {
   EXPECT_EQ(RunChunk(s.host, "setmetatable({}, {__index = {}})").error, "");
 }
 
+TEST(AttackSandbox, CloseHandlersRunUnderTheBudget) {
+  Sandboxed s;
+  const Outcome o = RunChunk(s.host, "local x <close> = setmetatable({}, {__close = function() while true do end end}) "
+                                     "while true do end");
+  EXPECT_NE(o.error.find("CPU budget of"), std::string::npos) << o.error;
+  EXPECT_LT(o.seconds, 5.0);
+}
+
 TEST(AttackSandbox, LongCCallsAreBoundedBeforeTheyStart) {
   Sandboxed s;
   EXPECT_NE(RunChunk(s.host, "string.find(('a'):rep(60000), '.-b')").error.find("attack:1: string.find: the pattern could take"),
