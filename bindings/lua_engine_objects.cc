@@ -373,6 +373,7 @@ int DepthDetectL(lua_State* L) {
     return luaL_argerror(L, 2, lua_pushfstring(L, "depth has %d values, width * height is %d", static_cast<int>(n), static_cast<int>(w * h)));
   if (static_cast<std::size_t>(n) > d->image.depth.capacity())
     Sandbox::ChargeOrRaise(L, (static_cast<std::size_t>(n) - d->image.depth.capacity()) * sizeof(float), "a depth image");
+  d->image.depth.reserve(static_cast<std::size_t>(n));  // exactly what was charged
   d->image.depth.resize(static_cast<std::size_t>(n));
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, -1, i);

@@ -446,7 +446,7 @@ void* Sandbox::Alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) 
     std::free(ptr);
     return nullptr;
   }
-  if (nsize > old && self->used_ + (nsize - old) > self->limits_.memory_bytes) {
+  if (nsize > old && self->used_ + self->external_ + (nsize - old) > self->limits_.memory_bytes) {
     self->exhausted_ = true;
     return nullptr;  // Lua raises "not enough memory"
   }
@@ -477,12 +477,14 @@ Sandbox* Sandbox::Of(lua_State* L) {
 }
 
 bool Sandbox::Charge(std::size_t bytes) {
-  if (used_ + bytes > limits_.memory_bytes) return false;
-  used_ += bytes;
+  if (used_ + external_ + bytes > limits_.memory_bytes) return false;
+  external_ += bytes;
   return true;
 }
 
-void Sandbox::Release(std::size_t bytes) { used_ -= std::min(bytes, used_); }
+// Kept apart from the Lua heap's count: a release that does not match its charge exactly
+// can never make the allocator's own bookkeeping wrap.
+void Sandbox::Release(std::size_t bytes) { external_ -= std::min(bytes, external_); }
 
 void Sandbox::ChargeOrRaise(lua_State* L, std::size_t bytes, const char* what) {
   Sandbox* sb = Of(L);

@@ -83,7 +83,7 @@ class Sandbox {
   // or raises the memory-cap error naming `what`.
   static void ChargeOrRaise(lua_State* L, std::size_t bytes, const char* what);
 
-  std::size_t memory_used() const { return used_; }
+  std::size_t memory_used() const { return used_ + external_; }
   bool memory_exhausted() const { return exhausted_; }
   const SandboxLimits& limits() const { return limits_; }
 
@@ -97,7 +97,8 @@ class Sandbox {
 
   lua_State* L_ = nullptr;
   SandboxLimits limits_;
-  std::size_t used_ = 0;
+  std::size_t used_ = 0;      // the Lua heap
+  std::size_t external_ = 0;  // charged by the engine for the script (Charge / Release)
   bool exhausted_ = false;
   // Watchdog state, guarded by mutex_.
   std::mutex mutex_;
