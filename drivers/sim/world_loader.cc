@@ -17,7 +17,6 @@ namespace uavm::sim {
 namespace {
 
 constexpr int kInstructionBudget = 50'000'000;  // a world file that runs longer is stuck
-
 // Every read of the world's tables is raw: a table with a raising or endless __index,
 // __len or __pairs runs nothing here (the file ran under its budget; its tables are data).
 void RawField(lua_State* L, int idx, const char* key) {
@@ -439,9 +438,21 @@ World Load(const std::string& source, bool is_file, const std::string& name) {
     luaL_requiref(L, lib.first, lib.second, 1);
     lua_pop(L, 1);
   }
-  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage"}) {
+  // What a data file has no use for and could escape the instruction budget with: pcall
+  // (would swallow the budget's error), metatables (__gc runs unhooked at lua_close), long
+  // C calls the hook cannot stop (patterns, string.rep, table.move).
+  for (const char* unsafe : {"dofile", "loadfile", "load", "require", "collectgarbage", "pcall", "xpcall",
+                             "setmetatable", "getmetatable"}) {
     lua_pushnil(L);
     lua_setglobal(L, unsafe);
+  }
+  for (const auto& [lib, fn] : std::vector<std::pair<const char*, const char*>>{
+           {LUA_STRLIBNAME, "find"}, {LUA_STRLIBNAME, "match"}, {LUA_STRLIBNAME, "gmatch"}, {LUA_STRLIBNAME, "gsub"},
+           {LUA_STRLIBNAME, "rep"}, {LUA_TABLIBNAME, "move"}}) {
+    lua_getglobal(L, lib);
+    lua_pushnil(L);
+    lua_setfield(L, -2, fn);
+    lua_pop(L, 1);
   }
   lua_sethook(L, Budget, LUA_MASKCOUNT, kInstructionBudget);
   const int status = is_file ? luaL_loadfilex(L, source.c_str(), "t")
