@@ -107,6 +107,10 @@ struct MissionStatus {
   int commands_refused = 0, trajectories_cut = 0;
   bool failsafe_hover = false;
   FaultCounts faults;
+  // The driver's word on the vehicle (a MAVLink autopilot: "PX4 OFFBOARD armed"), empty
+  // when it has none; and why the mission is paused although its data is fresh (the
+  // driver's HoldReason), empty while it flies.
+  std::string vehicle, hold;
 };
 
 // What the engine sends after a tick.
@@ -146,6 +150,13 @@ class Driver {
     (void)t;
     (void)altitude;
   }
+  // Why the mission must not be ticked now although the data is fresh — the autopilot is
+  // lost, or not flying our set-points (left OFFBOARD / GUIDED for the pilot) — or empty.
+  // The runner then sends a hover, keeps the mission paused, and puts the reason into
+  // the status. Default: never.
+  virtual std::string HoldReason() const { return {}; }
+  // A short line on the vehicle for the status (an autopilot's mode and arming), or empty.
+  virtual std::string VehicleStatus() const { return {}; }
 };
 
 }  // namespace uavm

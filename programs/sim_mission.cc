@@ -70,7 +70,14 @@ SimMission::SimMission(const SimMissionOptions& options)
   ApplyEngineConfig(options.engine, &rc);           // --config: input checks
   rc.status_every_ticks = 0;  // no ground station: the status is asked for when needed
   rc.echo_log = false;        // the log goes into the report and the summary
-  runner_ = std::make_unique<runtime::EngineRunner>(loop_.get(), driver_.get(), rc);
+  Driver* driver = driver_.get();
+  if (options.autopilot == "mavlink") {
+    autopilot_ = std::make_unique<SimAutopilotDriver>(driver_.get());
+    driver = autopilot_.get();
+  } else if (!options.autopilot.empty()) {
+    throw sim::WorldError("unknown autopilot '" + options.autopilot + "' (mavlink)");
+  }
+  runner_ = std::make_unique<runtime::EngineRunner>(loop_.get(), driver, rc);
   if (options.record) recorder_ = std::make_unique<SimRecorder>(world_);
 }
 

@@ -24,6 +24,7 @@
 #include "drivers/report/flight_record.h"
 #include "drivers/sim/sim_driver.h"
 #include "drivers/sim/simulator.h"
+#include "programs/sim_autopilot.h"
 #include "programs/sim_recorder.h"
 #include "programs/summary_json.h"
 #include "programs/truth_scorer.h"
@@ -46,6 +47,9 @@ struct SimMissionOptions {
   bool bumper = true;
   bool record = false;                       // keep a FlightRecord for a report
   std::vector<std::string> library_dirs;     // after the mission's own directory
+  // "": the engine flies the simulator directly; "mavlink": through the MAVLink bridge, the
+  // simulator behind a PX4-like autopilot on loopback UDP (sim_autopilot.h).
+  std::string autopilot;
   // --config: pipeline, bumper, limits, wall-following defaults, input checks (the mode and
   // the bumper switch are the fields above; a-priori windows when the world has none).
   lua::EngineConfig engine;
@@ -89,6 +93,8 @@ class SimMission {
   sim::Simulator& simulator() { return *simulator_; }
   runtime::EngineRunner& runner() { return *runner_; }
   const sim::Simulator& simulator() const { return *simulator_; }
+  // The simulator behind a MAVLink autopilot (options.autopilot "mavlink"), else null.
+  SimAutopilotDriver* autopilot() { return autopilot_.get(); }
   EngineLoop& loop() { return *loop_; }
   const EngineLoop& loop() const { return *loop_; }
   const sim::World& world() const { return world_; }
@@ -113,6 +119,7 @@ class SimMission {
   sim::SimConfig config_;
   std::unique_ptr<sim::Simulator> simulator_;
   std::unique_ptr<sim::SimDriver> driver_;
+  std::unique_ptr<SimAutopilotDriver> autopilot_;  // wraps driver_ when flying through MAVLink
   std::unique_ptr<EngineLoop> loop_;
   std::unique_ptr<runtime::EngineRunner> runner_;
   TruthScorer truth_;

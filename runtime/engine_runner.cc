@@ -113,6 +113,11 @@ void EngineRunner::Tick(double t) {
     ++summary_.faults[InputFault::kSilentSensor];
     Warn(t, 1, "no depth image for " + std::to_string(config_.silent_sensor_s) + " s");
   }
+  // The driver says the vehicle is not ours to fly now: hover, the mission paused.
+  const std::string hold = driver_->HoldReason();
+  const bool hold_changed = hold != hold_;
+  if (hold_changed) Warn(t, 1, hold.empty() ? "mission resumed: " + hold_ + " no more" : "mission paused: " + hold);
+  hold_ = hold;
   const bool stale = t - odometry_->t > config_.stale_odometry_s + kClockSlack;
   if (stale && !stale_) {
     ++summary_.faults[InputFault::kStaleOdometry];
@@ -122,6 +127,12 @@ void EngineRunner::Tick(double t) {
   if (stale) {
     ++summary_.failsafe_ticks;
     Send(t, failsafe_command_, true, true);
+    return;
+  }
+  if (!hold_.empty()) {
+    ++summary_.held_ticks;
+    Send(t, failsafe_command_, false,
+         hold_changed || (config_.status_every_ticks > 0 && summary_.ticks % config_.status_every_ticks == 0));
     return;
   }
   const MissionCommand& command = loop_->Tick(Now(t));
@@ -158,6 +169,8 @@ const MissionStatus& EngineRunner::UpdateStatus(bool failsafe) {
   status_.trajectories_cut = loop_->stats().trajectories_cut;
   status_.failsafe_hover = failsafe;
   status_.faults = summary_.faults;
+  status_.vehicle = driver_->VehicleStatus();
+  status_.hold = hold_;
   return status_;
 }
 

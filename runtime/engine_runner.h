@@ -12,6 +12,8 @@
 //   - no input at all for that long on the wall clock (a live link gone quiet): the same;
 //   - a LiDAR or depth stream silent for `silent_sensor_s` while others talk: a warning
 //     and a counted fault, once per silence;
+//   - the driver's HoldReason (an autopilot lost or not flying our set-points): a hover,
+//     the mission paused (not ticked) until it clears, the reason in the status;
 //
 // — runs the mission's tick (EngineLoop), and sends the checked command, the estimates,
 // the altitude and, at `status_every_ticks`, the mission status to the driver.
@@ -42,6 +44,7 @@ struct EngineRunnerSummary {
   std::string start_error;             // why the mission could not start (file:line)
   FaultCounts faults;
   int failsafe_ticks = 0;
+  int held_ticks = 0;                  // ticks the mission was paused for the driver's HoldReason
 };
 
 class EngineRunner : public SensorSink {
@@ -94,6 +97,7 @@ class EngineRunner : public SensorSink {
   double last_t_ = 0.0;
   std::optional<double> last_scan_t_, last_image_t_;
   bool scan_silent_ = false, image_silent_ = false, stale_ = false, start_failed_ = false;
+  std::string hold_;  // the driver's HoldReason at the last tick
   MissionCommand failsafe_command_;
   MissionStatus status_;
   EngineOutput output_;

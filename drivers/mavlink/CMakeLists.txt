@@ -12,6 +12,7 @@ add_library(uavm_drivers_mavlink STATIC
   raw_tty.cc
   bridge_core.cc
   autopilot_endpoint.cc
+  mavlink_driver.cc
 )
 target_link_libraries(uavm_drivers_mavlink PUBLIC uavm_engine)
 set_target_properties(uavm_drivers_mavlink PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -427,6 +427,7 @@ bool BridgeCore::SetReference(const TrajectoryReference& ref, double now_s) {
   reference_ = ref;
   reference_s_ = now_s;
   have_reference_ = true;
+  if (config_.setpoint_at_once) next_setpoint_s_ = now_s;  // the stream restarts from it
   return true;
 }
 

@@ -54,6 +54,7 @@ struct BridgeConfig {
   std::uint8_t autopilot_component_id = mav::kCompAutopilot1;  // 1
   double setpoint_rate_hz = 20.0;     // [Hz] 20..100: PX4 needs > 2 Hz, leaves offboard after COM_OF_LOSS_T
   bool velocity_feedforward = false;  // also send the reference's segment velocity (otherwise position + yaw)
+  bool setpoint_at_once = false;      // a new reference's first set-point goes at the next Tick, not on the stream's grid (MavlinkDriver: on)
   double heartbeat_period_s = 1.0;    // [s] 0.2..5: our heartbeat
   double heartbeat_timeout_s = 3.0;   // [s] 1..30: the autopilot's heartbeat is lost after this silence
   double odometry_timeout_s = 0.2;    // [s] 0.05..2: odometry older than this is stale (failsafe)

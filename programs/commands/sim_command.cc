@@ -33,7 +33,7 @@ int Run(CLI::App* app, SimCommandOptions& c) {
   if (!FinishFlightOptions(&o, &error)) return BadInput("sim", error);
   // Options that do nothing in a mode are refused, not ignored.
   if (!c.lcm_url.empty()) {
-    for (const char* opt : {"--report", "--socket", "--listen", "--token-file"})
+    for (const char* opt : {"--report", "--socket", "--listen", "--token-file", "--autopilot"})
       if (app->count(opt) > 0)
         return BadInput("sim", std::string(opt) + ": not with --lcm (the simulator on LCM writes no report and serves no "
                                                   "prompt; run the engine as `uavm run --lcm URL` for those)");

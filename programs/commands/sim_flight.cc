@@ -49,6 +49,11 @@ void AddFlightOptions(CLI::App* app, SimOptions* o) {
                   "the engine configuration (docs/configuration.md; every key with its default: "
                   "examples/configs/default.lua); --mode and --no-bumper win over it")
       ->type_name("FILE");
+  app->add_option("--autopilot", m.autopilot,
+                  "mavlink: fly through the MAVLink bridge, the simulator behind a PX4-like autopilot on "
+                  "loopback UDP (docs/hardware.md)")
+      ->type_name("KIND")
+      ->check(CLI::IsMember({"mavlink"}));
   auto* realtime = app->add_flag("--realtime", o->realtime, "pace the ticks to real time");
   app->add_option("--speed", o->speed, "pace to X times real time (default: as fast as possible)")
       ->type_name("X")
@@ -115,7 +120,7 @@ int RunSim(const SimOptions& options, SimResult* result) {
   std::unique_ptr<SimMission> sim;
   try {
     sim = std::make_unique<SimMission>(o.mission);
-  } catch (const sim::WorldError& e) {
+  } catch (const std::runtime_error& e) {  // sim::WorldError; the autopilot's sockets
     return fail(e.what());
   }
   std::string error;

@@ -36,7 +36,7 @@ struct SimOptions {
 
 // The options of a flight in the simulator on `app`: --world, --seed, --mode, --param,
 // --time-limit, --depth-resolution, --lua-budget-ms, --lua-memory-mb, --no-bumper,
-// --config, and --speed / --realtime. (sim adds its own: --report, --socket, --listen, --lcm, ...)
+// --config, --autopilot, and --speed / --realtime. (sim adds its own: --report, --socket, --listen, --lcm, ...)
 void AddFlightOptions(CLI::App* app, SimOptions* o);
 
 // After parsing: the values as the mission options want them. False with the error
