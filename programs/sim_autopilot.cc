@@ -56,9 +56,11 @@ class SimAutopilotDriver::Vehicle : public mavlink::Vehicle {
 // as ODOMETRY).
 class SimAutopilotDriver::Filter : public SensorSink {
  public:
-  Filter(SensorSink* engine, Vehicle* vehicle, MavlinkDriver* driver) : engine_(engine), vehicle_(vehicle), driver_(driver) {}
+  Filter(SensorSink* engine, Vehicle* vehicle, MavlinkDriver* driver, double* scan_wall = nullptr)
+      : engine_(engine), vehicle_(vehicle), driver_(driver), scan_wall_(scan_wall) {}
   void OnOdometry(const Odometry&) override {}
   void OnScan(double t, const LaserScan& scan, const Pose& pose, bool sensitivity) override {
+    if (scan_wall_) *scan_wall_ = mavlink::WallSeconds();
     engine_->OnScan(t, scan, pose, sensitivity);
     driver_->ShareScan(scan);
   }
@@ -74,6 +76,7 @@ class SimAutopilotDriver::Filter : public SensorSink {
   SensorSink* engine_;
   Vehicle* vehicle_;
   MavlinkDriver* driver_;
+  double* scan_wall_;
 };
 
 SimAutopilotDriver::SimAutopilotDriver(sim::SimDriver* sim, const SimAutopilotOptions& options)
@@ -131,8 +134,10 @@ void SimAutopilotDriver::Start(SensorSink* sink) {
 
 DriverStep SimAutopilotDriver::Advance(SensorSink* sink) {
   PumpEndpoint(sim_->simulator().time());  // the set-points of the last tick are flown from now
-  Filter filter(sink, vehicle_.get(), driver_.get());
+  Filter filter(sink, vehicle_.get(), driver_.get(), &last_scan_wall_s_);
+  const double scan_before = last_scan_wall_s_;
   DriverStep step = sim_->Advance(&filter);
+  scan_in_last_advance_ = last_scan_wall_s_ != scan_before;
   PumpEndpoint(step.t);  // odometry, rangefinders, heartbeat
   driver_->Exchange(sink, step.t, endpoint_stats_.bytes_out, kLockstepWait);
   if (options_.operator_offboard && !offboard_requested_) {

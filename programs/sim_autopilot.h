@@ -49,8 +49,12 @@ class SimAutopilotDriver : public Driver {
 
   mavlink::AutopilotEndpoint& endpoint() { return *endpoint_; }
   mavlink::MavlinkDriver& driver() { return *driver_; }
-  // Whether the simulated operator's OFFBOARD request went out (and was accepted).
+  // Whether the simulated operator's OFFBOARD request went out.
   bool offboard_requested() const { return offboard_requested_; }
+  // Wall time [s, mavlink::WallSeconds] the last scan reached the engine, and whether one
+  // did in the last Advance (for the scan-to-set-point latency benchmark).
+  double last_scan_wall_s() const { return last_scan_wall_s_; }
+  bool scan_in_last_advance() const { return scan_in_last_advance_; }
 
  private:
   class Vehicle;
@@ -65,6 +69,8 @@ class SimAutopilotDriver : public Driver {
   std::unique_ptr<mavlink::MavlinkDriver> driver_;
   mavlink::PumpStats endpoint_stats_;
   bool offboard_requested_ = false;
+  double last_scan_wall_s_ = 0.0;
+  bool scan_in_last_advance_ = false;
 };
 
 }  // namespace uavm::programs

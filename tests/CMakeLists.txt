@@ -354,3 +354,20 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# autopilot (branch autopilot): the MAVLink driver flown in the simulator behind the PX4-like
+# autopilot endpoint (heartbeat loss, leaving OFFBOARD, the whole mission), `uavm sim
+# --autopilot mavlink` against the direct flight, and the scan-to-set-point latency.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_autopilot_tests mavlink/sim_autopilot_test.cc)
+  target_link_libraries(uavm_autopilot_tests PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_autopilot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME autopilot_mavlink_sim_seed1
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/mavlink/sim_autopilot_compare.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR} 1)
+  set_tests_properties(autopilot_mavlink_sim_seed1 PROPERTIES PASS_REGULAR_EXPRESSION "same outcome through the MAVLink bridge"
+                       TIMEOUT 300)
+endif()
+if(UAVM_BUILD_BENCHMARKS)
+  add_executable(uavm_autopilot_bench bench/mavlink_latency_bench.cc)
+  target_link_libraries(uavm_autopilot_bench PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA benchmark::benchmark)
+endif()
