@@ -22,8 +22,8 @@ target_link_libraries(uavm_module PRIVATE uavm_programs_sim)
 set_target_properties(uavm_module PROPERTIES OUTPUT_NAME uavm PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 find_library(READLINE_LIBRARY readline REQUIRED)
-add_library(uavm_programs STATIC repl_client.cc lcm_programs.cc sim_on_lcm.cc progress_line.cc)
-target_link_libraries(uavm_programs PUBLIC uavm_programs_sim uavm_drivers_lcm ${READLINE_LIBRARY})
+add_library(uavm_programs STATIC repl_client.cc lcm_programs.cc sim_on_lcm.cc progress_line.cc mavlink_run.cc)
+target_link_libraries(uavm_programs PUBLIC uavm_programs_sim uavm_drivers_lcm uavm_drivers_rplidar ${READLINE_LIBRARY})
 
 # The `uavm` program: one file per command (commands/), CLI11 for the arguments.
 add_executable(uavm uavm_main.cc

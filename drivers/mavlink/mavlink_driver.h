@@ -74,6 +74,8 @@ class MavlinkDriver : public Driver {
   bool RequestArm(bool arm, std::string* why) { return core_.RequestArm(arm, now_, why); }
 
   BridgeStatus Status() const { return core_.Status(now_); }
+  // The newest pose from the autopilot (the pose of an in-process LiDAR's scan), if any.
+  const std::optional<OdometrySample>& last_odometry() const { return core_.last_odometry(); }
   BridgeCondition Condition() const { return core_.Condition(now_); }
   const PumpStats& link_stats() const { return stats_; }
   double now() const { return now_; }

@@ -13,6 +13,7 @@
 #include "programs/commands/common.h"
 #include "programs/data_paths.h"
 #include "programs/lcm_programs.h"
+#include "programs/mavlink_run.h"
 
 namespace uavm::programs::cli {
 
@@ -24,6 +25,8 @@ struct RunCommandOptions {
   const CLI::Option* mode_option = nullptr;  // whether --mode was given (it wins over --config)
   std::vector<std::string> params, apriori;
   bool no_bumper = false;
+  std::string autopilot;        // run: "mavlink" flies a PX4 / ArduPilot autopilot instead of LCM
+  MavlinkRunOptions mavlink;    // its link, the RPLIDAR
 };
 
 // The options `uavm run` and `uavm replay` share.
@@ -116,7 +119,25 @@ Command AddRunCommand(CLI::App& uavm) {
       "or on Ctrl-C, with the JSON summary on the last line of stdout; exit code 0 only when the\n"
       "mission finished with success. The REPL's socket is --socket PATH (default\n"
       "$XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.");
-  app->add_option("--lcm", c->run.url, "the LCM instance to listen and publish on")->type_name("URL")->required();
+  auto* lcm = app->add_option("--lcm", c->run.url, "the LCM instance to listen and publish on")->type_name("URL");
+  auto* autopilot = app->add_option("--autopilot", c->autopilot,
+                                    "mavlink: fly a PX4 / ArduPilot autopilot over MAVLink instead of LCM "
+                                    "(docs/hardware.md)")
+                        ->type_name("KIND")
+                        ->check(CLI::IsMember({"mavlink"}))
+                        ->excludes(lcm);
+  auto* link = app->add_option("--mavlink", c->mavlink.link,
+                               "with --autopilot mavlink: udp:HOST:PORT (listen there, e.g. udp:127.0.0.1:14540), "
+                               "udp://BIND:PORT@REMOTE:PORT or serial:/dev/ttyACM0:921600")
+                   ->type_name("LINK")
+                   ->needs(autopilot);
+  autopilot->needs(link);
+  app->add_option("--rplidar", c->mavlink.rplidar, "with --autopilot mavlink: the RPLIDAR's serial port, in this process")
+      ->type_name("DEVICE")
+      ->needs(autopilot);
+  app->add_option("--rplidar-baud", c->mavlink.rplidar_baud, "the RPLIDAR's baud rate (default 256000: A3)")
+      ->type_name("BAUD")
+      ->check(CLI::Range(9600, 4000000));
   app->add_option("--mission", c->mission, "the mission to fly")->type_name("FILE")->required();
   AddEngineOptions(app, c.get());
   app->add_option("--time-limit", c->run.time_limit_s, "wall seconds before stopping (default: until the mission ends)")
@@ -126,17 +147,23 @@ Command AddRunCommand(CLI::App& uavm) {
   app->footer(
       "\nExample:\n"
       "  uavm run --lcm 'udpm://239.255.76.67:7667?ttl=0' --mission missions/enter_explore_exit.lua \\\n"
-      "           --world examples/worlds/mbzirc_building.lua");
+      "           --world examples/worlds/mbzirc_building.lua\n"
+      "  uavm run --autopilot mavlink --mavlink udp:127.0.0.1:14540 --rplidar /dev/ttyUSB0 \\\n"
+      "           --mission missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua");
   return {app, [c] {
             const std::string error = Finish(*c);
             if (!error.empty()) return BadInput("run", error);
+            if (c->autopilot.empty() && c->run.url.empty()) return BadInput("run", "--lcm URL or --autopilot mavlink: missing");
+            if (!c->autopilot.empty() && !c->run.report.empty())
+              return BadInput("run", "--report: not with --autopilot (no report of a MAVLink flight yet)");
             RunOptions& o = c->run;
             if (o.socket.empty()) o.socket = DefaultSocketPath();  // a live engine can always be attached to
             std::signal(SIGINT, [](int) { g_stop_run = true; });
             std::signal(SIGTERM, [](int) { g_stop_run = true; });
             Json json;
             std::string err;
-            const int rc = RunEngineOnLcm(o, &g_stop_run, &json, &err);
+            const int rc = c->autopilot.empty() ? RunEngineOnLcm(o, &g_stop_run, &json, &err)
+                                                : RunEngineOnMavlink(o, c->mavlink, &g_stop_run, &json, &err);
             if (rc == kBadInput) return BadInput("run", err);
             std::printf("%s\n", SummaryLine(json).c_str());
             return rc;
