@@ -116,7 +116,7 @@ void EngineRunner::Tick(double t) {
   // The driver says the vehicle is not ours to fly now: hover, the mission paused.
   const std::string hold = driver_->HoldReason();
   const bool hold_changed = hold != hold_;
-  if (hold_changed) Warn(t, 1, hold.empty() ? "mission resumed: " + hold_ + " no more" : "mission paused: " + hold);
+  if (hold_changed) Warn(t, 1, hold.empty() ? "mission resumed (paused: " + hold_ + ")" : "mission paused: " + hold);
   hold_ = hold;
   const bool stale = t - odometry_->t > config_.stale_odometry_s + kClockSlack;
   if (stale && !stale_) {

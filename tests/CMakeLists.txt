@@ -366,6 +366,12 @@ if(UAVM_BUILD_TESTS)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/mavlink/sim_autopilot_compare.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR} 1)
   set_tests_properties(autopilot_mavlink_sim_seed1 PROPERTIES PASS_REGULAR_EXPRESSION "same outcome through the MAVLink bridge"
                        TIMEOUT 300)
+  add_executable(uavm_mavlink_endpoint mavlink/endpoint_tool.cc)
+  target_link_libraries(uavm_mavlink_endpoint PRIVATE uavm_drivers_mavlink)
+  add_test(NAME autopilot_mavlink_run
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/mavlink/run_autopilot_check.sh $<TARGET_FILE:uavm>
+                   $<TARGET_FILE:uavm_mavlink_endpoint> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(autopilot_mavlink_run PROPERTIES PASS_REGULAR_EXPRESSION "uavm run --autopilot mavlink ok" TIMEOUT 60)
 endif()
 if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_autopilot_bench bench/mavlink_latency_bench.cc)
