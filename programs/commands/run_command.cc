@@ -153,7 +153,7 @@ Command AddRunCommand(CLI::App& uavm) {
   return {app, [c] {
             const std::string error = Finish(*c);
             if (!error.empty()) return BadInput("run", error);
-            if (c->autopilot.empty() && c->run.url.empty()) return BadInput("run", "--lcm URL or --autopilot mavlink: missing");
+            if (c->autopilot.empty() && c->run.url.empty()) return BadInput("run", "--lcm URL is required (or --autopilot mavlink --mavlink LINK)");
             if (!c->autopilot.empty() && !c->run.report.empty())
               return BadInput("run", "--report: not with --autopilot (no report of a MAVLink flight yet)");
             RunOptions& o = c->run;
