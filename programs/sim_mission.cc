@@ -71,11 +71,13 @@ SimMission::SimMission(const SimMissionOptions& options)
   rc.status_every_ticks = 0;  // no ground station: the status is asked for when needed
   rc.echo_log = false;        // the log goes into the report and the summary
   Driver* driver = driver_.get();
-  if (options.autopilot == "mavlink") {
-    autopilot_ = std::make_unique<SimAutopilotDriver>(driver_.get());
+  if (options.autopilot == "mavlink" || options.autopilot == "mavlink-ardupilot") {
+    SimAutopilotOptions ao;
+    if (options.autopilot == "mavlink-ardupilot") ao.flavor = mavlink::EndpointFlavor::kArduPilotCopter;
+    autopilot_ = std::make_unique<SimAutopilotDriver>(driver_.get(), ao);
     driver = autopilot_.get();
   } else if (!options.autopilot.empty()) {
-    throw sim::WorldError("unknown autopilot '" + options.autopilot + "' (mavlink)");
+    throw sim::WorldError("unknown autopilot '" + options.autopilot + "' (mavlink, mavlink-ardupilot)");
   }
   runner_ = std::make_unique<runtime::EngineRunner>(loop_.get(), driver, rc);
   if (options.record) recorder_ = std::make_unique<SimRecorder>(world_);

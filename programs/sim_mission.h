@@ -48,7 +48,9 @@ struct SimMissionOptions {
   bool record = false;                       // keep a FlightRecord for a report
   std::vector<std::string> library_dirs;     // after the mission's own directory
   // "": the engine flies the simulator directly; "mavlink": through the MAVLink bridge, the
-  // simulator behind a PX4-like autopilot on loopback UDP (sim_autopilot.h).
+  // simulator behind a PX4-like autopilot on loopback UDP (sim_autopilot.h);
+  // "mavlink-ardupilot": the same behind an ArduPilot-Copter-like one (GUIDED,
+  // LOCAL_POSITION_NED + ATTITUDE).
   std::string autopilot;
   // --config: pipeline, bumper, limits, wall-following defaults, input checks (the mode and
   // the bumper switch are the fields above; a-priori windows when the world has none).

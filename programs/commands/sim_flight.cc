@@ -51,9 +51,9 @@ void AddFlightOptions(CLI::App* app, SimOptions* o) {
       ->type_name("FILE");
   app->add_option("--autopilot", m.autopilot,
                   "mavlink: fly through the MAVLink bridge, the simulator behind a PX4-like autopilot on "
-                  "loopback UDP (docs/hardware.md)")
+                  "loopback UDP (mavlink-ardupilot: an ArduPilot-Copter-like one; docs/hardware.md)")
       ->type_name("KIND")
-      ->check(CLI::IsMember({"mavlink"}));
+      ->check(CLI::IsMember({"mavlink", "mavlink-ardupilot"}));
   auto* realtime = app->add_flag("--realtime", o->realtime, "pace the ticks to real time");
   app->add_option("--speed", o->speed, "pace to X times real time (default: as fast as possible)")
       ->type_name("X")

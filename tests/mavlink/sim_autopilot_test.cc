@@ -60,6 +60,21 @@ TEST(SimAutopilot, WholeMissionSucceedsThroughTheBridge) {
   EXPECT_GT(sim.autopilot()->driver().Status().obstacle_messages_sent, 100u);  // the scans shared
 }
 
+TEST(SimAutopilot, WholeMissionSucceedsBehindArduPilotCopter) {
+  SimMissionOptions o = Options();
+  o.autopilot = "mavlink-ardupilot";  // GUIDED; LOCAL_POSITION_NED + ATTITUDE paired into odometry
+  SimMission sim(o);
+  std::string error;
+  ASSERT_TRUE(sim.Start(&error)) << error;
+  while (sim.Tick()) {
+  }
+  const SimSummary s = sim.Summary();
+  EXPECT_TRUE(s.success) << s.message;
+  EXPECT_EQ(s.windows_entered, 2);
+  EXPECT_NE(sim.autopilot()->VehicleStatus().find("GUIDED armed"), std::string::npos) << sim.autopilot()->VehicleStatus();
+  EXPECT_EQ(sim.autopilot()->endpoint().setpoints_refused(), 0u);
+}
+
 TEST(SimAutopilot, HeartbeatLossHoldsTheMissionAndTheStatusSaysSo) {
   SimMission sim(Options());
   TakeOff(&sim);
