@@ -238,7 +238,7 @@ void AutopilotEndpoint::Tick(double now_s) {
     sys.battery_remaining = static_cast<std::int8_t>(config_.battery_remaining_pct);
     writer_.Write(sys, &out_);
   }
-  if (odometry) {
+  if (odometry && !odometry_silent_) {
     const VehicleState s = vehicle_->State();
     const NedPose ned = ToNed(s.pose);
     const Eigen::Vector3d v_ned = EnuToNed(s.velocity);

@@ -93,6 +93,8 @@ class AutopilotEndpoint {
   void SetArmed(bool armed) { armed_ = armed; }
   // A cut link: nothing is sent while silent (what arrives is still handled).
   void SetSilent(bool silent) { silent_ = silent; }
+  // Its estimator stops: no more ODOMETRY / LOCAL_POSITION_NED + ATTITUDE, the rest goes on.
+  void SetOdometrySilent(bool silent) { odometry_silent_ = silent; }
 
   EndpointMode mode() const { return mode_; }
   bool armed() const { return armed_; }
@@ -123,7 +125,7 @@ class AutopilotEndpoint {
   FrameWriter writer_;
   FrameParser parser_;
   std::vector<std::uint8_t> out_;
-  bool started_ = false, silent_ = false, armed_ = true;
+  bool started_ = false, silent_ = false, odometry_silent_ = false, armed_ = true;
   double start_s_ = 0.0;
   EndpointMode mode_ = EndpointMode::kHold;
   double last_setpoint_s_ = -1e9, stream_start_s_ = 0.0;

@@ -102,6 +102,30 @@ TEST(SimAutopilot, HeartbeatLossHoldsTheMissionAndTheStatusSaysSo) {
   EXPECT_TRUE(sim.Summary().success) << sim.Summary().message;
 }
 
+TEST(SimAutopilot, StaleOdometryIsTheFailsafeHoverAsOnLcm) {
+  SimMission sim(Options());
+  TakeOff(&sim);
+  SimAutopilotDriver& ap = *sim.autopilot();
+  const int failsafe = sim.runner().summary().failsafe_ticks;
+  ap.endpoint().SetOdometrySilent(true);  // the autopilot's estimator stops; its heartbeat goes on
+  FlyFor(&sim, 1.0);
+  const long ticks = sim.loop().stats().ticks;
+  FlyFor(&sim, 2.0);
+  const Eigen::Vector3d held = sim.simulator().truth().position;
+  FlyFor(&sim, 2.0);
+  EXPECT_EQ(ap.HoldReason(), "") << "the autopilot is there: this is the runner's failsafe, not a pause";
+  EXPECT_EQ(ap.driver().Condition(), mavlink::BridgeCondition::kStaleOdometry);
+  EXPECT_TRUE(sim.runner().last_output().failsafe);
+  EXPECT_GT(sim.runner().summary().failsafe_ticks, failsafe + 200);
+  EXPECT_EQ(sim.runner().summary().faults[InputFault::kStaleOdometry], 1);
+  EXPECT_EQ(sim.loop().stats().ticks, ticks);
+  EXPECT_LT(Moved(held, sim), 0.25);
+  ap.endpoint().SetOdometrySilent(false);
+  FlyFor(&sim, 1.0);
+  EXPECT_FALSE(sim.runner().last_output().failsafe);
+  EXPECT_GT(sim.loop().stats().ticks, ticks + 25);
+}
+
 TEST(SimAutopilot, LeavingOffboardPausesTheMissionAndNeverFightsThePilot) {
   SimMission sim(Options());
   TakeOff(&sim);
