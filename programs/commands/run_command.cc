@@ -1,4 +1,5 @@
-// run_command.cc — `uavm run` (the engine live on LCM) and `uavm replay` (over an LCM log).
+// run_command.cc — `uavm run` (the engine live on LCM, or on a MAVLink autopilot) and
+// `uavm replay` (over an LCM log).
 //
 // Both fly the mission on the LCM driver (programs/lcm_programs.h) and share their
 // options: the mission, the a-priori windows and the geofence (from --world or
@@ -118,7 +119,11 @@ Command AddRunCommand(CLI::App& uavm) {
       "data's clock (docs/lcm.md). Ends when the mission finishes, after --time-limit wall seconds,\n"
       "or on Ctrl-C, with the JSON summary on the last line of stdout; exit code 0 only when the\n"
       "mission finished with success. The REPL's socket is --socket PATH (default\n"
-      "$XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.");
+      "$XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.\n"
+      "With --autopilot mavlink --mavlink LINK instead: on a PX4 / ArduPilot autopilot over MAVLink,\n"
+      "odometry and rangefinders from it, set-points to it, the RPLIDAR in this process (--rplidar);\n"
+      "the mission is paused until the autopilot flies our set-points, which only the operator's\n"
+      "`offboard` on stdin asks for (also hold, land, return, arm, disarm, status: docs/hardware.md).");
   auto* lcm = app->add_option("--lcm", c->run.url, "the LCM instance to listen and publish on")->type_name("URL");
   auto* autopilot = app->add_option("--autopilot", c->autopilot,
                                     "mavlink: fly a PX4 / ArduPilot autopilot over MAVLink instead of LCM "
