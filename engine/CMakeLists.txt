@@ -14,6 +14,8 @@ add_library(uavm_engine STATIC
   planning/flythrough_goals.cc
   planning/wall_following.cc
   planning/bumper.cc
+  planning/occupancy_grid.cc
+  planning/frontier_exploration.cc
   command/command_check.cc
   engine_pipeline.cc
   common/parameters.cc

@@ -354,3 +354,11 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# explore (branch explore, issue 12): the occupancy grid and the frontier explorer on
+# synthetic floor plans, and the exploration missions on their own worlds.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_exploration_tests engine/frontier_exploration_test.cc)
+  target_link_libraries(uavm_exploration_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_exploration_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,132 @@
+// occupancy_grid.cc — Log-odds updates along Bresenham rays.
+#include "engine/planning/occupancy_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavm {
+
+OccupancyGrid::OccupancyGrid(const OccupancyGridParams& params) : params_(params) {
+  n_ = std::max(1, static_cast<int>(std::ceil(params_.size / params_.resolution)));
+  logodds_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0f);
+  Reset(Eigen::Vector2d::Zero());
+}
+
+void OccupancyGrid::Reset(const Eigen::Vector2d& center) {
+  std::fill(logodds_.begin(), logodds_.end(), 0.0f);
+  origin_ = center - Eigen::Vector2d::Constant(0.5 * n_ * params_.resolution);
+  min_ = {1, 1};
+  max_ = {0, 0};
+}
+
+Cell OccupancyGrid::CellOf(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d q = (p - origin_) / params_.resolution;
+  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
+}
+
+Eigen::Vector2d OccupancyGrid::Center(const Cell& c) const {
+  return origin_ + params_.resolution * Eigen::Vector2d(c.x + 0.5, c.y + 0.5);
+}
+
+CellState OccupancyGrid::State(int index) const {
+  const float l = logodds_[static_cast<std::size_t>(index)];
+  if (l > params_.occupied_above) return CellState::kOccupied;
+  if (l < params_.free_below) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
+void OccupancyGrid::Touch(const Cell& c) {
+  if (empty()) {
+    min_ = max_ = c;
+    return;
+  }
+  min_ = {std::min(min_.x, c.x), std::min(min_.y, c.y)};
+  max_ = {std::max(max_.x, c.x), std::max(max_.y, c.y)};
+}
+
+void OccupancyGrid::Add(const Cell& c, float delta) {
+  float& l = logodds_[static_cast<std::size_t>(Index(c))];
+  l = std::clamp(l + delta, static_cast<float>(params_.l_min), static_cast<float>(params_.l_max));
+  Touch(c);
+}
+
+void OccupancyGrid::Set(const Cell& c, CellState s) {
+  if (!Contains(c)) return;
+  const float v = s == CellState::kFree ? static_cast<float>(params_.l_min)
+                  : s == CellState::kOccupied ? static_cast<float>(params_.l_max)
+                                              : 0.0f;
+  logodds_[static_cast<std::size_t>(Index(c))] = v;
+  Touch(c);
+}
+
+void OccupancyGrid::MarkSegmentOccupied(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  TraceLine(CellOf(a), CellOf(b), [&](const Cell& c) {
+    Set(c, CellState::kOccupied);
+    return true;
+  });
+}
+
+// A beam with no return between two that returned (within bridge_angle either side)
+// crossed the opening between their returns: the room up to the line joining them is
+// free, whatever lies beyond. Returns the range to that line, or 0.
+double OccupancyGrid::BridgeRange(const PreparedScan& scan, int i) const {
+  const int span = static_cast<int>(params_.bridge_angle / scan.angle_increment);
+  int a = -1, b = -1;
+  for (int k = 1, j = scan.Prev(i); k <= span && j >= 0; ++k, j = scan.Prev(j))
+    if (scan.HasReturn(j)) { a = j; break; }
+  for (int k = 1, j = scan.Next(i); k <= span && j >= 0; ++k, j = scan.Next(j))
+    if (scan.HasReturn(j)) { b = j; break; }
+  if (a < 0 || b < 0) return 0.0;
+  const double bearing = scan.Bearing(i);
+  const Eigen::Vector2d d(std::cos(bearing), std::sin(bearing));
+  const Eigen::Vector2d pa = scan.points[static_cast<std::size_t>(a)], e = scan.points[static_cast<std::size_t>(b)] - pa;
+  const double den = d.x() * e.y() - d.y() * e.x();
+  if (std::abs(den) < 1e-9) return 0.0;
+  const double t = (pa.x() * e.y() - pa.y() * e.x()) / den;
+  return t > 0 ? t - params_.resolution : 0.0;
+}
+
+void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
+  const Cell from = CellOf(pose.position.head<2>());
+  if (!Contains(from)) return;
+  const BodyToWorld2DTransform to_world(pose);
+  const float l_free = static_cast<float>(params_.l_free), l_occ = static_cast<float>(params_.l_occ);
+  for (int i = 0; i < scan.size(); ++i) {
+    double r = 0.0;
+    bool hit = false;
+    Eigen::Vector2d dir;
+    if (scan.HasReturn(i)) {
+      r = scan.ranges[static_cast<std::size_t>(i)];
+      dir = scan.points[static_cast<std::size_t>(i)] / r;
+      hit = r <= params_.max_range;
+    } else {  // no return: an opening onto the outside, mostly; only the room side is free
+      r = BridgeRange(scan, i);
+      if (r <= 0.0) continue;
+      dir = {std::cos(scan.Bearing(i)), std::sin(scan.Bearing(i))};
+    }
+    const Cell to = CellOf(to_world(dir * std::min(r, params_.max_range)));
+    TraceLine(from, to, [&](const Cell& c) {
+      if (!Contains(c)) return false;
+      Add(c, hit && c == to ? l_occ : l_free);
+      return true;
+    });
+  }
+}
+
+double OccupancyGrid::FreeArea() const {
+  if (empty()) return 0.0;
+  int count = 0;
+  for (int y = min_.y; y <= max_.y; ++y)
+    for (int x = min_.x; x <= max_.x; ++x) count += State(Index({x, y})) == CellState::kFree;
+  return count * params_.resolution * params_.resolution;
+}
+
+double OccupancyGrid::OccupiedArea() const {
+  if (empty()) return 0.0;
+  int count = 0;
+  for (int y = min_.y; y <= max_.y; ++y)
+    for (int x = min_.x; x <= max_.x; ++x) count += State(Index({x, y})) == CellState::kOccupied;
+  return count * params_.resolution * params_.resolution;
+}
+
+}  // namespace uavm
