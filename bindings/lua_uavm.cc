@@ -13,6 +13,7 @@
 
 #include "bindings/engine_config.h"
 #include "bindings/lua_engine_objects.h"
+#include "bindings/lua_exploration.h"
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
 #include "engine/planning/flythrough_goals.h"
@@ -240,6 +241,7 @@ void OpenUavmLibrary(lua_State* L) {
   RegisterWallFollower(L);
   luaL_newlib(L, kFunctions);
   RegisterEngineObjects(L);
+  RegisterExploration(L);
   lua_pushstring(L, "0.1");
   lua_setfield(L, -2, "version");
   lua_setglobal(L, "uavm");

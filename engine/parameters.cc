@@ -398,6 +398,70 @@ const ParamStruct<BumperParams>& Description<BumperParams>() {
 }
 
 template <>
+const ParamStruct<OccupancyGridParams>& Description<OccupancyGridParams>() {
+  using P = OccupancyGridParams;
+  static const ParamStruct<P> d{
+      "OccupancyGridParams",
+      {
+          Real("resolution", &P::resolution, "m", Closed(0.02, 1), {"ours", "Cell side of the exploration map.", ""}),
+          Real("size", &P::size, "m", Closed(1, 200),
+               {"ours", "Side of the square mapped, centred where the map is reset (the entry).",
+                "Allocated once: (size / resolution)² cells. 60 m holds a 26 m building entered at one end."}),
+          Real("l_occ", &P::l_occ, "", Closed(0, 10), {"ours", "Log-odds added to a beam's end cell (a return).", ""}),
+          Real("l_free", &P::l_free, "", Closed(-10, 0), {"ours", "Log-odds added to each cell a beam crosses.", ""}),
+          Real("l_min", &P::l_min, "", Closed(-50, 0), {"ours", "Lower clamp of a cell's log-odds …", ""}),
+          Real("l_max", &P::l_max, "", Closed(0, 50),
+               {"ours", "… and upper clamp.", "Clamped so that a cell seen wrongly a few times is re-learnt quickly."}),
+          Real("occupied_above", &P::occupied_above, "", Closed(-50, 50), {"ours", "A cell is occupied above this log-odds …", ""}),
+          Real("free_below", &P::free_below, "", Closed(-50, 50), {"ours", "… free below this, unknown between.", ""}),
+          Real("max_range", &P::max_range, "m", OpenClosed(0, 100),
+               {"ours", "Beams are traced this far at most; a farther return only clears this much.",
+                "Far returns at grazing angles, or off the floor when the UAV tilts, are the least trustworthy."}),
+          Real("bridge_angle", &P::bridge_angle, "rad", Closed(0, 3.2),
+               {"ours", "A beam without return is traced up to the line joining the returns within this angle either side.",
+                "No return is mostly an open window onto the outside: the room in front of it is free, the outside "
+                "must not be mapped (the exploration would fly out)."}),
+      },
+      {{"free_below <= occupied_above", [](const P& p) { return p.free_below <= p.occupied_above; }},
+       {"l_min <= l_max", [](const P& p) { return p.l_min <= p.l_max; }}}};
+  return d;
+}
+
+template <>
+const ParamStruct<FrontierParams>& Description<FrontierParams>() {
+  using P = FrontierParams;
+  static const ParamStruct<P> d{
+      "FrontierParams",
+      {
+          Real("clearance", &P::clearance, "m", Closed(0, 5),
+               {"ours", "Least distance from an occupied cell to a planned path.",
+                "The bumper's radius (0.6 m from the UAV's centre: its half-diagonal and tracking error) plus 0.15 m, "
+                "so that the bumper never cuts a planned path. Doorways narrower than twice this (1.5 m) are not "
+                "flown through."}),
+          Real("preferred_clearance", &P::preferred_clearance, "m", Closed(0, 10),
+               {"ours", "Paths nearer to a wall than this cost more …", "So paths keep to the middle of doorways."}),
+          Real("clearance_cost", &P::clearance_cost, "", Closed(0, 100),
+               {"ours", "… up to (1 + this) times their length at `clearance`.", ""}),
+          Integer("min_cluster_cells", &P::min_cluster_cells, "cells", Closed(1, 100000),
+                  {"ours", "Frontier clusters with fewer cells are noise (a beam slipping between two others).", ""}),
+          Real("view_radius", &P::view_radius, "m", OpenClosed(0, 20),
+               {"ours", "A frontier is visited from a traversable cell this near it.", ""}),
+          Real("reach_radius", &P::reach_radius, "m", OpenClosed(0, 5), {"ours", "A goal is reached this near it.", ""}),
+          Real("give_up_radius", &P::give_up_radius, "m", Closed(0, 20),
+               {"ours", "Frontiers this near a goal reached are given up (at least `view_radius`: they were in view from it).",
+                "Still a frontier once the UAV is there: it cannot be seen from the inside (an opening onto the "
+                "outside, a gap under furniture); without this the exploration loops on it."}),
+          Real("budget_m", &P::budget_m, "m", OpenClosed(0, 100000),
+               {"ours", "Flight distance after which the exploration ends (“budget spent”, said so).", ""}),
+          Real("waypoint_spacing", &P::waypoint_spacing, "m", OpenClosed(0, 100),
+               {"ours", "Longest straight leg of a returned path.", ""}),
+      },
+      {{"clearance <= preferred_clearance", [](const P& p) { return p.clearance <= p.preferred_clearance; }},
+       {"view_radius <= give_up_radius", [](const P& p) { return p.view_radius <= p.give_up_radius; }}}};
+  return d;
+}
+
+template <>
 const ParamStruct<CommandLimits>& Description<CommandLimits>() {
   using P = CommandLimits;
   static const ParamStruct<P> d{
@@ -466,6 +530,7 @@ std::vector<DescribedStruct> AllDescriptions() {
   return {Collect<LidarDetectorParams>(), Collect<DarkGapParams>(),        Collect<DepthDetectorParams>(),
           Collect<WindowEstimatorParams>(), Collect<AltitudeFilterParams>(), Collect<LineTrajectoryParams>(),
           Collect<FlythroughParams>(),    Collect<WallFollowParams>(),     Collect<BumperParams>(),
+          Collect<OccupancyGridParams>(), Collect<FrontierParams>(),
           Collect<CommandLimits>(),       Collect<AprioriWindow>(),        Collect<InputCheckParams>()};
 }
 

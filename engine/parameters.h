@@ -21,6 +21,8 @@
 #include "engine/perception/lidar_window_detector.h"
 #include "engine/planning/bumper.h"
 #include "engine/planning/flythrough_goals.h"
+#include "engine/planning/frontier_exploration.h"
+#include "engine/planning/occupancy_grid.h"
 #include "engine/planning/trajectory.h"
 #include "engine/planning/wall_following.h"
 
@@ -45,6 +47,8 @@ template <> const ParamStruct<LineTrajectoryParams>& Description<LineTrajectoryP
 template <> const ParamStruct<FlythroughParams>& Description<FlythroughParams>();
 template <> const ParamStruct<WallFollowParams>& Description<WallFollowParams>();
 template <> const ParamStruct<BumperParams>& Description<BumperParams>();
+template <> const ParamStruct<OccupancyGridParams>& Description<OccupancyGridParams>();
+template <> const ParamStruct<FrontierParams>& Description<FrontierParams>();
 template <> const ParamStruct<CommandLimits>& Description<CommandLimits>();
 template <> const ParamStruct<AprioriWindow>& Description<AprioriWindow>();
 template <> const ParamStruct<InputCheckParams>& Description<InputCheckParams>();

@@ -73,7 +73,7 @@ bool FrontierExplorer::Frontier(int i) const {
 }
 
 bool FrontierExplorer::GivenUp(const Eigen::Vector2d& p) const {
-  const double r = params_.view_radius + grid_.resolution();
+  const double r = params_.give_up_radius + grid_.resolution();
   for (const Eigen::Vector2d& g : given_up_)
     if ((p - g).squaredNorm() <= r * r) return true;
   return false;
@@ -226,24 +226,14 @@ void FrontierExplorer::Shorten(const std::vector<int>& path, std::vector<Eigen::
   }
 }
 
-ExplorationPlan FrontierExplorer::Plan(const Eigen::Vector2d& uav) {
-  ExplorationPlan plan;
-  const Cell start = grid_.CellOf(uav);
-  if (!grid_.Contains(start) || grid_.empty()) {
-    plan.status = ExplorationStatus::kNotInMap;
-    return plan;
-  }
-  if (last_goal_ && (uav - *last_goal_).norm() < params_.reach_radius) {
-    given_up_.push_back(*last_goal_);  // what is still a frontier from here cannot be seen
-    last_goal_.reset();
-  }
-  ComputeClearance();
-  FindFrontiers();
-  MarkViewpoints();
-
-  // Dijkstra from the UAV. From a cell nearer a wall than `clearance` (just in through a
-  // window) the search may only climb away from the walls until it reaches traversable
-  // cells; from those on only traversable cells count.
+// Dijkstra from `start`. From a cell nearer a wall than `clearance` (just in through a
+// window) the search may only climb away from the walls until it reaches traversable
+// cells; from those on only traversable cells count. With a target, it ends at the first
+// traversable cell within target_radius of it; without, at the nearest viewpoint of a
+// frontier cluster (keeping the previous goal while it is not much farther).
+FrontierExplorer::SearchResult FrontierExplorer::Search(const Cell& start, const Eigen::Vector2d* target,
+                                                        double target_radius) {
+  SearchResult r;
   const int n = grid_.width();
   const Cell lo = grid_.touched_min(), hi = grid_.touched_max();
   for (int y = lo.y; y <= hi.y; ++y)
@@ -252,10 +242,6 @@ ExplorationPlan FrontierExplorer::Plan(const Eigen::Vector2d& uav) {
       parent_[static_cast<std::size_t>(y * n + x)] = kNone;
     }
   const int s = grid_.Index(start);
-  if (s < 0 || start.x < lo.x || start.y < lo.y || start.x > hi.x || start.y > hi.y) {
-    plan.status = ExplorationStatus::kNotInMap;
-    return plan;
-  }
   heap_.clear();
   cost_[static_cast<std::size_t>(s)] = 0.0f;
   heap_.push_back({0.0f, s});
@@ -264,36 +250,38 @@ ExplorationPlan FrontierExplorer::Plan(const Eigen::Vector2d& uav) {
   const float c_min = static_cast<float>(params_.clearance), c_pref = static_cast<float>(params_.preferred_clearance);
   const float span = std::max(1e-3f, c_pref - c_min);
   const int last = last_goal_ ? grid_.Index(grid_.CellOf(*last_goal_)) : kNone;
-  int goal = kNone;
-  float goal_cost = kInf;
-  int reached = 0, reached_frontier = 0;
-  bool complete = true;
+  const double target_r2 = target_radius * target_radius;
   std::vector<char> cluster_reached(clusters_.size(), 0);
+  float goal_cost = kInf;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), cmp);
     const auto [d, i] = heap_.back();
     heap_.pop_back();
     if (d > cost_[static_cast<std::size_t>(i)]) continue;
     // Past the hysteresis window the goal is settled: stop (a tick's CPU budget is small).
-    if (goal != kNone && d > 1.5f * goal_cost + 1.0f) {
-      complete = false;
+    if (r.goal != kNone && (target || d > 1.5f * goal_cost + 1.0f)) {
+      r.complete = false;
       break;
     }
     const bool trav = Traversable(i);
-    ++reached;
-    const int vp = viewpoint_of_[static_cast<std::size_t>(i)];
-    if (trav && vp >= 0) {
+    ++r.reached;
+    if (target) {
+      if (trav && (grid_.Center(grid_.CellAt(i)) - *target).squaredNorm() <= target_r2) {
+        r.goal = i;
+        goal_cost = d;
+      }
+    } else if (const int vp = viewpoint_of_[static_cast<std::size_t>(i)]; trav && vp >= 0) {
       if (!cluster_reached[static_cast<std::size_t>(vp)]) {
         cluster_reached[static_cast<std::size_t>(vp)] = 1;
-        reached_frontier += clusters_[static_cast<std::size_t>(vp)].cells;
+        r.reached_frontier += clusters_[static_cast<std::size_t>(vp)].cells;
       }
-      if (goal == kNone) {
-        goal = i;
+      if (r.goal == kNone) {
+        r.goal = i;
         goal_cost = d;
       }
       // Keep the goal aimed at before while it is not much farther (no dithering
       // between two frontiers as the map grows).
-      if (i == last && d <= 1.5f * goal_cost + 1.0f) goal = i;
+      if (i == last && d <= 1.5f * goal_cost + 1.0f) r.goal = i;
     }
     const float ci = clearance_[static_cast<std::size_t>(i)];
     const Cell c = grid_.CellAt(i);
@@ -315,37 +303,87 @@ ExplorationPlan FrontierExplorer::Plan(const Eigen::Vector2d& uav) {
       }
     }
   }
-  if (complete) {
-    reachable_area_ = reached * grid_.resolution() * grid_.resolution();
-    reachable_frontier_cells_ = reached_frontier;
+  return r;
+}
+
+void FrontierExplorer::PathTo(int goal, const Eigen::Vector2d& uav, ExplorationPlan* plan) const {
+  std::vector<int> path;
+  for (int i = goal; i != kNone; i = parent_[static_cast<std::size_t>(i)]) path.push_back(i);
+  std::reverse(path.begin(), path.end());
+  Shorten(path, &plan->waypoints);
+  if (plan->waypoints.empty()) plan->waypoints.push_back(grid_.Center(grid_.CellAt(goal)));
+  plan->status = ExplorationStatus::kGoal;
+  Eigen::Vector2d prev = uav;
+  for (const Eigen::Vector2d& w : plan->waypoints) {
+    plan->path_length += (w - prev).norm();
+    prev = w;
+  }
+}
+
+bool FrontierExplorer::InTouchedBox(const Cell& c) const {
+  return !grid_.empty() && grid_.Contains(c) && c.x >= grid_.touched_min().x && c.y >= grid_.touched_min().y &&
+         c.x <= grid_.touched_max().x && c.y <= grid_.touched_max().y;
+}
+
+ExplorationPlan FrontierExplorer::Plan(const Eigen::Vector2d& uav) {
+  ExplorationPlan plan;
+  const Cell start = grid_.CellOf(uav);
+  if (!InTouchedBox(start)) {
+    plan.status = ExplorationStatus::kNotInMap;
+    return plan;
+  }
+  if (last_goal_ && (uav - *last_goal_).norm() < params_.reach_radius) {
+    given_up_.push_back(*last_goal_);  // what is still a frontier from here cannot be seen
+    last_goal_.reset();
+  }
+  ComputeClearance();
+  FindFrontiers();
+  MarkViewpoints();
+  const SearchResult r = Search(start, nullptr, 0.0);
+  if (r.complete) {
+    reachable_area_ = r.reached * grid_.resolution() * grid_.resolution();
+    reachable_frontier_cells_ = r.reached_frontier;
   } else {  // not searched to the end: every live cluster counts as still to see
     reachable_area_ = grid_.FreeArea();
     reachable_frontier_cells_ = 0;
     for (const FrontierCluster& c : clusters_) reachable_frontier_cells_ += c.cells;
   }
-
   if (flown_ >= params_.budget_m) {
     plan.status = ExplorationStatus::kBudgetSpent;
     return plan;
   }
-  if (goal == kNone) {
-    plan.status = reached <= 1 && !Traversable(s) ? ExplorationStatus::kBlocked : ExplorationStatus::kExplored;
+  if (r.goal == kNone) {
+    plan.status = r.reached <= 1 && !Traversable(grid_.Index(start)) ? ExplorationStatus::kBlocked
+                                                                      : ExplorationStatus::kExplored;
     return plan;
   }
-  std::vector<int> path;
-  for (int i = goal; i != kNone; i = parent_[static_cast<std::size_t>(i)]) path.push_back(i);
-  std::reverse(path.begin(), path.end());
-  Shorten(path, &plan.waypoints);
-  if (plan.waypoints.empty()) plan.waypoints.push_back(grid_.Center(grid_.CellAt(goal)));
-  plan.status = ExplorationStatus::kGoal;
-  plan.frontier = clusters_[static_cast<std::size_t>(viewpoint_of_[static_cast<std::size_t>(goal)])].centroid;
-  Eigen::Vector2d prev = uav;
-  for (const Eigen::Vector2d& w : plan.waypoints) {
-    plan.path_length += (w - prev).norm();
-    prev = w;
-  }
-  last_goal_ = grid_.Center(grid_.CellAt(goal));
+  PathTo(r.goal, uav, &plan);
+  plan.frontier = clusters_[static_cast<std::size_t>(viewpoint_of_[static_cast<std::size_t>(r.goal)])].centroid;
+  last_goal_ = grid_.Center(grid_.CellAt(r.goal));
   return plan;
+}
+
+ExplorationPlan FrontierExplorer::PlanTo(const Eigen::Vector2d& uav, const Eigen::Vector2d& target, double radius) {
+  ExplorationPlan plan;
+  const Cell start = grid_.CellOf(uav);
+  if (!InTouchedBox(start)) {
+    plan.status = ExplorationStatus::kNotInMap;
+    return plan;
+  }
+  ComputeClearance();
+  const SearchResult r = Search(start, &target, radius);
+  if (r.goal == kNone) {
+    plan.status = ExplorationStatus::kBlocked;
+    return plan;
+  }
+  PathTo(r.goal, uav, &plan);
+  plan.frontier = target;
+  return plan;
+}
+
+void FrontierExplorer::GiveUp(const Eigen::Vector2d& p) {
+  given_up_.push_back(p);
+  last_goal_.reset();
 }
 
 double FrontierExplorer::ExploredFraction() const {

@@ -34,7 +34,7 @@ struct FrontierParams {
   int min_cluster_cells = 6;         // smaller frontier clusters are ignored
   double view_radius = 1.5;          // [m] a frontier is visited from a cell this near it
   double reach_radius = 0.4;         // [m] the UAV has reached a goal this near it
-  double give_up_radius = 1.0;       // [m] frontiers this near a reached goal are given up
+  double give_up_radius = 1.6;       // [m] frontiers this near a reached goal are given up (>= view_radius)
   double budget_m = 400.0;           // [m] of flight before the exploration is ended
   double waypoint_spacing = 3.0;     // [m] longest straight leg of a returned path
 };
@@ -70,6 +70,11 @@ class FrontierExplorer {
   void Update(const PreparedScan& scan, const Pose& pose);
   // The next frontier from `uav`: the waypoints to it, or why there is none.
   ExplorationPlan Plan(const Eigen::Vector2d& uav);
+  // A path through the mapped free space (same clearance) to a traversable cell within
+  // `radius` of `target`: back to the entry window. kBlocked when there is none.
+  ExplorationPlan PlanTo(const Eigen::Vector2d& uav, const Eigen::Vector2d& target, double radius = 0.5);
+  // Frontiers near `p` are no longer aimed at (the UAV could not get there).
+  void GiveUp(const Eigen::Vector2d& p);
 
   // The frontier clusters of the map as of the last Plan (all of them, reachable or not).
   const std::vector<FrontierCluster>& clusters() const { return clusters_; }
@@ -92,6 +97,14 @@ class FrontierExplorer {
   bool Traversable(int index) const;
 
  private:
+  struct SearchResult {
+    int goal = -1;
+    bool complete = true;  // searched everything reachable
+    int reached = 0, reached_frontier = 0;
+  };
+  SearchResult Search(const Cell& start, const Eigen::Vector2d* target, double target_radius);
+  void PathTo(int goal, const Eigen::Vector2d& uav, ExplorationPlan* plan) const;
+  bool InTouchedBox(const Cell& c) const;
   void ComputeClearance();
   void FindFrontiers();
   void MarkViewpoints();

@@ -12,6 +12,7 @@
 
 #include "engine/planning/frontier_exploration.h"
 #include "engine/planning/occupancy_grid.h"
+#include "engine/parameters.h"
 
 namespace uavm {
 namespace {
@@ -249,6 +250,33 @@ TEST(FrontierExplorer, GoesThroughADoorwayIntoTheSecondRoom) {
   const Flight f = Fly(w, &ex);
   ExpectExplored(w, f, ex);
   EXPECT_GE(MappedShare(w, ex.grid(), {6.3, 0, 12, 6}), 0.97);
+}
+
+TEST(FrontierExplorer, PlansBackToTheEntryThroughTheDoorway) {
+  const Plan2D w = TwoRooms();
+  FrontierExplorer ex;
+  ASSERT_EQ(Fly(w, &ex).status, ExplorationStatus::kExplored);
+  Eigen::Vector2d p(9.0, 3.0);  // in the second room
+  double min_distance = std::numeric_limits<double>::infinity();
+  int steps = 0;
+  for (; steps < 400 && (p - w.start).norm() > 0.5; ++steps) {
+    const ExplorationPlan plan = ex.PlanTo(p, w.start);
+    ASSERT_EQ(plan.status, ExplorationStatus::kGoal) << ToString(plan.status);
+    const Eigen::Vector2d d = plan.waypoints.front() - p;
+    p = d.norm() <= 0.25 ? plan.waypoints.front() : Eigen::Vector2d(p + 0.25 * d.normalized());
+    min_distance = std::min(min_distance, DistanceToSolids(w, p));
+  }
+  EXPECT_LE((p - w.start).norm(), 0.5) << "not back after " << steps << " steps";
+  EXPECT_GE(min_distance, ex.params().clearance - 0.15);
+  EXPECT_EQ(ex.PlanTo(p, {20.0, 3.0}).status, ExplorationStatus::kBlocked);  // outside: no way there
+}
+
+TEST(FrontierExplorer, DefaultsAreValid) {
+  EXPECT_EQ(Validate(Description<OccupancyGridParams>(), OccupancyGridParams{}, ""), "");
+  EXPECT_EQ(Validate(Description<FrontierParams>(), FrontierParams{}, ""), "");
+  FrontierParams p;
+  p.view_radius = 3.0;
+  EXPECT_EQ(Validate(Description<FrontierParams>(), p, ""), "FrontierParams: expected view_radius <= give_up_radius");
 }
 
 TEST(FrontierExplorer, ADoorwayNarrowerThanTwiceTheClearanceIsNotPassed) {

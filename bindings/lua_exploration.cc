@@ -1,0 +1,312 @@
+// lua_exploration.cc — uavm.Explorer: frontier exploration of a building's inside in Lua.
+//
+//   local ex = uavm.Explorer { clearance = 0.75, budget_m = 300 }  -- OccupancyGridParams and FrontierParams keys
+//   ex:update(ctx.scan, ctx.scan_pose)        -- true when the scan was new (mapped)
+//   local goal, why = ex:next_goal(ctx.pose)  -- {x, y, z, yaw, distance, frontier = {x, y}} or nil, reason
+//   ex:path_to(ctx.pose, target [, radius])   -- the same towards a point (back to the window)
+//   ex:block(a, b), ex:give_up(point)         -- a virtual wall (the entry window); a frontier not to aim at
+//   ex:explored_fraction(), ex:stats(), ex:map(), ex:reset([centre])
+//
+// The map is centred on the first pose given (the entry) unless reset elsewhere. Options
+// are read through the parameter descriptions (engine/parameters.cc), strictly.
+#include "bindings/lua_exploration.h"
+
+#include <lua5.4/lua.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "bindings/engine_config.h"
+#include "bindings/lua_engine_objects.h"
+#include "engine/parameters.h"
+#include "engine/planning/frontier_exploration.h"
+
+namespace uavm::lua {
+
+namespace {
+
+constexpr const char* kExplorerMeta = "uavm.Explorer";
+constexpr const char* kScanMeta = "uavm.Scan";
+
+struct ExplorerUd {
+  FrontierExplorer explorer;
+  PreparedScan prepared;
+  BeamDefects defects;
+  std::vector<double> last_ranges;  // the scan mapped last: ctx.scan is the same until a new one
+  Pose last_pose;
+  bool started = false;
+  ExplorationPlan plan;
+};
+
+ExplorerUd* Check(lua_State* L) { return static_cast<ExplorerUd*>(luaL_checkudata(L, 1, kExplorerMeta)); }
+
+double Number(lua_State* L, int idx, const char* key, int arg, double def, bool required) {
+  lua_getfield(L, idx, key);
+  double v = def;
+  if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
+  else if (required || !lua_isnil(L, -1))
+    luaL_argerror(L, arg, lua_pushfstring(L, "field '%s' must be a number, got %s", key, luaL_typename(L, -1)));
+  lua_pop(L, 1);
+  return v;
+}
+
+Pose PoseArg(lua_State* L, int arg) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  Pose p;
+  p.position = {Number(L, arg, "x", arg, 0, true), Number(L, arg, "y", arg, 0, true), Number(L, arg, "z", arg, 0, true)};
+  p.yaw = Number(L, arg, "yaw", arg, 0, false);
+  return p;
+}
+
+Eigen::Vector2d PointArg(lua_State* L, int arg) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  return {Number(L, arg, "x", arg, 0, true), Number(L, arg, "y", arg, 0, true)};
+}
+
+// Reads both parameter groups from the table at 1; pushes the error and returns true on a
+// bad one. Every C++ object is gone when it returns (luaL_argerror jumps).
+bool PushOptionsError(lua_State* L, OccupancyGridParams* grid, FrontierParams* frontier) {
+  std::vector<ParamRef> fields = Bind(Description<OccupancyGridParams>(), grid);
+  for (const ParamRef& r : Bind(Description<FrontierParams>(), frontier)) fields.push_back(r);
+  std::string e = ReadParamOptions(L, 1, fields);
+  if (e.empty()) e = Validate(*grid);
+  if (e.empty()) e = Validate(*frontier);
+  if (e.empty()) return false;
+  lua_pushlstring(L, e.data(), e.size());
+  return true;
+}
+
+// uavm.Explorer([opts])
+int NewExplorerL(lua_State* L) {
+  OccupancyGridParams grid;
+  FrontierParams frontier;
+  if (!lua_isnoneornil(L, 1)) {
+    luaL_checktype(L, 1, LUA_TTABLE);
+    if (PushOptionsError(L, &grid, &frontier)) return luaL_argerror(L, 1, lua_tostring(L, -1));
+  }
+  void* mem = lua_newuserdatauv(L, sizeof(ExplorerUd), 0);
+  new (mem) ExplorerUd{FrontierExplorer(grid, frontier), {}, {}, {}, {}, false, {}};
+  luaL_setmetatable(L, kExplorerMeta);
+  return 1;
+}
+
+// ex:update(scan, pose) -> true when mapped, false when it was the scan mapped last;
+// nil, reason for a refused scan.
+int UpdateL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const LaserScan& scan = *static_cast<LaserScan*>(luaL_checkudata(L, 2, kScanMeta));
+  const Pose pose = PoseArg(L, 3);
+  if (ud->started && scan.ranges == ud->last_ranges && pose.position == ud->last_pose.position &&
+      pose.yaw == ud->last_pose.yaw) {
+    lua_pushboolean(L, false);
+    return 1;
+  }
+  const ScanRejection r = PrepareScan(scan, ScanLimits{}, &ud->prepared, &ud->defects);
+  if (r != ScanRejection::kNone) {
+    lua_pushnil(L);
+    lua_pushstring(L, ToString(r));
+    return 2;
+  }
+  if (!ud->started) {
+    ud->explorer.Reset(pose.position.head<2>());
+    ud->started = true;
+  }
+  ud->last_ranges = scan.ranges;
+  ud->last_pose = pose;
+  ud->explorer.Update(ud->prepared, pose);
+  lua_pushboolean(L, true);
+  return 1;
+}
+
+// The first waypoint of a plan as {x, y, z, yaw, distance, waypoints, frontier = {x, y}}
+// (z the pose's, yaw along the leg), or nil, reason.
+int PushPlan(lua_State* L, const ExplorationPlan& plan, const Pose& pose) {
+  if (plan.status != ExplorationStatus::kGoal) {
+    lua_pushnil(L);
+    lua_pushstring(L, ToString(plan.status));
+    return 2;
+  }
+  const Eigen::Vector2d w = plan.waypoints.front();
+  const Eigen::Vector2d d = w - pose.position.head<2>();
+  lua_createtable(L, 0, 7);
+  const int t = lua_gettop(L);
+  auto set = [&](const char* k, double v) {
+    lua_pushnumber(L, v);
+    lua_setfield(L, t, k);
+  };
+  set("x", w.x());
+  set("y", w.y());
+  set("z", pose.position.z());
+  set("yaw", d.norm() > 0.05 ? std::atan2(d.y(), d.x()) : pose.yaw);
+  set("distance", plan.path_length);
+  lua_createtable(L, 0, 2);
+  lua_pushnumber(L, plan.frontier.x());
+  lua_setfield(L, -2, "x");
+  lua_pushnumber(L, plan.frontier.y());
+  lua_setfield(L, -2, "y");
+  lua_setfield(L, t, "frontier");
+  lua_pushinteger(L, static_cast<lua_Integer>(plan.waypoints.size()));
+  lua_setfield(L, t, "waypoints");
+  return 1;
+}
+
+// ex:next_goal(pose) -> {x, y, z, yaw, distance, waypoints, frontier = {x, y}} or nil, reason
+int NextGoalL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const Pose pose = PoseArg(L, 2);
+  if (!ud->started) {
+    lua_pushnil(L);
+    lua_pushliteral(L, "no scan mapped yet");
+    return 2;
+  }
+  ud->plan = ud->explorer.Plan(pose.position.head<2>());
+  return PushPlan(L, ud->plan, pose);
+}
+
+// ex:path_to(pose, target [, radius]) -> the first waypoint as next_goal's, or nil, reason:
+// through the mapped free space to within radius (0.5 m) of target.
+int PathToL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const Pose pose = PoseArg(L, 2);
+  const Eigen::Vector2d target = PointArg(L, 3);
+  const double radius = luaL_optnumber(L, 4, 0.5);
+  if (!ud->started) {
+    lua_pushnil(L);
+    lua_pushliteral(L, "no scan mapped yet");
+    return 2;
+  }
+  const ExplorationPlan plan = ud->explorer.PlanTo(pose.position.head<2>(), target, radius);
+  return PushPlan(L, plan, pose);
+}
+
+// ex:give_up(point): frontiers near it are no longer aimed at.
+int GiveUpL(lua_State* L) {
+  Check(L)->explorer.GiveUp(PointArg(L, 2));
+  return 0;
+}
+
+// ex:block(a, b): the segment a-b becomes a wall in the map (nothing plans through it).
+int BlockL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const Eigen::Vector2d a = PointArg(L, 2), b = PointArg(L, 3);
+  if (!ud->started) {
+    ud->explorer.Reset(0.5 * (a + b));
+    ud->started = true;
+  }
+  ud->explorer.grid().MarkSegmentOccupied(a, b);
+  return 0;
+}
+
+// ex:reset([centre]): forgets the map; the next update (or centre) centres it.
+int ResetL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  ud->started = false;
+  ud->last_ranges.clear();
+  if (!lua_isnoneornil(L, 2)) {
+    ud->explorer.Reset(PointArg(L, 2));
+    ud->started = true;
+  }
+  return 0;
+}
+
+int ExploredFractionL(lua_State* L) {
+  lua_pushnumber(L, Check(L)->explorer.ExploredFraction());
+  return 1;
+}
+
+// ex:stats() -> {flown, free_m2, occupied_m2, reachable_m2, clusters, given_up, explored_fraction, status}
+int StatsL(lua_State* L) {
+  const ExplorerUd* ud = Check(L);
+  const FrontierExplorer& e = ud->explorer;
+  lua_createtable(L, 0, 8);
+  const int t = lua_gettop(L);
+  auto set = [&](const char* k, double v) {
+    lua_pushnumber(L, v);
+    lua_setfield(L, t, k);
+  };
+  set("flown", e.flown());
+  set("free_m2", e.grid().FreeArea());
+  set("occupied_m2", e.grid().OccupiedArea());
+  set("reachable_m2", e.reachable_free_area());
+  lua_pushinteger(L, static_cast<lua_Integer>(e.clusters().size()));
+  lua_setfield(L, t, "clusters");
+  lua_pushinteger(L, static_cast<lua_Integer>(e.given_up().size()));
+  lua_setfield(L, t, "given_up");
+  set("explored_fraction", e.ExploredFraction());
+  lua_pushstring(L, ToString(ud->plan.status));
+  lua_setfield(L, t, "status");
+  return 1;
+}
+
+// ex:map() -> {resolution, x0, y0, width, height, rows = {"..#  ", ...}} over the cells
+// touched: '.' free, '#' occupied, ' ' unknown; rows[1] is the southmost.
+int MapL(lua_State* L) {
+  const OccupancyGrid& g = Check(L)->explorer.grid();
+  lua_createtable(L, 0, 6);
+  const int t = lua_gettop(L);
+  lua_pushnumber(L, g.resolution());
+  lua_setfield(L, t, "resolution");
+  if (g.empty()) {
+    lua_pushinteger(L, 0);
+    lua_setfield(L, t, "width");
+    return 1;
+  }
+  const Cell lo = g.touched_min(), hi = g.touched_max();
+  const Eigen::Vector2d o = g.Center(lo) - Eigen::Vector2d::Constant(0.5 * g.resolution());
+  lua_pushnumber(L, o.x());
+  lua_setfield(L, t, "x0");
+  lua_pushnumber(L, o.y());
+  lua_setfield(L, t, "y0");
+  lua_pushinteger(L, hi.x - lo.x + 1);
+  lua_setfield(L, t, "width");
+  lua_pushinteger(L, hi.y - lo.y + 1);
+  lua_setfield(L, t, "height");
+  lua_createtable(L, hi.y - lo.y + 1, 0);
+  luaL_Buffer b;
+  for (int y = lo.y; y <= hi.y; ++y) {
+    luaL_buffinit(L, &b);
+    for (int x = lo.x; x <= hi.x; ++x) {
+      const CellState s = g.State(Cell{x, y});
+      luaL_addchar(&b, s == CellState::kFree ? '.' : s == CellState::kOccupied ? '#' : ' ');
+    }
+    luaL_pushresult(&b);
+    lua_rawseti(L, -2, y - lo.y + 1);
+  }
+  lua_setfield(L, t, "rows");
+  return 1;
+}
+
+int GcL(lua_State* L) {
+  Check(L)->~ExplorerUd();
+  return 0;
+}
+
+int ToStringL(lua_State* L) {
+  const ExplorerUd* ud = Check(L);
+  lua_pushfstring(L, "uavm.Explorer(%f m2 free, %d frontier clusters, %f m flown)", ud->explorer.grid().FreeArea(),
+                  static_cast<int>(ud->explorer.clusters().size()), ud->explorer.flown());
+  return 1;
+}
+
+}  // namespace
+
+void RegisterExploration(lua_State* L) {
+  static const luaL_Reg methods[] = {{"update", UpdateL},
+                                     {"next_goal", NextGoalL},
+                                     {"path_to", PathToL},
+                                     {"give_up", GiveUpL},
+                                     {"block", BlockL},
+                                     {"reset", ResetL},
+                                     {"explored_fraction", ExploredFractionL},
+                                     {"stats", StatsL},
+                                     {"map", MapL},
+                                     {nullptr, nullptr}};
+  DefineClass(L, kExplorerMeta, methods, GcL, ToStringL);
+  lua_pushcfunction(L, NewExplorerL);
+  lua_setfield(L, -2, "Explorer");
+}
+
+}  // namespace uavm::lua
