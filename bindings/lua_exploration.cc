@@ -121,7 +121,7 @@ int UpdateL(lua_State* L) {
   return 1;
 }
 
-// The first waypoint of a plan as {x, y, z, yaw, distance, waypoints, frontier = {x, y}}
+// The first waypoint of a plan as {x, y, z, yaw, distance, gx, gy, waypoints, frontier = {x, y}}
 // (z the pose's, yaw along the leg), or nil, reason.
 int PushPlan(lua_State* L, const ExplorationPlan& plan, const Pose& pose) {
   if (plan.status != ExplorationStatus::kGoal) {
@@ -142,6 +142,8 @@ int PushPlan(lua_State* L, const ExplorationPlan& plan, const Pose& pose) {
   set("z", pose.position.z());
   set("yaw", d.norm() > 0.05 ? std::atan2(d.y(), d.x()) : pose.yaw);
   set("distance", plan.path_length);
+  set("gx", plan.waypoints.back().x());  // the end of the path
+  set("gy", plan.waypoints.back().y());
   lua_createtable(L, 0, 2);
   lua_pushnumber(L, plan.frontier.x());
   lua_setfield(L, -2, "x");
@@ -153,7 +155,7 @@ int PushPlan(lua_State* L, const ExplorationPlan& plan, const Pose& pose) {
   return 1;
 }
 
-// ex:next_goal(pose) -> {x, y, z, yaw, distance, waypoints, frontier = {x, y}} or nil, reason
+// ex:next_goal(pose) -> {x, y, z, yaw, distance, gx, gy, waypoints, frontier = {x, y}} or nil, reason
 int NextGoalL(lua_State* L) {
   ExplorerUd* ud = Check(L);
   const Pose pose = PoseArg(L, 2);

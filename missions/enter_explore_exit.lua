@@ -8,9 +8,12 @@
 --          home, land.
 -- enter:   the flythrough state machine through it (LiDAR switched to indoor mode as the
 --          flythrough starts, the altitude filter told at the passage).
--- explore: wall following once round the room; in a room too narrow to hold d_des from
---          both sides (narrower than 2 d_des + 0.2 m, e.g. a hut), a full turn in place
---          at the room's centre instead (param explore).
+-- explore: frontier exploration (explore.lua: an occupancy grid from the scans, the
+--          nearest reachable frontier, through doorways into further rooms, around
+--          columns) until no reachable frontier is left or its budget is spent, then back
+--          through the map to the front of the window; or (param explore = "walls") wall
+--          following once round the room. In a room too narrow for either (narrower than
+--          2 d_des + 0.2 m, e.g. a hut) "auto" turns in place at the room's centre.
 -- exit:    the flythrough out through the same window (the live estimate if it is still
 --          there, else the remembered geometry).
 -- home:    back to the start pose outside (and down, with land_at_home).
@@ -21,6 +24,7 @@
 -- the cause.
 local flythrough = require "flythrough"
 local wall_follow = require "wall_follow"
+local explore = require "explore"
 local fsm = require "lib.fsm"
 local params = require "lib.params"
 
@@ -45,8 +49,12 @@ M.params = {
   -- engine holds such dark gaps (ctx.dark_gaps), look at them in the indoor mode for
   -- dark_look seconds, at most every dark_period seconds (the indoor mode is blind to
   -- sunlit walls, so the search plan is not fed its scans meanwhile).
-  -- "walls", "turn" or "auto" (walls where the room is wide enough, else turn).
+  -- "frontier", "walls", "turn" or "auto" (frontier where the room is wide enough, else turn).
   explore = "auto",
+  explore_time = 300.0,    -- [s] the frontier exploration's budget (of max_time)
+  explore_budget_m = 300.0, -- [m] of flight inside
+  d_back = 2.0,            -- [m] in front of the window, the end of the way back to it
+  log_map = true,          -- the exploration's map into the mission log
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -249,9 +257,9 @@ end
 local function explore_state(ctx, cmd)
   if P.explore ~= "auto" then return P.explore end
   local width = room_extent(ctx)
-  local choice = width < 2 * P.d_des + 0.2 and "turn" or "walls"
+  local choice = width < 2 * P.d_des + 0.2 and "turn" or "frontier"
   cmd:log(string.format("room %.2f m across at its narrowest: exploring by %s", width,
-                        choice == "turn" and "turning in place" or "following the walls"))
+                        choice == "turn" and "turning in place" or "its frontiers"))
   return choice
 end
 
@@ -262,7 +270,11 @@ states.enter = {
       cmd:log(string.format("entering: %s (try %d of %d at this window); searching on", why, tries, P.tries_per_window))
       return "search"
     end, "inside; exploring")
-    if next_state == "explore" and explore_state(ctx, cmd) == "turn" then return "explore_turn" end
+    if next_state == "explore" then
+      local how = explore_state(ctx, cmd)
+      if how == "turn" then return "explore_turn" end
+      if how == "frontier" then return "explore_frontier" end
+    end
     return next_state
   end,
 }
@@ -302,6 +314,57 @@ states.explore = {
   tick = function(m, ctx, cmd)
     wall_follow.tick(ctx, cmd)
     if wall_follow.done() then return leave(cmd, "room explored") end
+  end,
+}
+
+-- The entry window as walls in the exploration's map (its plane and 0.3 m inside), so
+-- that no frontier seen through it draws the UAV back out.
+local function window_walls(ctx)
+  local tx, ty = -math.sin(window.yaw), math.cos(window.yaw)
+  local nx, ny = math.cos(window.yaw), math.sin(window.yaw)
+  local side = uavm.window_side(window, ctx.pose)
+  local h = window.width / 2 + 0.3
+  local out = {}
+  for _, off in ipairs({ 0.0, 0.3 }) do
+    local cx, cy = window.x + side * off * nx, window.y + side * off * ny
+    out[#out + 1] = { { x = cx - h * tx, y = cy - h * ty }, { x = cx + h * tx, y = cy + h * ty } }
+  end
+  return out
+end
+
+states.explore_frontier = {
+  enter = function(m, ctx, cmd)
+    explore.init(ctx, { v_des = P.v_wall, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
+                        log_map = P.log_map }, { block = window_walls(ctx) })
+  end,
+  tick = function(m, ctx, cmd)
+    explore.tick(ctx, cmd)
+    if explore.done() then
+      m.data.explored = explore.result().why
+      return "back_to_window"
+    end
+  end,
+}
+
+-- Back through the map to d_back in front of the window, then out through it.
+states.back_to_window = {
+  enter = function(m, ctx, cmd)
+    local x, y = uavm.approach_goal(window, ctx.pose, P.d_back)
+    m.data.target = { x = x, y = y, z = window.z }
+    m.data.leg, m.data.planned = nil, nil
+  end,
+  tick = function(m, ctx, cmd)
+    local target = m.data.target
+    local how = "room explored (" .. m.data.explored .. ")"
+    if uavm.distance(ctx.pose, target, "xy") < 0.6 then return leave(cmd, how) end
+    if m:age(ctx) > 120 then return leave(cmd, how .. "; the way back to the window took over 120 s") end
+    if not m.data.planned or ctx.t - m.data.planned > 1.0 or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 then
+      local leg, why = explore.way_to(ctx, target, 0.5)
+      m.data.planned = ctx.t
+      if not leg then return leave(cmd, how .. "; no way back through the map (" .. why .. "), flying straight") end
+      m.data.leg = leg
+    end
+    cmd:line({ x = m.data.leg.x, y = m.data.leg.y, z = target.z }, { speed = P.v_wall, heading = m.data.leg.yaw })
   end,
 }
 
@@ -368,6 +431,7 @@ function M.state()
   local s = machine.state
   if s == "enter" or s == "exit" then return s .. ":" .. flythrough.state() end
   if s == "explore" then return s .. ":" .. wall_follow.state() end
+  if s == "explore_frontier" then return s .. ":" .. explore.state() end
   return s
 end
 

@@ -44,7 +44,12 @@ local function plan(m, ctx)
   local goal, why = explorer:next_goal(ctx.pose)
   m.data.goal, m.data.why, m.data.planned = goal, why, ctx.t
   if goal then
-    local d = uavm.distance(ctx.pose, goal, "xy")
+    -- Progress towards the end of the path; a new end (another frontier) starts afresh.
+    local g = { x = goal.gx, y = goal.gy, z = 0 }
+    if not m.data.target or uavm.distance(g, m.data.target, "xy") > 1.0 then
+      m.data.target, m.data.best, m.data.since = g, nil, ctx.t
+    end
+    local d = uavm.distance(ctx.pose, g, "xy")
     if not m.data.best or d < m.data.best - 0.3 then m.data.best, m.data.since = d, ctx.t end
   end
   return goal, why
@@ -53,7 +58,7 @@ end
 states.explore = {
   enter = function(m, ctx, cmd)
     m.data.z = ctx.pose.z
-    m.data.best, m.data.since = nil, ctx.t
+    m.data.best, m.data.since, m.data.target = nil, ctx.t, nil
   end,
   tick = function(m, ctx, cmd)
     if ctx.scan then explorer:update(ctx.scan, ctx.scan_pose) end
@@ -79,7 +84,7 @@ states.explore = {
                             goal.frontier.y, P.stuck_time))
       explorer:give_up(goal.frontier)
       explorer:give_up(goal)
-      m.data.goal, m.data.planned, m.data.best, m.data.since = nil, nil, nil, ctx.t
+      m.data.goal, m.data.planned, m.data.target = nil, nil, nil
       cmd:hover()
       return
     end
