@@ -1,7 +1,7 @@
 // lua_exploration.cc — uavm.Explorer: frontier exploration of a building's inside in Lua.
 //
 //   local ex = uavm.Explorer { clearance = 0.75, budget_m = 300 }  -- OccupancyGridParams and FrontierParams keys
-//   ex:update(ctx.scan, ctx.scan_pose)        -- true when the scan was new (mapped)
+//   ex:update(ctx.scan, pose)                 -- true when the scan was new (mapped); pose with roll, pitch
 //   local goal, why = ex:next_goal(ctx.pose)  -- {x, y, z, yaw, distance, frontier = {x, y}} or nil, reason
 //   ex:path_to(ctx.pose, target [, radius])   -- the same towards a point (back to the window)
 //   ex:block(a, b), ex:give_up(point)         -- a virtual wall (the entry window); a frontier not to aim at
@@ -58,6 +58,8 @@ Pose PoseArg(lua_State* L, int arg) {
   Pose p;
   p.position = {Number(L, arg, "x", arg, 0, true), Number(L, arg, "y", arg, 0, true), Number(L, arg, "z", arg, 0, true)};
   p.yaw = Number(L, arg, "yaw", arg, 0, false);
+  p.roll = Number(L, arg, "roll", arg, 0, false);
+  p.pitch = Number(L, arg, "pitch", arg, 0, false);
   return p;
 }
 

@@ -421,6 +421,11 @@ const ParamStruct<OccupancyGridParams>& Description<OccupancyGridParams>() {
                {"ours", "A beam without return is traced up to the line joining the returns within this angle either side.",
                 "No return is mostly an open window onto the outside: the room in front of it is free, the outside "
                 "must not be mapped (the exploration would fly out)."}),
+          Real("max_drop", &P::max_drop, "m", OpenClosed(0, 100),
+               {"ours", "A beam of a tilted scan is trusted, as free only, until it is this far above or below the UAV.",
+                "The scan plane tilts with the UAV: braking at 0.1 rad puts the floor 1.5 m below in a 15 m beam; "
+                "before this, floor returns seen through the entry window mapped the outside free and the "
+                "exploration flew back out."}),
       },
       {{"free_below <= occupied_above", [](const P& p) { return p.free_below <= p.occupied_above; }},
        {"l_min <= l_max", [](const P& p) { return p.l_min <= p.l_max; }}}};

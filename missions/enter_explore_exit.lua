@@ -55,6 +55,7 @@ M.params = {
   explore_budget_m = 300.0, -- [m] of flight inside
   d_back = 2.0,            -- [m] in front of the window, the end of the way back to it
   log_map = true,          -- the exploration's map into the mission log
+  explore_verbose = false, -- every plan of the exploration into the mission log
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -335,7 +336,7 @@ end
 states.explore_frontier = {
   enter = function(m, ctx, cmd)
     explore.init(ctx, { v_des = P.v_wall, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
-                        log_map = P.log_map }, { block = window_walls(ctx) })
+                        log_map = P.log_map, verbose = P.explore_verbose }, { block = window_walls(ctx) })
   end,
   tick = function(m, ctx, cmd)
     explore.tick(ctx, cmd)

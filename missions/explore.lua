@@ -30,6 +30,7 @@ M.params = {
   log_map = true,          -- the map (0.2 m a character) into the mission log at the end
   finish = true,           -- finish the mission when done (standalone use)
   min_fraction = 0.0,      -- standalone: fail below this explored fraction
+  verbose = false,         -- every plan into the mission log
 }
 
 local P = {}
@@ -40,9 +41,29 @@ local states = {}
 
 local function altitude(ctx) return P.z or machine.data.z or ctx.pose.z end
 
+local cmd_log = function() end
+
+-- The scan into the map, at the pose it was taken at with the UAV's tilt now (the scan
+-- plane tilts with it; ctx.scan_pose has no roll and pitch).
+local scan_pose = {}
+local function map_scan(ctx)
+  if not ctx.scan then return end
+  local s = ctx.scan_pose
+  scan_pose.x, scan_pose.y, scan_pose.z, scan_pose.yaw = s.x, s.y, s.z, s.yaw
+  scan_pose.roll, scan_pose.pitch = ctx.pose.roll, ctx.pose.pitch
+  explorer:update(ctx.scan, scan_pose)
+end
+
 local function plan(m, ctx)
   local goal, why = explorer:next_goal(ctx.pose)
   m.data.goal, m.data.why, m.data.planned = goal, why, ctx.t
+  if P.verbose then
+    local st = explorer:stats()
+    cmd_log(string.format("plan from (%.2f, %.2f): %s; free %.1f m2, occupied %.1f m2, %d clusters", ctx.pose.x,
+                          ctx.pose.y, goal and string.format("to (%.2f, %.2f), end (%.2f, %.2f), frontier (%.1f, %.1f)",
+                          goal.x, goal.y, goal.gx, goal.gy, goal.frontier.x, goal.frontier.y) or why,
+                          st.free_m2, st.occupied_m2, st.clusters))
+  end
   if goal then
     -- Progress towards the end of the path; a new end (another frontier) starts afresh.
     local g = { x = goal.gx, y = goal.gy, z = 0 }
@@ -61,7 +82,8 @@ states.explore = {
     m.data.best, m.data.since, m.data.target = nil, ctx.t, nil
   end,
   tick = function(m, ctx, cmd)
-    if ctx.scan then explorer:update(ctx.scan, ctx.scan_pose) end
+    cmd_log = function(text) cmd:log(text) end
+    map_scan(ctx)
     if m:age(ctx) > P.max_time then
       m.data.end_why = string.format("exploration time budget spent (%.0f s)", P.max_time)
       return "done"
@@ -147,7 +169,7 @@ function M.explorer() return explorer end
 
 -- The next waypoint back to `target` ({x, y}) through the mapped free space, or nil, why.
 function M.way_to(ctx, target, radius)
-  if ctx.scan then explorer:update(ctx.scan, ctx.scan_pose) end
+  map_scan(ctx)
   return explorer:path_to(ctx.pose, target, radius)
 end
 

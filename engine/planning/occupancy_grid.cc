@@ -6,6 +6,11 @@
 
 namespace uavm {
 
+namespace {
+// The log-odds of a virtual wall's cell: above any clamp, never updated, stops beams.
+constexpr float kPinned = 1e6f;
+}  // namespace
+
 OccupancyGrid::OccupancyGrid(const OccupancyGridParams& params) : params_(params) {
   n_ = std::max(1, static_cast<int>(std::ceil(params_.size / params_.resolution)));
   logodds_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0f);
@@ -44,8 +49,11 @@ void OccupancyGrid::Touch(const Cell& c) {
   max_ = {std::max(max_.x, c.x), std::max(max_.y, c.y)};
 }
 
+bool OccupancyGrid::Pinned(const Cell& c) const { return logodds_[static_cast<std::size_t>(Index(c))] >= kPinned; }
+
 void OccupancyGrid::Add(const Cell& c, float delta) {
   float& l = logodds_[static_cast<std::size_t>(Index(c))];
+  if (l >= kPinned) return;
   l = std::clamp(l + delta, static_cast<float>(params_.l_min), static_cast<float>(params_.l_max));
   Touch(c);
 }
@@ -61,7 +69,9 @@ void OccupancyGrid::Set(const Cell& c, CellState s) {
 
 void OccupancyGrid::MarkSegmentOccupied(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   TraceLine(CellOf(a), CellOf(b), [&](const Cell& c) {
-    Set(c, CellState::kOccupied);
+    if (!Contains(c)) return true;
+    logodds_[static_cast<std::size_t>(Index(c))] = kPinned;
+    Touch(c);
     return true;
   });
 }
@@ -91,6 +101,9 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
   if (!Contains(from)) return;
   const BodyToWorld2DTransform to_world(pose);
   const float l_free = static_cast<float>(params_.l_free), l_occ = static_cast<float>(params_.l_occ);
+  // How fast each beam leaves the UAV's height as the UAV tilts: the beam at bearing b
+  // rises by range * (-sin(pitch) cos(b) + cos(pitch) sin(roll) sin(b)).
+  const double sp = std::sin(pose.pitch), cp = std::cos(pose.pitch), sr = std::sin(pose.roll);
   for (int i = 0; i < scan.size(); ++i) {
     double r = 0.0;
     bool hit = false;
@@ -104,9 +117,16 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
       if (r <= 0.0) continue;
       dir = {std::cos(scan.Bearing(i)), std::sin(scan.Bearing(i))};
     }
+    // A tilted beam meets the floor or a table top far enough out: only what it crossed
+    // within max_drop of the UAV's height is trusted, as free.
+    const double rise = std::abs(-sp * dir.x() + cp * sr * dir.y());
+    if (rise * r > params_.max_drop) {
+      r = params_.max_drop / rise;
+      hit = false;
+    }
     const Cell to = CellOf(to_world(dir * std::min(r, params_.max_range)));
     TraceLine(from, to, [&](const Cell& c) {
-      if (!Contains(c)) return false;
+      if (!Contains(c) || Pinned(c)) return false;
       Add(c, hit && c == to ? l_occ : l_free);
       return true;
     });

@@ -10,7 +10,9 @@
 // returns beside it (within `bridge_angle`), the opening's plane, so the room in front of
 // an opening is mapped and the opening itself stays unknown.
 // Returns beyond `max_range` only clear the first `max_range` metres (far returns at
-// grazing angles are the least accurate).
+// grazing angles are the least accurate). The scan plane tilts with the UAV: a beam is
+// trusted, as free, only until it has left the UAV's height by `max_drop` (beyond, its
+// return may be the floor or a table top), so braking does not paint phantom walls.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +35,7 @@ struct OccupancyGridParams {
   double free_below = -0.3;     // ... free below this, unknown between
   double max_range = 8.0;       // [m] beams are traced this far at most
   double bridge_angle = 0.6;    // [rad] a beam without return is traced to the line of the returns this near
+  double max_drop = 0.4;        // [m] a tilted beam is trusted (as free) only until it is this far off the UAV's height
 };
 
 enum class CellState : std::uint8_t { kUnknown = 0, kFree, kOccupied };
@@ -54,7 +57,8 @@ class OccupancyGrid {
   void Integrate(const PreparedScan& scan, const Pose& pose);
   // Sets one cell's state outright (tests, and virtual walls such as the entry window).
   void Set(const Cell& c, CellState s);
-  // Marks the cells of the segment a-b occupied (a virtual wall: nothing plans through).
+  // Marks the cells of the segment a-b occupied for good (a virtual wall: scans neither
+  // clear it nor map past it, nothing plans through it).
   void MarkSegmentOccupied(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
   int width() const { return n_; }
@@ -82,6 +86,7 @@ class OccupancyGrid {
  private:
   void Add(const Cell& c, float delta);
   void Touch(const Cell& c);
+  bool Pinned(const Cell& c) const;
   double BridgeRange(const PreparedScan& scan, int i) const;
 
   OccupancyGridParams params_;
