@@ -383,6 +383,11 @@ states.exit = {
   end,
 }
 
+-- "explored", with the frontier exploration's reason when it flew one.
+local function explored_how(m)
+  return m.data.explored and "explored (" .. m.data.explored .. ")" or "explored"
+end
+
 states.home = {
   enter = function(m, ctx, cmd)
     cmd:lidar_mode("stability")
@@ -404,14 +409,14 @@ states.home = {
     if m.data.landing then
       cmd:land()
       if ctx.range_down < 0.45 or (ctx.range_down ~= ctx.range_down and ctx.altitude < 0.45) then
-        cmd:finish(m.data.failure == nil, m.data.failure or "entered, explored, left, returned and landed")
+        cmd:finish(m.data.failure == nil, m.data.failure or "entered, " .. explored_how(m) .. ", left, returned and landed")
       end
       return
     end
     cmd:line(start, { speed = P.v_home, heading = start.yaw })
     if uavm.distance(ctx.pose, start) < 0.3 then
       if P.land_at_home then m.data.landing = true; return end
-      cmd:finish(m.data.failure == nil, m.data.failure or "entered, explored, left and returned")
+      cmd:finish(m.data.failure == nil, m.data.failure or "entered, " .. explored_how(m) .. ", left and returned")
     end
   end,
 }

@@ -362,3 +362,20 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_exploration_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_exploration_tests DISCOVERY_TIMEOUT 60)
 endif()
+# explore: the whole mission on the exploration worlds (start outside, one open window):
+# in, explored until no reachable frontier is left, out through the same window, home.
+if(UAVM_BUILD_TESTS)
+  foreach(world l_room column_hall two_rooms)
+    foreach(seed 1 2)
+      uavm_mission_test(explore_${world}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/explore_${world}.lua
+             --seed ${seed} --quiet
+        CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524
+               "-DEXPECT_MESSAGE=explored \\(explored: no reachable frontier left\\), left, returned and landed")
+    endforeach()
+  endforeach()
+  # explore.lua on its own, starting inside the test room (window and cupboard).
+  uavm_mission_test(explore_room_standalone
+    ARGS ${PROJECT_SOURCE_DIR}/missions/explore.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0 "-DEXPECT_MESSAGE=explored: no reachable frontier left")
+endif()

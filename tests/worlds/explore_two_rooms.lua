@@ -20,9 +20,10 @@ return {
   },
   ceilings = { { center = { 7, 3, h + 0.05 }, size = { 14.2, 6.2, 0.1 } } },
   obstacles = {
-    -- the wall between the rooms, x = 7, doorway y in [2.1, 3.9]
-    { center = { 7, 1.05, h / 2 }, size = { 0.2, 2.1, h } },
-    { center = { 7, 4.95, h / 2 }, size = { 0.2, 2.1, h } },
+    -- the wall between the rooms, x = 7, doorway y in [3.7, 5.5] (near the north end, so
+    -- that the east room's south-west part is out of sight from the west room)
+    { center = { 7, 1.85, h / 2 }, size = { 0.2, 3.7, h } },
+    { center = { 7, 5.75, h / 2 }, size = { 0.2, 0.5, h } },
   },
   start = { position = { 3.5, -5, 1.5 }, yaw = math.pi / 2 },
   apriori_windows = { { width = 1.8, height = 1.4, altitude = 1.5 } },
