@@ -379,3 +379,8 @@ if(UAVM_BUILD_TESTS)
     ARGS ${PROJECT_SOURCE_DIR}/missions/explore.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0 "-DEXPECT_MESSAGE=explored: no reachable frontier left")
 endif()
+# explore: the coverage measurement of docs/performance.md ("Exploration"); not a test.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_explore_coverage bench/explore_coverage.cc)
+  target_link_libraries(uavm_explore_coverage PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA)
+endif()
