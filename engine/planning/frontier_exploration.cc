@@ -62,14 +62,24 @@ bool FrontierExplorer::Traversable(int i) const {
   return grid_.State(i) == CellState::kFree && clearance_[static_cast<std::size_t>(i)] >= params_.clearance;
 }
 
+// A free cell with an unknown 4-neighbour and no occupied cell within two: beams grazing a
+// thin wall clear some of its cells now and then, and the unknown behind it must not
+// become a frontier each time (the UAV flew to and fro between the wings of an L).
 bool FrontierExplorer::Frontier(int i) const {
   if (grid_.State(i) != CellState::kFree) return false;
   const Cell c = grid_.CellAt(i);
-  for (int k = 0; k < 4; ++k) {
+  bool unknown = false;
+  for (int k = 0; k < 4 && !unknown; ++k) {
     const Cell n{c.x + kDx8[k], c.y + kDy8[k]};
-    if (grid_.Contains(n) && grid_.State(grid_.Index(n)) == CellState::kUnknown) return true;
+    unknown = grid_.Contains(n) && grid_.State(grid_.Index(n)) == CellState::kUnknown;
   }
-  return false;
+  if (!unknown) return false;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const Cell n{c.x + dx, c.y + dy};
+      if (grid_.Contains(n) && grid_.State(grid_.Index(n)) == CellState::kOccupied) return false;
+    }
+  return true;
 }
 
 bool FrontierExplorer::GivenUp(const Eigen::Vector2d& p) const {

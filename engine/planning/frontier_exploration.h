@@ -2,7 +2,7 @@
 // 7.1 names frontier-based exploration as the next step after wall following).
 //
 // Frontiers (Yamauchi's idea): free cells next to unknown ones, the edge of what the scans
-// have seen. Those 8-connected are one cluster; clusters smaller than `min_cluster_cells`
+// have seen (none within two cells of an occupied one: a wall thinned by grazing beams is no edge). Those 8-connected are one cluster; clusters smaller than `min_cluster_cells`
 // are noise (a beam that slipped between two others). The planner keeps clear of the
 // walls: a cell is traversable when it is free and at least `clearance` from every
 // occupied cell (the bumper's radius, which already counts the UAV's half-diagonal, plus

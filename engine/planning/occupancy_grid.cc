@@ -124,12 +124,20 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
       r = params_.max_drop / rise;
       hit = false;
     }
-    const Cell to = CellOf(to_world(dir * std::min(r, params_.max_range)));
+    // A return clears up to 1.5 cells short of itself: a beam meeting a wall at a grazing
+    // angle must not clear the wall cells its neighbours hit (the face lies on a cell
+    // boundary as often as not).
+    const double clear_to = hit ? std::max(0.0, r - 1.5 * params_.resolution) : std::min(r, params_.max_range);
+    const Cell to = CellOf(to_world(dir * clear_to));
     TraceLine(from, to, [&](const Cell& c) {
       if (!Contains(c) || Pinned(c)) return false;
-      Add(c, hit && c == to ? l_occ : l_free);
+      Add(c, l_free);
       return true;
     });
+    if (hit) {
+      const Cell end = CellOf(to_world(dir * r));
+      if (Contains(end)) Add(end, l_occ);
+    }
   }
 }
 
