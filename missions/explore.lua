@@ -47,11 +47,11 @@ local cmd_log = function() end
 -- plane tilts with it; ctx.scan_pose has no roll and pitch).
 local scan_pose = {}
 local function map_scan(ctx)
-  if not ctx.scan then return end
+  if not ctx.scan then return false end
   local s = ctx.scan_pose
   scan_pose.x, scan_pose.y, scan_pose.z, scan_pose.yaw = s.x, s.y, s.z, s.yaw
   scan_pose.roll, scan_pose.pitch = ctx.pose.roll, ctx.pose.pitch
-  explorer:update(ctx.scan, scan_pose)
+  return explorer:update(ctx.scan, scan_pose)
 end
 
 local function plan(m, ctx)
@@ -83,7 +83,6 @@ states.explore = {
   end,
   tick = function(m, ctx, cmd)
     cmd_log = function(text) cmd:log(text) end
-    map_scan(ctx)
     if m:age(ctx) > P.max_time then
       m.data.end_why = string.format("exploration time budget spent (%.0f s)", P.max_time)
       return "done"
@@ -91,6 +90,10 @@ states.explore = {
     local goal = m.data.goal
     local due = not m.data.planned or ctx.t - m.data.planned >= P.replan_period
     if goal and uavm.distance(ctx.pose, goal, "xy") < P.reach then due = true end
+    -- Mapping and planning on different ticks (each takes a millisecond or two of the
+    -- tick's CPU budget); a scan not mapped now is mapped on the next tick.
+    if not m.data.mapped then due = false end  -- the first scan before the first plan
+    if not due then m.data.mapped = map_scan(ctx) or m.data.mapped end
     if due then
       local why
       goal, why = plan(m, ctx)

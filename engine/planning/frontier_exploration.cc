@@ -31,13 +31,12 @@ const char* ToString(ExplorationStatus s) {
 FrontierExplorer::FrontierExplorer(const OccupancyGridParams& grid, const FrontierParams& params)
     : grid_(grid), params_(params) {
   const std::size_t n = static_cast<std::size_t>(grid_.width()) * static_cast<std::size_t>(grid_.height());
-  clearance_.assign(n, 0.0f);
-  cluster_of_.assign(n, kNone);
-  viewpoint_of_.assign(n, kNone);
-  cost_.assign(n, kInf);
-  parent_.assign(n, kNone);
+  clearance_.reset(new float[n]);
+  cluster_of_.reset(new int[n]);
+  viewpoint_of_.reset(new int[n]);
+  cost_.reset(new float[n]);
+  parent_.reset(new int[n]);
   queue_.reserve(n);
-  heap_.reserve(n);
 }
 
 void FrontierExplorer::Reset(const Eigen::Vector2d& center) {
@@ -145,7 +144,7 @@ void FrontierExplorer::FindFrontiers() {
           const Cell m{c.x + kDx8[k], c.y + kDy8[k]};
           if (!grid_.Contains(m)) continue;
           const int j = grid_.Index(m);
-          if (cluster_of_[static_cast<std::size_t>(j)] != kNone || !Frontier(j)) continue;
+          if (!Frontier(j) || cluster_of_[static_cast<std::size_t>(j)] != kNone) continue;
           cluster_of_[static_cast<std::size_t>(j)] = id;
           queue_.push_back(j);
         }
@@ -188,7 +187,7 @@ void FrontierExplorer::MarkViewpoints() {
         queue_.push_back(i);
       }
     }
-  const double r2 = std::pow(params_.view_radius / grid_.resolution(), 2);
+  const int r2 = static_cast<int>(std::pow(params_.view_radius / grid_.resolution(), 2));
   for (std::size_t q = 0; q < queue_.size(); ++q) {
     const int i = queue_[q];
     const Cell c = grid_.CellAt(i);
@@ -197,8 +196,8 @@ void FrontierExplorer::MarkViewpoints() {
       const Cell m{c.x + kDx8[k], c.y + kDy8[k]};
       if (!grid_.Contains(m)) continue;
       const int j = grid_.Index(m);
-      if (viewpoint_of_[static_cast<std::size_t>(j)] != kNone || grid_.State(j) != CellState::kFree) continue;
-      if (std::pow(m.x - src.x, 2) + std::pow(m.y - src.y, 2) > r2) continue;
+      if (grid_.State(j) != CellState::kFree || viewpoint_of_[static_cast<std::size_t>(j)] != kNone) continue;
+      if ((m.x - src.x) * (m.x - src.x) + (m.y - src.y) * (m.y - src.y) > r2) continue;
       viewpoint_of_[static_cast<std::size_t>(j)] = viewpoint_of_[static_cast<std::size_t>(i)];
       parent_[static_cast<std::size_t>(j)] = parent_[static_cast<std::size_t>(i)];
       queue_.push_back(j);
@@ -252,66 +251,77 @@ FrontierExplorer::SearchResult FrontierExplorer::Search(const Cell& start, const
       parent_[static_cast<std::size_t>(y * n + x)] = kNone;
     }
   const int s = grid_.Index(start);
-  heap_.clear();
-  cost_[static_cast<std::size_t>(s)] = 0.0f;
-  heap_.push_back({0.0f, s});
-  const auto cmp = std::greater<std::pair<float, int>>();
+  // Dial's buckets: costs in whole centimetres, and a step costs at most
+  // res * sqrt 2 * (1 + clearance_cost), so a ring of more buckets than that holds every
+  // cost still queued. O(1) per push and pop: a tick's CPU budget is a few milliseconds.
   const float res = static_cast<float>(grid_.resolution());
   const float c_min = static_cast<float>(params_.clearance), c_pref = static_cast<float>(params_.preferred_clearance);
   const float span = std::max(1e-3f, c_pref - c_min);
+  const int max_step = static_cast<int>(std::ceil(100.0 * grid_.resolution() * 1.41421356 * (1.0 + params_.clearance_cost))) + 1;
+  if (static_cast<int>(buckets_.size()) < max_step + 1) buckets_.resize(static_cast<std::size_t>(max_step + 1));
+  const int ring = static_cast<int>(buckets_.size());
+  for (auto& b : buckets_) b.clear();
+  cost_[static_cast<std::size_t>(s)] = 0.0f;
+  buckets_[0].push_back(s);
+  int queued = 1;
   const int last = last_goal_ ? grid_.Index(grid_.CellOf(*last_goal_)) : kNone;
   const double target_r2 = target_radius * target_radius;
   std::vector<char> cluster_reached(clusters_.size(), 0);
   float goal_cost = kInf;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [d, i] = heap_.back();
-    heap_.pop_back();
-    if (d > cost_[static_cast<std::size_t>(i)]) continue;
-    // Past the hysteresis window the goal is settled: stop (a tick's CPU budget is small).
-    if (r.goal != kNone && (target || d > 1.5f * goal_cost + 1.0f)) {
-      r.complete = false;
-      break;
+  for (int d_cm = 0; queued > 0; ++d_cm) {
+    std::vector<int>& bucket = buckets_[static_cast<std::size_t>(d_cm % ring)];
+    for (std::size_t bi = 0; bi < bucket.size(); ++bi) {
+      const int i = bucket[bi];
+      --queued;
+      const float d = static_cast<float>(d_cm);
+      if (d > cost_[static_cast<std::size_t>(i)]) continue;  // queued again since, cheaper
+      // Past the hysteresis window the goal is settled: stop.
+      if (r.goal != kNone && (target || d > 1.5f * goal_cost + 100.0f)) {
+        r.complete = false;
+        queued = 0;
+        break;
+      }
+      const bool trav = Traversable(i);
+      ++r.reached;
+      if (target) {
+        if (trav && (grid_.Center(grid_.CellAt(i)) - *target).squaredNorm() <= target_r2) {
+          r.goal = i;
+          goal_cost = d;
+        }
+      } else if (const int vp = viewpoint_of_[static_cast<std::size_t>(i)]; trav && vp >= 0) {
+        if (!cluster_reached[static_cast<std::size_t>(vp)]) {
+          cluster_reached[static_cast<std::size_t>(vp)] = 1;
+          r.reached_frontier += clusters_[static_cast<std::size_t>(vp)].cells;
+        }
+        if (r.goal == kNone) {
+          r.goal = i;
+          goal_cost = d;
+        }
+        // Keep the goal aimed at before while it is not much farther (no dithering
+        // between two frontiers as the map grows).
+        if (i == last && d <= 1.5f * goal_cost + 100.0f) r.goal = i;
+      }
+      const float ci = clearance_[static_cast<std::size_t>(i)];
+      const Cell c = grid_.CellAt(i);
+      for (int k = 0; k < 8; ++k) {
+        const Cell m{c.x + kDx8[k], c.y + kDy8[k]};
+        if (!grid_.Contains(m)) continue;
+        const int j = grid_.Index(m);
+        if (grid_.State(j) != CellState::kFree) continue;
+        const float cj = clearance_[static_cast<std::size_t>(j)];
+        if (!Traversable(j) && (trav || cj + 1e-4f < ci)) continue;
+        const float step = (k < 4 ? res : res * 1.41421356f);
+        const float penalty = 1.0f + static_cast<float>(params_.clearance_cost) * std::clamp((c_pref - cj) / span, 0.0f, 1.0f);
+        const int nd = d_cm + std::max(1, static_cast<int>(std::lround(100.0f * step * penalty)));
+        if (static_cast<float>(nd) < cost_[static_cast<std::size_t>(j)]) {
+          cost_[static_cast<std::size_t>(j)] = static_cast<float>(nd);
+          parent_[static_cast<std::size_t>(j)] = i;
+          buckets_[static_cast<std::size_t>(nd % ring)].push_back(j);
+          ++queued;
+        }
+      }
     }
-    const bool trav = Traversable(i);
-    ++r.reached;
-    if (target) {
-      if (trav && (grid_.Center(grid_.CellAt(i)) - *target).squaredNorm() <= target_r2) {
-        r.goal = i;
-        goal_cost = d;
-      }
-    } else if (const int vp = viewpoint_of_[static_cast<std::size_t>(i)]; trav && vp >= 0) {
-      if (!cluster_reached[static_cast<std::size_t>(vp)]) {
-        cluster_reached[static_cast<std::size_t>(vp)] = 1;
-        r.reached_frontier += clusters_[static_cast<std::size_t>(vp)].cells;
-      }
-      if (r.goal == kNone) {
-        r.goal = i;
-        goal_cost = d;
-      }
-      // Keep the goal aimed at before while it is not much farther (no dithering
-      // between two frontiers as the map grows).
-      if (i == last && d <= 1.5f * goal_cost + 1.0f) r.goal = i;
-    }
-    const float ci = clearance_[static_cast<std::size_t>(i)];
-    const Cell c = grid_.CellAt(i);
-    for (int k = 0; k < 8; ++k) {
-      const Cell m{c.x + kDx8[k], c.y + kDy8[k]};
-      if (!grid_.Contains(m)) continue;
-      const int j = grid_.Index(m);
-      if (grid_.State(j) != CellState::kFree) continue;
-      const float cj = clearance_[static_cast<std::size_t>(j)];
-      if (!Traversable(j) && (trav || cj + 1e-4f < ci)) continue;
-      const float step = (k < 4 ? res : res * 1.41421356f);
-      const float penalty = 1.0f + static_cast<float>(params_.clearance_cost) * std::clamp((c_pref - cj) / span, 0.0f, 1.0f);
-      const float nd = d + step * penalty;
-      if (nd < cost_[static_cast<std::size_t>(j)]) {
-        cost_[static_cast<std::size_t>(j)] = nd;
-        parent_[static_cast<std::size_t>(j)] = i;
-        heap_.push_back({nd, j});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-    }
+    bucket.clear();
   }
   return r;
 }

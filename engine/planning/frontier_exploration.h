@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -115,13 +116,15 @@ class FrontierExplorer {
 
   OccupancyGrid grid_;
   FrontierParams params_;
-  std::vector<float> clearance_;     // [m] per cell
-  std::vector<int> cluster_of_;      // per cell: cluster index of a frontier cell, -1
-  std::vector<int> viewpoint_of_;    // per cell: cluster seen from here, -1
-  std::vector<float> cost_;          // Dijkstra scratch
-  std::vector<int> parent_;
+  // Per-cell scratch, allocated once and left uninitialised: each use first resets the
+  // touched box (so an explorer is cheap to make: pages are only touched where mapped).
+  std::unique_ptr<float[]> clearance_;  // [m]
+  std::unique_ptr<int[]> cluster_of_;   // cluster index of a frontier cell, -1, -2
+  std::unique_ptr<int[]> viewpoint_of_; // cluster seen from here, -1
+  std::unique_ptr<float[]> cost_;       // Dijkstra
+  std::unique_ptr<int[]> parent_;
   std::vector<int> queue_;           // BFS scratch
-  std::vector<std::pair<float, int>> heap_;
+  std::vector<std::vector<int>> buckets_;  // Dijkstra's queue (Dial), kept warm
   std::vector<FrontierCluster> clusters_;
   std::vector<Eigen::Vector2d> given_up_;
   std::optional<Eigen::Vector2d> last_goal_;

@@ -14,7 +14,7 @@ constexpr float kPinned = 1e6f;
 OccupancyGrid::OccupancyGrid(const OccupancyGridParams& params) : params_(params) {
   n_ = std::max(1, static_cast<int>(std::ceil(params_.size / params_.resolution)));
   logodds_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0f);
-  Reset(Eigen::Vector2d::Zero());
+  origin_ = -Eigen::Vector2d::Constant(0.5 * n_ * params_.resolution);
 }
 
 void OccupancyGrid::Reset(const Eigen::Vector2d& center) {
