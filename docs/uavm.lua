@@ -128,6 +128,50 @@ function uavm.angle_diff(to, from) end
 ---@return uavm.WallFollower
 function uavm.WallFollower(opts) end
 
+---A goal of the explorer: the first waypoint of its path (docs/lua-api.md, uavm.Explorer).
+---@class uavm.ExplorerGoal
+---@field x number
+---@field y number
+---@field z number the pose's altitude
+---@field yaw number along the leg
+---@field distance number [m] along the whole path
+---@field gx number the path's end
+---@field gy number
+---@field waypoints integer
+---@field frontier {x: number, y: number} the frontier cluster aimed at
+
+---@class uavm.Explorer
+local Explorer = {}
+---@param scan uavm.Scan
+---@param pose {x: number, y: number, z: number, yaw?: number, roll?: number, pitch?: number}
+---@return boolean? mapped, string? reason
+function Explorer:update(scan, pose) end
+---@param pose uavm.Point
+---@return uavm.ExplorerGoal? goal, string? reason
+function Explorer:next_goal(pose) end
+---@param pose uavm.Point
+---@param target {x: number, y: number}
+---@param radius? number
+---@return uavm.ExplorerGoal? goal, string? reason
+function Explorer:path_to(pose, target, radius) end
+---@param a {x: number, y: number}
+---@param b {x: number, y: number}
+function Explorer:block(a, b) end
+---@param point {x: number, y: number}
+function Explorer:give_up(point) end
+---@param centre? {x: number, y: number}
+function Explorer:reset(centre) end
+---@return number
+function Explorer:explored_fraction() end
+---@return table
+function Explorer:stats() end
+---@return table
+function Explorer:map() end
+---Any OccupancyGridParams or FrontierParams key (docs/parameters.md).
+---@param opts? table
+---@return uavm.Explorer
+function uavm.Explorer(opts) end
+
 -- Engine objects -----------------------------------------------------------------------
 
 ---@class uavm.Scan

@@ -117,7 +117,7 @@ std::set<std::string> Registered() {
                                                      {"sim_mission.cc:fns", "sim"}};
   std::set<std::string> out;
   for (const char* file : {"bindings/mission_host.cc", "bindings/lua_uavm.cc", "bindings/lua_engine_objects.cc",
-                           "programs/lua_sim.cc", "programs/sim_mission.cc"}) {
+                           "bindings/lua_exploration.cc", "programs/lua_sim.cc", "programs/sim_mission.cc"}) {
     const std::string code = Read(root + "/" + file);
     const std::string base = std::string(file).substr(std::string(file).find('/') + 1);
     std::map<std::string, std::string> meta;  // kXMeta -> X
@@ -180,7 +180,7 @@ std::multimap<std::string, Signature> Documented(const std::string& doc, std::se
   const std::map<std::string, std::string> receivers = {
       {"cmd:", "Command"},     {"wf:", "WallFollower"},      {"scan:", "Scan"},         {"lidar:", "LidarDetector"},
       {"depth:", "DepthDetector"}, {"est:", "WindowEstimator"}, {"alt:", "AltitudeFilter"}, {"sim:", "Sim"},
-      {"sim.", "sim"},          {"uavm.", "uavm"}};
+      {"sim.", "sim"},          {"uavm.", "uavm"},            {"ex:", "Explorer"}};
   for (const auto& r : receivers) classes->insert(r.second);
   const std::string text = std::regex_replace(doc, std::regex("```[\\s\\S]*?```"), "");
   std::multimap<std::string, Signature> out;
