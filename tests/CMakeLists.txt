@@ -384,3 +384,8 @@ if(UAVM_BUILD_TESTS)
   add_executable(uavm_explore_coverage bench/explore_coverage.cc)
   target_link_libraries(uavm_explore_coverage PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA)
 endif()
+# explore: the explorer's cost per call (docs/performance.md, "Exploration").
+if(UAVM_BUILD_BENCHMARKS)
+  add_executable(uavm_exploration_bench bench/exploration_bench.cc)
+  target_link_libraries(uavm_exploration_bench PRIVATE uavm_engine benchmark::benchmark)
+endif()

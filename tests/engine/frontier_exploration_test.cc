@@ -6,9 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <ctime>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -314,27 +311,6 @@ TEST(FrontierExplorer, FromNearAWallThePathFirstClimbsAwayFromIt) {
   const ExplorationPlan plan = ex.Plan(p);
   ASSERT_EQ(plan.status, ExplorationStatus::kGoal) << ToString(plan.status);
   EXPECT_GT(plan.waypoints.front().x(), p.x());
-}
-
-TEST(FrontierExplorer, DISABLED_Timing) {
-  Plan2D w;
-  w.solids = {WallX(0, 20, 0), WallX(0, 20, 12), WallY(0, 0, 12), WallY(20, 0, 12)};
-  w.start = {2, 2};
-  FrontierExplorer ex;
-  ex.Reset(w.start);
-  Pose pose;
-  for (double x = 2; x < 18; x += 2) {
-    const Eigen::Vector2d p(x, 6);
-    pose.position = {x, 6, 1.5};
-    const PreparedScan s = ScanAt(w, p, 1440);
-    auto t0 = std::chrono::duration<double>(std::clock() / static_cast<double>(CLOCKS_PER_SEC));
-    ex.Update(s, pose);
-    auto t1 = std::chrono::duration<double>(std::clock() / static_cast<double>(CLOCKS_PER_SEC));
-    const ExplorationPlan plan = ex.Plan(p);
-    auto t2 = std::chrono::duration<double>(std::clock() / static_cast<double>(CLOCKS_PER_SEC));
-    std::printf("update %.2f ms plan %.2f ms (%s)\n", std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                std::chrono::duration<double, std::milli>(t2 - t1).count(), ToString(plan.status));
-  }
 }
 
 TEST(FrontierExplorer, OutsideTheMapSaysSo) {
