@@ -129,12 +129,16 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
     // boundary as often as not).
     const double clear_to = hit ? std::max(0.0, r - 1.5 * params_.resolution) : std::min(r, params_.max_range);
     const Cell to = CellOf(to_world(dir * clear_to));
+    bool stopped = false;  // at a virtual wall or the square's edge: nothing beyond is seen
     TraceLine(from, to, [&](const Cell& c) {
-      if (!Contains(c) || Pinned(c)) return false;
+      if (!Contains(c) || Pinned(c)) {
+        stopped = true;
+        return false;
+      }
       Add(c, l_free);
       return true;
     });
-    if (hit) {
+    if (hit && !stopped) {
       const Cell end = CellOf(to_world(dir * r));
       if (Contains(end)) Add(end, l_occ);
     }

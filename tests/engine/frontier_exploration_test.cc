@@ -197,6 +197,57 @@ TEST(OccupancyGrid, FarReturnsClearOnlyMaxRange) {
   EXPECT_EQ(g.State(g.CellOf({9.02, 0.05})), CellState::kUnknown);
 }
 
+TEST(OccupancyGrid, AVirtualWallStaysAndStopsBeams) {
+  OccupancyGrid g;
+  g.Reset({0, 0});
+  g.MarkSegmentOccupied({2.0, -1.0}, {2.0, 1.0});  // the entry window
+  PreparedScan s;
+  s.angle_min = 0;
+  s.angle_increment = 1;
+  s.ranges = {5.0};
+  s.points = {{5.0, 0.0}};
+  Pose pose;
+  for (int k = 0; k < 20; ++k) g.Integrate(s, pose);
+  EXPECT_EQ(g.State(g.CellOf({2.02, 0.05})), CellState::kOccupied) << "cleared by the beams through it";
+  EXPECT_EQ(g.State(g.CellOf({1.0, 0.05})), CellState::kFree);
+  EXPECT_EQ(g.State(g.CellOf({3.5, 0.05})), CellState::kUnknown) << "mapped past the virtual wall";
+  EXPECT_EQ(g.State(g.CellOf({5.02, 0.05})), CellState::kUnknown);
+}
+
+TEST(OccupancyGrid, ATiltedBeamIsTrustedOnlyNearTheUavsHeight) {
+  OccupancyGrid g;  // max_drop 0.4 m
+  g.Reset({0, 0});
+  PreparedScan s;
+  s.angle_min = 0;
+  s.angle_increment = 1;
+  s.ranges = {6.0};  // pitched down 0.1 rad: the floor, 0.6 m below at 6 m
+  s.points = {{6.0, 0.0}};
+  Pose pose;
+  pose.pitch = 0.1;
+  for (int k = 0; k < 3; ++k) g.Integrate(s, pose);
+  EXPECT_EQ(g.State(g.CellOf({3.0, 0.05})), CellState::kFree);
+  EXPECT_EQ(g.State(g.CellOf({5.0, 0.05})), CellState::kUnknown);
+  EXPECT_EQ(g.State(g.CellOf({6.02, 0.05})), CellState::kUnknown) << "a floor return taken for a wall";
+  // The same beam level is a wall.
+  pose.pitch = 0.0;
+  for (int k = 0; k < 3; ++k) g.Integrate(s, pose);
+  EXPECT_EQ(g.State(g.CellOf({6.02, 0.05})), CellState::kOccupied);
+}
+
+TEST(OccupancyGrid, ABeamThroughAnOpeningClearsOnlyTheRoomSide) {
+  OccupancyGrid g;
+  g.Reset({0, 0});
+  PreparedScan s;  // three beams ahead: wall returns either side of a beam with no return
+  s.angle_min = -0.2;
+  s.angle_increment = 0.2;
+  s.ranges = {3.0 / std::cos(0.2), std::numeric_limits<double>::infinity(), 3.0 / std::cos(0.2)};
+  s.points = {{3.0, -3.0 * std::tan(0.2)}, Eigen::Vector2d::Constant(std::nan("")), {3.0, 3.0 * std::tan(0.2)}};
+  Pose pose;
+  for (int k = 0; k < 3; ++k) g.Integrate(s, pose);
+  EXPECT_EQ(g.State(g.CellOf({2.5, 0.05})), CellState::kFree);
+  EXPECT_EQ(g.State(g.CellOf({3.5, 0.05})), CellState::kUnknown) << "the outside was mapped";
+}
+
 TEST(OccupancyGrid, ScansOutsideTheSquareAreClipped) {
   OccupancyGridParams p;
   p.size = 4.0;
