@@ -54,6 +54,7 @@ M.params = {
   explore_time = 300.0,    -- [s] the frontier exploration's budget (of max_time)
   explore_budget_m = 300.0, -- [m] of flight inside
   d_back = 2.0,            -- [m] in front of the window, the end of the way back to it
+  explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
   log_map = true,          -- the exploration's map into the mission log
   explore_verbose = false, -- every plan of the exploration into the mission log
   dark_check = true,
@@ -335,7 +336,7 @@ end
 
 states.explore_frontier = {
   enter = function(m, ctx, cmd)
-    explore.init(ctx, { v_des = P.v_wall, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
+    explore.init(ctx, { v_des = P.v_wall, clearance = P.explore_clearance, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
                         log_map = P.log_map, verbose = P.explore_verbose }, { block = window_walls(ctx) })
   end,
   tick = function(m, ctx, cmd)
