@@ -14,6 +14,7 @@
 #include "bindings/engine_config.h"
 #include "bindings/lua_engine_objects.h"
 #include "bindings/lua_sandbox.h"
+#include "bindings/lua_exploration.h"
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
 #include "engine/planning/flythrough_goals.h"
@@ -249,6 +250,7 @@ void OpenUavmLibrary(lua_State* L) {
   RegisterWallFollower(L);
   luaL_newlib(L, kFunctions);
   RegisterEngineObjects(L);
+  RegisterExploration(L);
   lua_pushstring(L, "0.1");
   lua_setfield(L, -2, "version");
   lua_setglobal(L, "uavm");

@@ -554,3 +554,38 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_autopilot_bench bench/mavlink_latency_bench.cc)
   target_link_libraries(uavm_autopilot_bench PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA benchmark::benchmark)
 endif()
+
+# explore (branch explore, issue 12): the occupancy grid and the frontier explorer on
+# synthetic floor plans, and the exploration missions on their own worlds.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_exploration_tests engine/frontier_exploration_test.cc)
+  target_link_libraries(uavm_exploration_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_exploration_tests DISCOVERY_TIMEOUT 60)
+endif()
+# explore: the whole mission on the exploration worlds (start outside, one open window):
+# in, explored until no reachable frontier is left, out through the same window, home.
+if(UAVM_BUILD_TESTS)
+  foreach(world l_room column_hall two_rooms)
+    foreach(seed 1 2)
+      uavm_mission_test(explore_${world}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/explore_${world}.lua
+             --seed ${seed} --quiet
+        CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524
+               "-DEXPECT_MESSAGE=explored \\(explored: no reachable frontier left\\), left, returned and landed")
+    endforeach()
+  endforeach()
+  # explore.lua on its own, starting inside the test room (window and cupboard).
+  uavm_mission_test(explore_room_standalone
+    ARGS ${PROJECT_SOURCE_DIR}/missions/explore.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0 "-DEXPECT_MESSAGE=explored: no reachable frontier left")
+endif()
+# explore: the coverage measurement of docs/performance.md ("Exploration"); not a test.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_explore_coverage bench/explore_coverage.cc)
+  target_link_libraries(uavm_explore_coverage PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA)
+endif()
+# explore: the explorer's cost per call (docs/performance.md, "Exploration").
+if(UAVM_BUILD_BENCHMARKS)
+  add_executable(uavm_exploration_bench bench/exploration_bench.cc)
+  target_link_libraries(uavm_exploration_bench PRIVATE uavm_engine benchmark::benchmark)
+endif()
