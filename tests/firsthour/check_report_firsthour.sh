@@ -30,10 +30,13 @@ r=$dir/r
 head -1 "$r/flight.csv" | grep -qx 't,x,y,z,yaw,estimate_x,estimate_y,estimate_z,reference_x,reference_y,reference_z,command,state,altitude,lidar_mode' \
   || fail "flight.csv header: $(head -1 "$r/flight.csv")"
 rows=$(($(wc -l < "$r/flight.csv") - 1))
-[ "$rows" -gt 1000 ] || fail "flight.csv has $rows rows for a 135 s flight"
+sim_s=$(tail -1 "$dir/out" | sed -E 's/.*"sim_time_s": ([0-9.]+).*/\1/')
+expected=$(awk -v s="$sim_s" 'BEGIN { printf "%d", s * 10 }')
+[ "$rows" -ge $((expected - 2)) ] && [ "$rows" -le $((expected + 2)) ] ||
+  fail "flight.csv has $rows rows for a $sim_s s flight (a row per 0.1 s: $expected)"
 awk -F, 'NR > 1 && NF != 15 { print "row " NR ": " NF " fields"; bad = 1 } END { exit bad }' "$r/flight.csv" \
   || fail "flight.csv rows of the wrong width"
-grep -q ',trajectory,"explore:follow",' "$r/flight.csv" || fail "flight.csv has no wall-following rows with a reference"
+grep -q ',trajectory,"explore_frontier:explore",' "$r/flight.csv" || fail "flight.csv has no exploration rows with a reference"
 # The map's legend names the start and the end markers; the stray returns have their own.
 grep -q '>start</text>' "$r/map.svg" || fail "no start in the map's legend"
 grep -q '>end</text>' "$r/map.svg" || fail "no end in the map's legend"

@@ -23,8 +23,10 @@
 namespace uavm::runtime {
 namespace {
 
+// Named per process: ctest runs this binary's tests in parallel processes, and one
+// rewriting the file while another loads it made the load see half a file.
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }

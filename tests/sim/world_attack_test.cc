@@ -114,7 +114,7 @@ TEST(WorldAttack, CountsAreBounded) {
 
 TEST(WorldAttack, AWorldFileCannotExhaustMemory) {
   try {
-    LoadWorldString("local t = {} for i = 1, 1e9 do t[i] = ('x'):rep(1000) .. i end return t", "bomb.lua");
+    LoadWorldString("local t = {} for i = 1, 1e9 do t[i] = string.format('%99d', i) .. string.format('%99d', i) end return t", "bomb.lua");
     FAIL();
   } catch (const WorldError& e) {
     EXPECT_NE(std::string(e.what()).find("memory"), std::string::npos) << e.what();
@@ -122,14 +122,14 @@ TEST(WorldAttack, AWorldFileCannotExhaustMemory) {
 }
 
 TEST(WorldAttack, MetamethodsOnTheReturnedTableRunNothing) {
-  // Raw reads: the raising __index is never called; the missing start is reported.
+  // A world file has no setmetatable (its __gc would run unbudgeted at lua_close, its
+  // __index on the engine's reads): asking for one is an error naming the file and line.
   try {
     LoadWorldString("return setmetatable({}, { __index = function() error('boom') end })", "meta.lua");
     FAIL();
   } catch (const WorldError& e) {
-    EXPECT_NE(std::string(e.what()).find("meta.lua: start: missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("meta.lua:1:"), std::string::npos) << e.what();
   }
-  // An endless __index does not hang the loader either.
   EXPECT_THROW(LoadWorldString("return setmetatable({}, { __index = function() while true do end end })", "loop.lua"),
                WorldError);
 }
