@@ -61,6 +61,10 @@ void AddEngineOptions(CLI::App* app, RunCommandOptions* c) {
       ->check(KeyValue())
       ->allow_extra_args(false);
   app->add_flag("--no-bumper", c->no_bumper, "do not cut trajectories at LiDAR returns");
+  app->add_option("--max-mission-errors", c->run.loop.max_mission_errors,
+                  "finish with failure when the mission's tick fails N ticks in a row (default 0: never)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1000000));
   app->add_option("--report", c->run.report,
                   "write a report of it into DIR (made if need be, checked first; docs/reports.md), with the "
                   "world's walls and windows on the map when --world is given")
