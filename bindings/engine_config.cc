@@ -300,7 +300,7 @@ bool ReadConfig(lua_State* L, const std::string& file, EngineConfig* c, std::str
       *error = at + "pipeline: expected a table, got " + Describe(L, -1);
       return false;
     }
-    if (!CheckKeys(L, -1, {"lidar", "depth", "estimator", "dark_gaps", "altitude"}, at + "pipeline.", error)) return false;
+    if (!CheckKeys(L, -1, {"lidar", "depth", "estimator", "dark_gaps", "altitude", "opening"}, at + "pipeline.", error)) return false;
   }
   const int pipeline = lua_gettop(L);
   for (ConfigGroup& g : ConfigGroups(c)) {
@@ -404,6 +404,7 @@ std::vector<ConfigGroup> ConfigGroups(EngineConfig* c) {
   add("pipeline.estimator", &c->pipeline.estimator);
   add("pipeline.dark_gaps", &c->pipeline.dark_gaps);
   add("pipeline.altitude", &c->pipeline.altitude);
+  add("pipeline.opening", &c->pipeline.opening);
   add("bumper", &c->bumper);
   groups.back().fields.insert(groups.back().fields.begin(), ParamRef{&EnabledSpec(), &c->bumper_enabled});
   add("limits", &c->limits);

@@ -15,6 +15,7 @@
 #include "bindings/lua_engine_objects.h"
 #include "bindings/mission_host.h"
 #include "engine/common/angles.h"
+#include "engine/planning/corridor_check.h"
 #include "engine/planning/flythrough_goals.h"
 #include "engine/planning/wall_following.h"
 
@@ -119,6 +120,31 @@ const PreparedScan* PlanningScan(lua_State* L, const Pose** pose) {
   return scan;
 }
 
+// uavm.corridor_clear(from, to, half_width) -> clear, along, lateral: whether no return
+// of the engine's latest scan lies within half_width of the segment from -> to (xy);
+// else the distance along it to the nearest blocking return and that return's distance
+// from the line. Without a scan yet: false (nothing vouches for the corridor).
+int CorridorClearL(lua_State* L) {
+  const Eigen::Vector3d a = Point(L, 1), b = Point(L, 2);
+  const double half_width = luaL_checknumber(L, 3);
+  lua_getfield(L, LUA_REGISTRYINDEX, kScanKey);
+  const auto* scan = static_cast<const PreparedScan*>(lua_touserdata(L, -1));
+  lua_getfield(L, LUA_REGISTRYINDEX, kScanPoseKey);
+  const auto* pose = static_cast<const Pose*>(lua_touserdata(L, -1));
+  lua_pop(L, 2);
+  if (!scan || !pose || scan->size() == 0) {
+    lua_pushboolean(L, 0);
+    lua_pushnumber(L, 0.0);
+    lua_pushnumber(L, 0.0);
+    return 3;
+  }
+  const CorridorResult r = CheckCorridor(*scan, *pose, a.head<2>(), b.head<2>(), half_width);
+  lua_pushboolean(L, r.clear);
+  lua_pushnumber(L, r.along);
+  lua_pushnumber(L, r.lateral);
+  return 3;
+}
+
 // uavm.WallFollower{ d_des = 1.5, phi_des = math.pi / 2, ... } (thesis 4.2): any
 // WallFollowParams key (engine/parameters.cc), over the defaults of this state (the
 // engine configuration's wall_follow group).
@@ -207,6 +233,7 @@ void RegisterWallFollower(lua_State* L) {
 const luaL_Reg kFunctions[] = {{"WallFollower", NewWallFollowerL},{"window_side", WindowSideL}, {"approach_goal", ApproachGoalL},
                                {"through_goal", ThroughGoalL}, {"distance", DistanceL},
                                {"wrap_angle", WrapAngleL},     {"angle_diff", AngleDiffL},
+                               {"corridor_clear", CorridorClearL},
                                {nullptr, nullptr}};
 
 constexpr const char* kWallFollowDefaultsKey = "uavm.wall_follow_defaults";

@@ -6,6 +6,7 @@ add_library(uavm_engine STATIC
   perception/lidar_window_detector.cc
   perception/depth_window_detector.cc
   perception/dark_gap_verifier.cc
+  perception/opening_check.cc
   estimation/window_kalman_filter.cc
   estimation/window_estimator.cc
   estimation/median_filter.cc
@@ -14,6 +15,7 @@ add_library(uavm_engine STATIC
   planning/flythrough_goals.cc
   planning/wall_following.cc
   planning/bumper.cc
+  planning/corridor_check.cc
   command/command_check.cc
   engine_pipeline.cc
   common/parameters.cc

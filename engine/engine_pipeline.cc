@@ -1,6 +1,8 @@
 // engine_pipeline.cc — Feeding detections to the estimator per estimation mode.
 #include "engine/engine_pipeline.h"
 
+#include <algorithm>
+
 namespace uavm {
 
 EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori,
@@ -9,10 +11,13 @@ EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> a
       depth_(params.depth),
       estimator_(mode, params.estimator, std::move(apriori)),
       dark_gaps_(params.dark_gaps),
-      altitude_(params.altitude) {
+      altitude_(params.altitude),
+      opening_(params.opening) {
   lidar_dets_.reserve(32);
   depth_dets_.reserve(16);
   linkable_.reserve(static_cast<std::size_t>(std::max(1, params.estimator.max_estimates)));
+  checked_.reserve(64);
+  gaps_.reserve(64);
 }
 
 void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside,
@@ -24,18 +29,52 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
   ctx.uav = pose;
   ctx.inside = inside;
   ctx.building_direction = building_direction;
-  ctx.black_invisible = !sees_black;
+  // What a gap without returns says depends on the mode and the place: the stability
+  // mode never sees black; the sensitivity mode outside is blinded by every sunlit
+  // surface and sees black only to black_range. Only inside, in the sensitivity mode, is
+  // "no return" within black_range a look at empty space (the detector checks the range).
+  ctx.black_invisible = !sees_black || !inside;
   ctx.verified_open = &dark_gaps_.verified_open();
   if (UsesApriori(estimator_.mode())) {
-    if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose);
+    if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
-    dark_gaps_.AddCandidates(lidar_.dark_gaps());
+    FilterDetections(pose, inside, true);
+    dark_gaps_.AddCandidates(gaps_);
   } else {
     linkable_.clear();
     for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
     lidar_.LinkToEstimates(linkable_, ctx, &lidar_dets_);
+    FilterDetections(pose, inside, false);
   }
   for (const auto& d : lidar_dets_) estimator_.AddLidarDetection(d);
+}
+
+void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool standalone) {
+  const LidarDetectorParams& lp = lidar_.params();
+  const SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty};
+  checked_.clear();
+  for (const LidarWindowDetection& d : lidar_dets_)
+    CheckOpening(lidar_.scan(), pose, inside, d, opening_, space, &checked_, &opening_stats_);
+  gaps_.clear();
+  if (standalone) gaps_.assign(lidar_.dark_gaps().begin(), lidar_.dark_gaps().end());
+  if (!inside) {
+    // Against everything the detector saw in this scan, windows and dark gaps alike.
+    auto behind_another = [&](const LidarWindowDetection& far) {
+      for (const LidarWindowDetection& near : lidar_dets_)
+        if (SeenThrough(far, near, pose)) return true;
+      for (const LidarWindowDetection& near : lidar_.dark_gaps())
+        if (standalone && SeenThrough(far, near, pose)) return true;
+      return false;
+    };
+    auto drop = [&](std::vector<LidarWindowDetection>* v) {
+      const std::size_t before = v->size();
+      v->erase(std::remove_if(v->begin(), v->end(), behind_another), v->end());
+      seen_through_ += before - v->size();
+    };
+    drop(&checked_);
+    drop(&gaps_);
+  }
+  lidar_dets_.swap(checked_);
 }
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {

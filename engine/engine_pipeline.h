@@ -9,6 +9,7 @@
 // mission, and sends the altitude to the driver.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "engine/perception/dark_gap_verifier.h"
 #include "engine/perception/depth_window_detector.h"
 #include "engine/perception/lidar_window_detector.h"
+#include "engine/perception/opening_check.h"
 
 namespace uavm {
 
@@ -26,6 +28,7 @@ struct EnginePipelineParams {
   WindowEstimatorParams estimator;
   DarkGapParams dark_gaps;
   AltitudeFilterParams altitude;
+  OpeningCheckParams opening;
 };
 
 class EnginePipeline {
@@ -54,6 +57,10 @@ class EnginePipeline {
   WindowEstimator& estimator() { return estimator_; }
   const LidarWindowDetector& lidar() const { return lidar_; }
   const DarkGapVerifier& dark_gaps() const { return dark_gaps_; }
+  const OpeningCheckStats& opening_stats() const { return opening_stats_; }
+  // Detections and dark gaps dropped because they were seen through a nearer opening
+  // from outside.
+  std::uint64_t seen_through() const { return seen_through_; }
   const DepthWindowDetector& depth() const { return depth_; }
   const AltitudeFilter& altitude_filter() const { return altitude_; }
   double altitude() const { return altitude_.output(); }
@@ -71,7 +78,16 @@ class EnginePipeline {
   std::vector<LidarWindowDetection> lidar_dets_;
   std::vector<DepthWindowDetection> depth_dets_;
   std::vector<EstimateForLinking> linkable_;
+  std::vector<LidarWindowDetection> checked_, gaps_;  // scratch of FilterDetections
+  OpeningCheckParams opening_;
+  OpeningCheckStats opening_stats_;
+  std::uint64_t seen_through_ = 0;
   double next_step_ = 0.0;
+
+  // What the estimator and the dark-gap verifier get of the detector's output: every
+  // detection through CheckOpening (perpendicular SPACE_IS_EMPTY, passable parts only);
+  // from outside, neither a detection nor a dark gap seen through a nearer one.
+  void FilterDetections(const Pose& pose, bool inside, bool standalone);
 };
 
 }  // namespace uavm

@@ -233,6 +233,10 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
           Real("sigma2_max_best", &P::sigma2_max_best, "m²", OpenClosed(0, 100),
                {"3.3.2", "Largest var(cx), var(cy) for the best estimate.", ""}),
           Integer("n_min", &P::n_min, "", Closed(0, 100000), {"3.3.2", "Detections an estimate needs to be the best.", ""}),
+          Real("min_safe_width", &P::min_safe_width, "m", Closed(0, 50),
+               {"", "Narrower estimates are never marked safe, nor chosen as the best.",
+                "A SAFE window is one the UAV can fly through: the 0.8 m body with the bumper's margin (twice "
+                "`bumper.radius`). The sashes of a divided window (1 m each) are not."}),
           Integer("max_estimates", &P::max_estimates, "", Closed(1, 1024),
                   {"", "Live estimates; further ones are refused and counted.", ""}),
           Integer("max_queued", &P::max_queued, "", Closed(1, 4096),
@@ -378,6 +382,27 @@ const ParamStruct<WallFollowParams>& Description<WallFollowParams>() {
 }
 
 template <>
+const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>() {
+  using P = OpeningCheckParams;
+  static const ParamStruct<P> d{
+      "OpeningCheckParams",
+      {
+          Real("min_width", &P::min_width, "m", Closed(0, 50),
+               {"", "Free parts of an opening narrower than this are not reported as windows.",
+                "The 0.8 m body and twice the bumper's 0.2 m margin: a divided window's 1 m sashes either side of a "
+                "mullion are each too narrow."}),
+          Real("depth_front", &P::depth_front, "m", Closed(0, 10),
+               {"", "Returns between the jambs up to this far in front of the window line block the opening.",
+                "Frames, sills, a mullion standing proud of the wall."}),
+          Real("depth_behind", &P::depth_behind, "m", Closed(0, 20),
+               {"", "… and up to this far behind it.",
+                "The UAV's length into the room: bars, a mullion in the wall's middle, an obstacle close behind."}),
+      },
+      {}};
+  return d;
+}
+
+template <>
 const ParamStruct<BumperParams>& Description<BumperParams>() {
   using P = BumperParams;
   static const ParamStruct<P> d{
@@ -392,6 +417,10 @@ const ParamStruct<BumperParams>& Description<BumperParams>() {
           Real("vertical_band", &P::vertical_band, "m", Closed(0, 100),
                {"", "Only points within this of the scan's height are checked.",
                 "A planar scan says nothing about what is above or below it (a window above the wall it sees)."}),
+          Integer("scans_kept", &P::scans_kept, "scans", Closed(1, 100),
+                  {"", "The returns of this many latest scans are checked.",
+                   "A thin obstacle (a mullion, one or two beams) is missed by some scans; a UAV stopped by one scan "
+                   "must not fly on at the next that misses it. 3 scans: a quarter of a second at 13 Hz."}),
       },
       {}};
   return d;
@@ -463,7 +492,7 @@ DescribedStruct Collect() {
 }  // namespace
 
 std::vector<DescribedStruct> AllDescriptions() {
-  return {Collect<LidarDetectorParams>(), Collect<DarkGapParams>(),        Collect<DepthDetectorParams>(),
+  return {Collect<LidarDetectorParams>(), Collect<DarkGapParams>(),        Collect<OpeningCheckParams>(), Collect<DepthDetectorParams>(),
           Collect<WindowEstimatorParams>(), Collect<AltitudeFilterParams>(), Collect<LineTrajectoryParams>(),
           Collect<FlythroughParams>(),    Collect<WallFollowParams>(),     Collect<BumperParams>(),
           Collect<CommandLimits>(),       Collect<AprioriWindow>(),        Collect<InputCheckParams>()};

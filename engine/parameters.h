@@ -19,6 +19,7 @@
 #include "engine/perception/dark_gap_verifier.h"
 #include "engine/perception/depth_window_detector.h"
 #include "engine/perception/lidar_window_detector.h"
+#include "engine/perception/opening_check.h"
 #include "engine/planning/bumper.h"
 #include "engine/planning/flythrough_goals.h"
 #include "engine/planning/trajectory.h"
@@ -38,6 +39,7 @@ const ParamStruct<P>& Description();
 
 template <> const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>();
 template <> const ParamStruct<DarkGapParams>& Description<DarkGapParams>();
+template <> const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>();
 template <> const ParamStruct<DepthDetectorParams>& Description<DepthDetectorParams>();
 template <> const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>();
 template <> const ParamStruct<AltitudeFilterParams>& Description<AltitudeFilterParams>();

@@ -29,6 +29,11 @@ M.params = {
   autostart = true,    -- fly through the best window as soon as there is one
   finish = true,       -- finish the mission after one passage (standalone use)
   search_time = 120.0, -- [s] give up when no window was found by then (standalone)
+  -- [m] the corridor of the line through the window, either side of it: the 0.8 m body's
+  -- half-width plus a margin. No return of the latest scan may lie inside it before the
+  -- passage starts, nor while it lasts (a mullion, bars, an obstacle close behind).
+  corridor_half_width = 0.5,
+  blocked_time = 1.0,  -- [s] a corridor blocked this long in front of the window: given up
 }
 
 local P = {}
@@ -40,6 +45,7 @@ local function give_up(m, cmd, why)
   m.data.result = { passed = false, why = why }
   m.data.last_passed = false
   m.data.done = true
+  m.data.blocked_since, m.data.blocked_logged = nil, nil
   return "idle"
 end
 
@@ -70,6 +76,33 @@ end
 -- Which side of the window the UAV is on, along the window's normal.
 local function side_of(w, p)
   return (p.x - w.x) * math.cos(w.yaw) + (p.y - w.y) * math.sin(w.yaw)
+end
+
+-- ctx.inside follows where the UAV is, not what was planned: whenever the UAV is on the
+-- other side of the window it started the passage from, it is in where it was out (and
+-- the other way round) — also when it crosses back while escaping, or an estimate is
+-- lost half-way.
+local function track_inside(m, ctx, cmd)
+  local w = m.data.window
+  if not w or not m.data.start_side then return end
+  local beyond = side_of(w, ctx.pose) * m.data.start_side < 0
+  local want = m.data.start_inside ~= beyond
+  if want ~= m.data.inside_cmd then
+    cmd:set_inside(want)
+    m.data.inside_cmd = want
+  end
+  return beyond
+end
+
+-- Whether the straight corridor from the UAV through the window to its goal behind is
+-- free of returns of the latest scan; logs the first blocking return.
+local function corridor_clear(m, ctx, cmd, x, y, z)
+  local clear, along, lateral = uavm.corridor_clear(ctx.pose, { x = x, y = y, z = z }, P.corridor_half_width)
+  if not clear and not m.data.blocked_logged then
+    cmd:log(string.format("corridor blocked: a return %.2f m ahead, %.2f m from the line", along, lateral))
+    m.data.blocked_logged = true
+  end
+  return clear
 end
 
 local states = {}
@@ -127,8 +160,21 @@ states.fly_through = {
     local x, y, z = uavm.approach_goal(w, ctx.pose, P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
     -- A remembered window (no id) has no detections to wait for.
+    -- The line through the window must be free before the passage starts.
+    local side = uavm.window_side(w, ctx.pose)
+    local gx, gy, gz = uavm.through_goal(w, side, P.d_beh, ctx.pose.z)
+    if not corridor_clear(m, ctx, cmd, gx, gy, gz) then
+      m.data.blocked_since = m.data.blocked_since or ctx.t
+      if ctx.t - m.data.blocked_since > P.blocked_time then
+        return give_up(m, cmd, "passage blocked: a return inside the corridor through the window")
+      end
+      return
+    end
+    m.data.blocked_since = nil
     if w.id == nil or (w.updated > m.since and ctx.t - w.updated < P.fresh) then
-      m.data.side = uavm.window_side(w, ctx.pose)
+      m.data.side = side
+      m.data.start_inside = ctx.inside
+      m.data.inside_cmd = ctx.inside
       m.data.z0 = ctx.pose.z
       m.data.start_side = side_of(w, ctx.pose)
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
@@ -157,10 +203,16 @@ states.in_progress = {
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
     end
     local x, y, z, h = uavm.through_goal(w, m.data.side, P.d_beh, m.data.z0)
+    -- Until the window is passed, every scan is checked against the corridor ahead.
+    if not m.data.passed and not corridor_clear(m, ctx, cmd, x, y, z) then
+      cmd:log("in progress: corridor blocked; escaping")
+      cmd:hover()
+      return "escaping"
+    end
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_through, heading = h, altitude = m.data.z0 })
-    if not m.data.passed and side_of(w, ctx.pose) * m.data.start_side < 0 then
+    local beyond = track_inside(m, ctx, cmd)
+    if not m.data.passed and beyond then
       m.data.passed = true
-      cmd:set_inside(not ctx.inside)
       cmd:log("passed the window")
     end
     if reached(ctx, x, y, z, h, true) then
@@ -186,6 +238,7 @@ states.in_progress = {
 states.escaping = {
   tick = function(m, ctx, cmd)
     local w = find(ctx, m.data.target) or m.data.window
+    track_inside(m, ctx, cmd)
     local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_appr, face = w })
     if reached(ctx, x, y, z, h) then

@@ -354,3 +354,46 @@ if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
 endif()
+
+# safe-estimates (branch safe-estimates, issue 11): a SAFE estimate is an open window the
+# UAV can fly through, and no flythrough collides with what is in the window.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_safe_estimates_tests engine/safe_estimates_test.cc)
+  target_link_libraries(uavm_safe_estimates_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_safe_estimates_tests DISCOVERY_TIMEOUT 60)
+  set(SAFE_WORLDS ${PROJECT_SOURCE_DIR}/tests/worlds)
+  # A divided window (two 1 m sashes, a 0.1 m mullion) nearest the start, a proper 2 m
+  # window 5.5 m away: the mission takes the proper one (scored within 0.1 m), no collision.
+  foreach(seed 1 2 3 4 5)
+    uavm_mission_test(safe_divided_window_beside_a_proper_one_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SAFE_WORLDS}/divided_window.lua
+           --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524
+             -DMAX_FALSE_SAFE=0)
+  endforeach()
+  # Only the divided window: no passage, no collision, a message saying why.
+  foreach(seed 1 2)
+    uavm_mission_test(safe_divided_window_only_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SAFE_WORLDS}/divided_window_only.lua
+           --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
+      CHECKS -DEXPECT_SUCCESS=false -DEXPECT_PASSAGES=0 -DEXPECT_MESSAGE=no.open.window -DMAX_FALSE_SAFE=0)
+  endforeach()
+  # false_safe_estimates = 0 in every shipped world and mode (a few seeds each; the table
+  # over 10 seeds is in docs/performance.md, "Safe estimates").
+  foreach(mode lidar+apriori realsense+lidar realsense+lidar+apriori)
+    foreach(seed 4 5)
+      uavm_mission_test(safe_estimates_mbzirc_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua
+             --mode ${mode} --seed ${seed} --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+      uavm_mission_test(safe_estimates_university_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
+             --mode ${mode} --seed ${seed} --param d_des=1.0 --param d_off=0.4 --param search_z=3.7 --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+      uavm_mission_test(safe_estimates_hut_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/desert_hut.lua
+             --mode ${mode} --seed ${seed} --param d_search=3 --param search_z=1.0 --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+    endforeach()
+  endforeach()
+endif()

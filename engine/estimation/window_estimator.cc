@@ -432,7 +432,8 @@ void WindowEstimator::FilterTracks(int existing, double t) {
       const WindowCovariance& p = tr.filter.P();
       const bool converged = p(kCx, kCx) < params_.sigma2_max_safe && p(kCy, kCy) < params_.sigma2_max_safe;
       const bool seen_by_lidar = !needs_lidar || e.lidar_detections > 0;
-      if (converged && seen_by_lidar) {
+      const bool passable = tr.filter.x()[kWidth] >= params_.min_safe_width;
+      if (converged && seen_by_lidar && passable) {
         e.safe = true;
       } else {
         discard = true;
@@ -463,6 +464,7 @@ void WindowEstimator::SelectBest(const Eigen::Vector3d& uav) {
   double best_dist = std::numeric_limits<double>::infinity();
   for (const WindowEstimate& e : estimates_) {
     if (!e.safe || e.detections <= params_.n_min) continue;
+    if (!(e.x[kWidth] >= params_.min_safe_width)) continue;  // shrunk below passable since it was marked
     if (!(e.P(kCx, kCx) < params_.sigma2_max_best && e.P(kCy, kCy) < params_.sigma2_max_best)) continue;
     const double dist = (e.x.head<3>() - uav).norm();
     if (dist < best_dist) {

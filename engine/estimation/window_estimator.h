@@ -67,6 +67,9 @@ struct WindowEstimatorParams {
   int n_lost_max = 200;             // [steps] discard after this many steps without detection
   double sigma2_max_best = 0.002;   // [m^2] max var(cx), var(cy) to be the best estimate
   int n_min = 10;                   // [-] detections an estimate needs to be the best
+  // [m] narrower estimates are never safe nor best: a SAFE window is one the UAV can fly
+  // through (the 0.8 m body and the bumper's margin, twice BumperParams::radius).
+  double min_safe_width = 1.2;
 
   int max_estimates = 32;        // live estimates; more are refused and counted
   int max_queued = 64;           // detections of each kind queued between steps

@@ -44,7 +44,7 @@ void DarkGapVerifier::NextScan() {
                  pending_.end());
 }
 
-void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
+void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose, double black_range) {
   const Eigen::Vector2d o = pose.position.head<2>();
   for (std::size_t k = 0; k < pending_.size();) {
     const Pending& g = pending_[k];
@@ -86,8 +86,22 @@ void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose) {
       const double s = (w.x() * t.y() - w.y() * t.x()) / den;
       const double u = (w.x() * d.y() - w.y() * d.x()) / den;
       if (s <= 0.0 || u < params_.edge_margin || u > length - params_.edge_margin) continue;
+      // A cover farther than black_range would be invisible to this scan too: its beam
+      // says nothing either way (seen from afar, a cover looks like an open window).
+      if (s > black_range) {
+        ++stats_.out_of_reach;
+        continue;
+      }
+      // Perpendicular to the gap's line, not along the beam (see n above).
+      const double depth = scan.HasReturn(i) ? n.dot(o + scan.ranges[i] * d - g.e1) : 0.0;
+      // A return well short of the line: the beam never reached the gap (something in
+      // front of it, or the look passed another opening's jamb).
+      if (scan.HasReturn(i) && depth < -params_.d_behind) {
+        ++stats_.occluded;
+        continue;
+      }
       ++crossing;
-      if (scan.HasReturn(i) && n.dot(o + scan.ranges[i] * d - g.e1) > params_.d_behind) ++open;
+      if (scan.HasReturn(i) && depth > params_.d_behind) ++open;
     }
     if (crossing < params_.min_beams) {
       ++k;

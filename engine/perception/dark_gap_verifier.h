@@ -47,6 +47,8 @@ struct DarkGapStats {
   std::uint64_t looked_at = 0;  // gap checks with enough crossing beams
   std::uint64_t verified = 0;
   std::uint64_t refused = 0;    // looked at, and closed
+  std::uint64_t out_of_reach = 0;  // beams crossing a gap beyond black_range (no verdict from them)
+  std::uint64_t occluded = 0;      // beams returning short of a gap's line (no verdict from them)
 };
 
 class DarkGapVerifier {
@@ -56,7 +58,11 @@ class DarkGapVerifier {
   // Dark gaps from a stability-mode scan (LidarWindowDetector::dark_gaps()).
   void AddCandidates(const std::vector<LidarWindowDetection>& gaps);
   // A scan that sees black and through smoke (sensitivity mode), taken outside at `pose`.
-  void Look(const PreparedScan& scan, const Pose& pose);
+  // Only beams that could have seen a cover in the gap give a verdict: those that reach
+  // the gap's line (no return short of it) within `black_range` of the sensor (the
+  // sensitivity mode's range on black, LidarDetectorParams::black_range). A gap farther
+  // away, or hidden behind something nearer, is neither verified nor refused.
+  void Look(const PreparedScan& scan, const Pose& pose, double black_range);
   // Called once per scan of either mode: ages the pending gaps.
   void NextScan();
 

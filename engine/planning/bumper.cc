@@ -7,8 +7,14 @@
 
 namespace uavm {
 
+Bumper::Bumper(const BumperParams& params) : params_(params) {
+  returns_.resize(static_cast<std::size_t>(std::max(1, params_.scans_kept)));
+}
+
 void Bumper::SetScan(const PreparedScan& scan, const Pose& pose) {
-  returns_.clear();
+  std::vector<Eigen::Vector3d>& slot = returns_[static_cast<std::size_t>(next_slot_)];
+  next_slot_ = (next_slot_ + 1) % static_cast<int>(returns_.size());
+  slot.clear();
   scan_z_ = pose.position.z();
   const BodyToWorld2DTransform to_world(pose);
   // A tilted UAV's scan plane is tilted too: a return's height above the scan origin is
@@ -19,7 +25,7 @@ void Bumper::SetScan(const PreparedScan& scan, const Pose& pose) {
     if (!scan.HasReturn(i)) continue;
     const Eigen::Vector2d& b = scan.points[i];
     const Eigen::Vector2d q = to_world(b);
-    returns_.push_back({q.x(), q.y(), pose.position.z() + kx * b.x() + ky * b.y()});
+    slot.push_back({q.x(), q.y(), pose.position.z() + kx * b.x() + ky * b.y()});
   }
   has_scan_ = true;
 }
@@ -57,8 +63,9 @@ BumperResult Bumper::Cut(const Eigen::Vector3d& uav, TrajectoryReference* ref) {
   lo.array() -= r;
   hi.array() += r;
   near_.clear();
-  for (const Eigen::Vector3d& q : returns_)
-    if (q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y()) near_.push_back(q);
+  for (const std::vector<Eigen::Vector3d>& slot : returns_)
+    for (const Eigen::Vector3d& q : slot)
+      if (q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y()) near_.push_back(q);
   if (near_.empty()) return result;
   const double uav_clearance2 = NearestSquared(near_, uav, band);
   for (int k = 0; k < ref->size; ++k) {

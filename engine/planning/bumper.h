@@ -28,6 +28,10 @@ struct BumperParams {
   // to be wider than twice this to be flown through with the bumper on.
   double radius = 0.6;
   double vertical_band = 0.5;  // [m] points further from the scan plane are not checked
+  // The returns of this many latest scans are checked, not the last one's only: a thin
+  // obstacle (a mullion, one or two beams wide) is missed by some scans, and a UAV cut
+  // short by one scan must not fly on at the next that happens to miss it.
+  int scans_kept = 3;
 };
 
 struct BumperResult {
@@ -38,7 +42,7 @@ struct BumperResult {
 
 class Bumper {
  public:
-  explicit Bumper(const BumperParams& params = {}) : params_(params) {}
+  explicit Bumper(const BumperParams& params = {});
   // The latest scan (UAV frame) and the pose it was taken at: its returns are put in the
   // world frame once here, not for every trajectory checked against them.
   void SetScan(const PreparedScan& scan, const Pose& pose);
@@ -50,7 +54,10 @@ class Bumper {
 
  private:
   BumperParams params_;
-  std::vector<Eigen::Vector3d> returns_;  // world frame, z on the tilted scan plane
+  // The latest scans' returns, world frame, z on the tilted scan plane: a ring of
+  // scans_kept slots, each reused.
+  std::vector<std::vector<Eigen::Vector3d>> returns_;
+  int next_slot_ = 0;
   std::vector<Eigen::Vector3d> near_;     // those inside the box (scratch)
   double scan_z_ = 0.0;
   bool has_scan_ = false;

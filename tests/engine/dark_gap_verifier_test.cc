@@ -53,7 +53,7 @@ TEST(DarkGapVerifier, AnOpenWindowOntoSmokeIsVerified) {
   DarkGapVerifier v;
   v.AddCandidates({Gap()});
   EXPECT_EQ(v.pending(), 1);
-  v.Look(Look(9.0), At(2.0));  // the room's back wall 4 m behind the gap
+  v.Look(Look(9.0), At(2.0), 10.0);  // the room's back wall 4 m behind the gap
   ASSERT_EQ(v.verified_open().size(), 1u);
   EXPECT_NEAR(v.verified_open()[0].x(), 0.0, 1e-9);
   EXPECT_NEAR(v.verified_open()[0].y(), 5.0, 1e-9);
@@ -67,8 +67,8 @@ TEST(DarkGapVerifier, AnOpenWindowOntoSmokeIsVerified) {
 TEST(DarkGapVerifier, ABlackCoverIsNeverVerified) {
   DarkGapVerifier v;
   v.AddCandidates({Gap()});
-  v.Look(Look(5.15), At(2.0));  // the cover, in the wall's middle plane
-  v.Look(Look(std::numeric_limits<double>::infinity()), At(2.0));  // a sunlit cover: no return
+  v.Look(Look(5.15), At(2.0), 10.0);  // the cover, in the wall's middle plane
+  v.Look(Look(std::numeric_limits<double>::infinity()), At(2.0), 10.0);  // a sunlit cover: no return
   EXPECT_TRUE(v.verified_open().empty());
   EXPECT_EQ(v.stats().refused, 2u);
   EXPECT_EQ(v.pending(), 1);  // still waiting (a cover stays closed)
@@ -101,18 +101,18 @@ TEST(DarkGapVerifier, AGrazingLookAtACoverIsNoLookIntoARoom) {
   at.position = {-6.0, 4.5, 2.0};
   DarkGapVerifier cover;
   cover.AddCandidates({Gap()});
-  cover.Look(Oblique(at.position.head<2>(), 5.15, 1.0), at);  // the cover spans the opening
+  cover.Look(Oblique(at.position.head<2>(), 5.15, 1.0), at, 10.0);  // the cover spans the opening
   EXPECT_TRUE(cover.verified_open().empty()) << "a cover in the wall's middle plane was taken for the room";
   DarkGapVerifier room;
   room.AddCandidates({Gap()});
-  room.Look(Oblique(at.position.head<2>(), 9.0, 60.0), at);  // a room (a long back wall) behind it
+  room.Look(Oblique(at.position.head<2>(), 9.0, 60.0), at, 10.0);  // a room (a long back wall) behind it
   EXPECT_EQ(room.verified_open().size(), 1u);
 }
 
 TEST(DarkGapVerifier, OnlyAScanThroughTheSameOpeningLooks) {
   DarkGapVerifier v;
   v.AddCandidates({Gap(2.0)});
-  v.Look(Look(9.0), At(7.0));  // another floor's window at the same x, y
+  v.Look(Look(9.0), At(7.0), 10.0);  // another floor's window at the same x, y
   EXPECT_TRUE(v.verified_open().empty());
   EXPECT_EQ(v.stats().looked_at, 0u);
   // Unlooked-at gaps expire.

@@ -1,0 +1,256 @@
+// safe_estimates_test.cc — A SAFE estimate is an open window the UAV can fly through
+// (issue 11): the opening check (perpendicular SPACE_IS_EMPTY, divided windows as their
+// parts), windows seen through another opening, the dark-gap looks that could not have
+// seen a cover, the estimator's passable width, the corridor check and the bumper's
+// memory of thin returns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "engine/common/angles.h"
+#include "engine/estimation/window_estimator.h"
+#include "engine/perception/dark_gap_verifier.h"
+#include "engine/perception/opening_check.h"
+#include "engine/planning/bumper.h"
+#include "engine/planning/corridor_check.h"
+
+namespace uavm {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+
+// A full-circle scan (1067 beams, as the stability mode) from `origin` (yaw 0: UAV frame
+// = world frame shifted) of the segments: each beam returns at the nearest one it hits.
+PreparedScan Cast(const Eigen::Vector2d& origin, const std::vector<Segment>& scene, int n = 1067) {
+  PreparedScan s;
+  s.angle_min = -kPi;
+  s.angle_increment = kTwoPi / n;
+  s.circular = true;
+  for (int i = 0; i < n; ++i) {
+    const double a = s.Bearing(i);
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    double best = kInf;
+    for (const Segment& g : scene) {
+      const Eigen::Vector2d q = g.b - g.a, p = g.a - origin;
+      const double den = d.x() * q.y() - d.y() * q.x();
+      if (std::abs(den) < 1e-12) continue;
+      const double t = (p.x() * q.y() - p.y() * q.x()) / den;
+      const double u = (p.x() * d.y() - p.y() * d.x()) / den;
+      if (t > 1e-6 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+    }
+    s.ranges.push_back(best);
+    s.points.push_back(std::isfinite(best) ? Eigen::Vector2d(best * d) : Eigen::Vector2d::Zero());
+  }
+  return s;
+}
+
+Pose At(const Eigen::Vector2d& p, double z = 2.0) {
+  Pose pose;
+  pose.position = {p.x(), p.y(), z};
+  return pose;
+}
+
+int BeamOf(const PreparedScan& s, const Eigen::Vector2d& origin, const Eigen::Vector2d& p) {
+  const double a = std::atan2(p.y() - origin.y(), p.x() - origin.x());
+  int i = static_cast<int>(std::lround((a - s.angle_min) / s.angle_increment));
+  return ((i % s.size()) + s.size()) % s.size();
+}
+
+// A detection of the opening between x0 and x1 in the wall y = wall_y, as Alg. 4 reports it.
+LidarWindowDetection Detection(const PreparedScan& s, const Eigen::Vector2d& origin, double x0, double x1,
+                               double wall_y) {
+  LidarWindowDetection d;
+  d.e1 = {x1, wall_y};
+  d.e2 = {x0, wall_y};
+  d.beam1 = BeamOf(s, origin, d.e1);
+  d.beam2 = BeamOf(s, origin, d.e2);
+  d.z = d.scan_z = 2.0;
+  d.apriori_index = 0;
+  return d;
+}
+
+// A wall y = 5 with an opening from x = -1.05 to 1.05, a room's back wall at y = 9.
+std::vector<Segment> Facade(double x0 = -1.05, double x1 = 1.05) {
+  return {{{-10, 5}, {x0, 5}}, {{x1, 5}, {10, 5}}, {{-10, 9}, {10, 9}}};
+}
+
+TEST(OpeningCheck, AnOpenWindowIsReportedAsItIs) {
+  const Eigen::Vector2d o(0, 0);
+  const PreparedScan s = Cast(o, Facade());
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -1.05, 1.05, 5), {}, {}, &out, &stats), 1);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR((out[0].e1 - out[0].e2).norm(), 2.1, 1e-9);
+}
+
+TEST(OpeningCheck, ADividedWindowIsTwoSashesTooNarrowToFlyThrough) {
+  // Two 1.0 m sashes either side of a 0.1 m mullion in the wall's plane, seen face-on
+  // from 5 m: the mullion is one or two beams.
+  const Eigen::Vector2d o(0, 0);
+  std::vector<Segment> scene = Facade();
+  scene.push_back({{-0.05, 5.0}, {0.05, 5.0}});
+  const PreparedScan s = Cast(o, scene);
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -1.05, 1.05, 5), {}, {}, &out, &stats), 0);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(stats.refused_blocked, 1u);
+  // A mullion off-centre leaves a 1.6 m part: reported on its own, at its own width.
+  scene.back() = {{0.45, 5.0}, {0.55, 5.0}};
+  const PreparedScan s2 = Cast(o, scene);
+  EXPECT_EQ(CheckOpening(s2, At(o), false, Detection(s2, o, -1.05, 1.05, 5), {}, {}, &out, &stats), 1);
+  ASSERT_EQ(out.size(), 1u);
+  const double w = (out[0].e1 - out[0].e2).norm();
+  EXPECT_GT(w, 1.4);
+  EXPECT_LT(w, 1.55);
+  EXPECT_LT(0.5 * (out[0].e1 + out[0].e2).x(), -0.2);  // the west part
+}
+
+TEST(OpeningCheck, AnObstacleCloseBehindBlocksButAFarOneDoesNot) {
+  const Eigen::Vector2d o(0, 0);
+  std::vector<Segment> scene = Facade();
+  scene.push_back({{-0.3, 5.6}, {0.3, 5.6}});  // a post 0.6 m behind the opening
+  const PreparedScan s = Cast(o, scene);
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -1.05, 1.05, 5), {}, {}, &out, &stats), 0);
+  scene.back() = {{-0.3, 7.0}, {0.3, 7.0}};  // 2 m behind: the room, not the opening
+  const PreparedScan s2 = Cast(o, scene);
+  EXPECT_EQ(CheckOpening(s2, At(o), false, Detection(s2, o, -1.05, 1.05, 5), {}, {}, &out, &stats), 1);
+}
+
+TEST(OpeningCheck, AnObliqueShutterInAThickWallIsNoOpening) {
+  // A closed shutter 0.15 m behind the wall's face, seen at ~49 deg: along the beam it is
+  // 0.23 m behind the line (more than d_beyond_outside = 0.2), perpendicular 0.15 m.
+  const Eigen::Vector2d o(-5.75, 0.0);
+  const std::vector<Segment> scene = {{{-10, 5}, {-1, 5}}, {{1, 5}, {10, 5}}, {{-1, 5.15}, {1, 5.15}}};
+  const PreparedScan s = Cast(o, scene);
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -1.0, 1.0, 5), {}, {}, &out, &stats), 0);
+  EXPECT_EQ(stats.refused_recess, 1u);
+  // The same opening open (a room behind) from the same place passes.
+  const PreparedScan open = Cast(o, Facade(-1.0, 1.0));
+  EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, -1.0, 1.0, 5), {}, {}, &out, &stats), 1);
+}
+
+TEST(SeenThrough, AFarWallsWindowSeenThroughANearOpening) {
+  LidarWindowDetection near, far;
+  near.e1 = {-1.5, -6.0};
+  near.e2 = {-3.5, -6.0};
+  far.e1 = {-3.5, 5.7};
+  far.e2 = {-1.5, 5.7};
+  const Pose outside = At({-2.5, -20.0});
+  EXPECT_TRUE(SeenThrough(far, near, outside));
+  EXPECT_FALSE(SeenThrough(near, far, outside));
+  EXPECT_FALSE(SeenThrough(near, near, outside));
+  // Beside the near opening, not through it.
+  far.e1 = {4.5, 5.7};
+  far.e2 = {6.5, 5.7};
+  EXPECT_FALSE(SeenThrough(far, near, outside));
+}
+
+LidarWindowDetection Gap() {
+  LidarWindowDetection d;
+  d.e1 = {1.0, 5.0};
+  d.e2 = {-1.0, 5.0};
+  d.z = d.scan_z = 2.0;
+  return d;
+}
+
+TEST(DarkGapVerifier, ALookFromBeyondBlackRangeGivesNoVerdict) {
+  // A room behind the gap, but the look is 12 m away: a cover there would not have been
+  // seen either, so the returns from behind are not asked for.
+  const Eigen::Vector2d o(0.0, -7.0);
+  const PreparedScan s = Cast(o, Facade(-1.0, 1.0));
+  DarkGapVerifier v;
+  v.AddCandidates({Gap()});
+  v.Look(s, At(o), 10.0);
+  EXPECT_TRUE(v.verified_open().empty());
+  EXPECT_EQ(v.stats().looked_at, 0u);
+  EXPECT_GT(v.stats().out_of_reach, 0u);
+  v.Look(s, At(o), 25.0);  // in reach
+  EXPECT_EQ(v.verified_open().size(), 1u);
+}
+
+TEST(DarkGapVerifier, ABeamStoppedShortOfTheGapGivesNoVerdict) {
+  // Something in front of the gap (here a wall 2 m in front of it) hides it.
+  const Eigen::Vector2d o(0, 0);
+  std::vector<Segment> scene = Facade(-1.0, 1.0);
+  scene.push_back({{-3, 3}, {3, 3}});
+  const PreparedScan s = Cast(o, scene);
+  DarkGapVerifier v;
+  v.AddCandidates({Gap()});
+  v.Look(s, At(o), 10.0);
+  EXPECT_EQ(v.stats().looked_at, 0u);
+  EXPECT_EQ(v.stats().refused, 0u);
+  EXPECT_GT(v.stats().occluded, 0u);
+}
+
+TEST(WindowEstimator, AnEstimateNarrowerThanTheUavIsNeverSafe) {
+  WindowEstimatorParams p;
+  p.k_safe = 10;
+  for (double width : {1.0, 2.0}) {
+    WindowEstimator est(EstimationMode::kLidarApriori, p, {{width, 1.5, 2.0}});
+    for (int k = 0; k <= p.k_safe + 15; ++k) {
+      LidarWindowDetection d;
+      d.e1 = {0.5 * width, 5.0};
+      d.e2 = {-0.5 * width, 5.0};
+      d.z = d.scan_z = 2.0;
+      d.apriori_index = 0;
+      est.AddLidarDetection(d);
+      est.Step({0, 0, 2}, 0.05 * k);
+    }
+    const bool any_safe = !est.estimates().empty() && est.estimates()[0].safe;
+    EXPECT_EQ(any_safe, width >= p.min_safe_width) << width;
+    EXPECT_EQ(est.Best() != nullptr, width >= p.min_safe_width) << width;
+  }
+}
+
+TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
+  const Eigen::Vector2d o(0, 0);
+  std::vector<Segment> scene = Facade();
+  const Eigen::Vector2d from(0, 3), to(0, 7);
+  CorridorResult r = CheckCorridor(Cast(o, scene), At(o), from, to, 0.5);
+  EXPECT_TRUE(r.clear);
+  scene.push_back({{-0.05, 5.0}, {0.05, 5.0}});
+  r = CheckCorridor(Cast(o, scene), At(o), from, to, 0.5);
+  EXPECT_FALSE(r.clear);
+  EXPECT_NEAR(r.along, 2.0, 0.05);
+  EXPECT_LT(r.lateral, 0.1);
+}
+
+TEST(Bumper, AThinReturnMissedByTheNextScanStillStopsTheUav) {
+  const Eigen::Vector2d o(0, 0);
+  std::vector<Segment> scene = Facade();
+  const PreparedScan without = Cast(o, scene);
+  scene.push_back({{-0.05, 5.0}, {0.05, 5.0}});
+  const PreparedScan with = Cast(o, scene);
+  TrajectoryReference ref;
+  LineTrajectoryParams lp;
+  lp.v_des = 0.5;
+  ASSERT_TRUE(SampleLineTrajectory({0, 3, 2}, {0, 7, 2}, HeadingRule::Fixed(0.0), lp, &ref));
+  Bumper bumper;
+  bumper.SetScan(with, At(o));
+  bumper.SetScan(without, At(o));  // this scan missed the mullion
+  TrajectoryReference cut = ref;
+  EXPECT_GE(bumper.Cut({0, 3, 2}, &cut).first_violation, 0);
+  // Once it is out of the scans kept, the line is clear again.
+  BumperParams one;
+  one.scans_kept = 1;
+  Bumper forgetful(one);
+  forgetful.SetScan(with, At(o));
+  forgetful.SetScan(without, At(o));
+  cut = ref;
+  EXPECT_LT(forgetful.Cut({0, 3, 2}, &cut).first_violation, 0);
+}
+
+}  // namespace
+}  // namespace uavm
