@@ -123,6 +123,12 @@ function uavm.wrap_angle(a) end
 ---@param from number
 ---@return number
 function uavm.angle_diff(to, from) end
+---No return of the engine's latest scan within half_width of the segment from -> to (xy)?
+---@param from uavm.Point
+---@param to uavm.Point
+---@param half_width number
+---@return boolean clear, number along, number lateral
+function uavm.corridor_clear(from, to, half_width) end
 ---Any WallFollowParams key (docs/parameters.md), over the engine configuration's wall_follow.
 ---@param opts? uavm.WallFollowParams
 ---@return uavm.WallFollower

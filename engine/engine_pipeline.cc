@@ -2,6 +2,8 @@
 #include "engine/engine_pipeline.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 namespace uavm {
 
@@ -38,20 +40,21 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
   if (UsesApriori(estimator_.mode())) {
     if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
-    FilterDetections(pose, inside, true);
+    FilterDetections(pose, inside, sees_black, true);
     dark_gaps_.AddCandidates(gaps_);
   } else {
     linkable_.clear();
     for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
     lidar_.LinkToEstimates(linkable_, ctx, &lidar_dets_);
-    FilterDetections(pose, inside, false);
+    FilterDetections(pose, inside, sees_black, false);
   }
   for (const auto& d : lidar_dets_) estimator_.AddLidarDetection(d);
 }
 
-void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool standalone) {
+void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone) {
   const LidarDetectorParams& lp = lidar_.params();
-  const SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty};
+  SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
+  if (inside && sees_black) space.black_reach = lp.black_range;
   checked_.clear();
   for (const LidarWindowDetection& d : lidar_dets_)
     CheckOpening(lidar_.scan(), pose, inside, d, opening_, space, &checked_, &opening_stats_);
@@ -75,6 +78,13 @@ void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool standa
     drop(&gaps_);
   }
   lidar_dets_.swap(checked_);
+  if (std::getenv("UAVM_DEBUG_SAFE")) {
+    for (const LidarWindowDetection& d : lidar_dets_) {
+      const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
+      std::fprintf(stderr, "DBG det inside=%d uav=(%.2f %.2f) c=(%.2f %.2f) w=%.2f beams %d-%d\n", inside,
+                   pose.position.x(), pose.position.y(), c.x(), c.y(), (d.e1 - d.e2).norm(), d.beam1, d.beam2);
+    }
+  }
 }
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {

@@ -87,7 +87,7 @@ class EnginePipeline {
   // What the estimator and the dark-gap verifier get of the detector's output: every
   // detection through CheckOpening (perpendicular SPACE_IS_EMPTY, passable parts only);
   // from outside, neither a detection nor a dark gap seen through a nearer one.
-  void FilterDetections(const Pose& pose, bool inside, bool standalone);
+  void FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone);
 };
 
 }  // namespace uavm

@@ -397,6 +397,11 @@ const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>() {
           Real("depth_behind", &P::depth_behind, "m", Closed(0, 20),
                {"", "… and up to this far behind it.",
                 "The UAV's length into the room: bars, a mullion in the wall's middle, an obstacle close behind."}),
+          Real("black_margin", &P::black_margin, "m", Closed(0, 10),
+               {"", "A gap without returns farther than `black_range` minus this is no window to a scan that sees black "
+                    "only to `black_range`.",
+                "A cover sits behind the window line (the wall's middle plane): from inside the MBZIRC rooms the far "
+                "wall's inner face is 9.9 m away, its covers 10.05 m — just out of the sensitivity mode's reach."}),
       },
       {}};
   return d;

@@ -46,11 +46,12 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
   std::array<double, kMaxCuts + 2> cuts;
   int n_cuts = 0;
   cuts[n_cuts++] = 0.0;
-  int beams = 0, short_of = 0;
+  int beams = 0, short_of = 0, finite = 0;
   bool grille = false;
   for (int k = scan.Next(from); k >= 0 && k != to; k = scan.Next(k)) {
     ++beams;
     if (!scan.HasReturn(k)) continue;
+    ++finite;
     const Eigen::Vector2d rel = scan.points[k] - a;
     const double depth = normal.dot(rel);  // perpendicular to the window, not along the beam
     if (depth <= beyond) ++short_of;
@@ -62,6 +63,13 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
   }
   if (beams == 0 || double(short_of) / beams >= space.f_max) {
     ++stats->refused_recess;
+    return 0;
+  }
+  // Nothing came back from between the edges: open sky, or a black cover beyond what
+  // the scan sees black to. The cover is behind the line, so the margin.
+  const double far_edge = std::max(a.norm(), b.norm());
+  if (double(finite) / beams < space.f_min_finite && far_edge + params.black_margin > space.black_reach) {
+    ++stats->refused_unseen;
     return 0;
   }
   if (grille) {

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine/common/pose.h"
@@ -32,20 +33,31 @@ struct OpeningCheckParams {
   double min_width = 1.2;
   double depth_front = 0.3;   // [m] returns this far in front of the window line block it (frames, sills)
   double depth_behind = 1.0;  // [m] and this far behind it (the body's length into the room)
+  // [m] a cover lies behind the window line (in the wall's middle plane, a reveal deep):
+  // a gap without returns farther than black_range minus this cannot be told from a
+  // cover by a scan that sees black only to black_range.
+  double black_margin = 0.5;
 };
 
 // SPACE_IS_EMPTY's thresholds, the detector's own (LidarDetectorParams): f_max, and the
-// depth a beam must reach behind the line, d_beyond_outside / d_empty (inside).
+// depth a beam must reach behind the line, d_beyond_outside / d_empty (inside); and what
+// the scan can see: a gap with fewer than f_min_finite of its beams returning is a look
+// at empty space only within `black_reach` [m] (black_range for a scan in the
+// sensitivity mode inside; infinity where no-return gaps were already refused or
+// verified open).
 struct SpaceIsEmptyThresholds {
   double f_max = 0.2;
   double d_beyond_outside = 0.2;
   double d_empty = 1.0;
+  double f_min_finite = 0.3;
+  double black_reach = std::numeric_limits<double>::infinity();
 };
 
 struct OpeningCheckStats {
   std::uint64_t checked = 0;
   std::uint64_t refused_recess = 0;   // SPACE_IS_EMPTY failed on perpendicular depths
   std::uint64_t refused_blocked = 0;  // returns inside left no part wide enough
+  std::uint64_t refused_unseen = 0;   // no returns, farther than black could be seen
   std::uint64_t divided = 0;          // reported as one or more narrower parts
 };
 
