@@ -12,7 +12,7 @@
 // error naming the file and the key path:
 //
 //   cfg.lua: pipeline.lidar.d_thr_sef: expected a number in (0, 5] m, got -1
-//   cfg.lua: pipeline.lidr: unknown key (known here: lidar, depth, estimator, dark_gaps, altitude)
+//   cfg.lua: pipeline.lidr: unknown key (known here: lidar, depth, estimator, dark_gaps, altitude, opening)
 //
 // Keys left out keep their defaults. EffectiveConfigLua writes a configuration back with
 // every value, so that a report or a log carries exactly what flew and loading it again
@@ -56,7 +56,7 @@ struct ConfigGroup {
   std::function<std::string()> validate;
 };
 // Every group, in the order of the file: pipeline.lidar, pipeline.depth,
-// pipeline.estimator, pipeline.dark_gaps, pipeline.altitude, bumper, limits, wall_follow,
+// pipeline.estimator, pipeline.dark_gaps, pipeline.altitude, pipeline.opening, bumper, limits, wall_follow,
 // runner. `bumper` holds `enabled` (bumper_enabled) before the BumperParams fields.
 std::vector<ConfigGroup> ConfigGroups(EngineConfig* config);
 

@@ -376,6 +376,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field n_lost_max? integer [steps] [1, 1000000], default 200. Discard an estimate after this many steps without a detection. (3.3.2)
 ---@field sigma2_max_best? number [m²] (0, 100], default 0.002. Largest var(cx), var(cy) for the best estimate. (3.3.2)
 ---@field n_min? integer [0, 100000], default 10. Detections an estimate needs to be the best. (3.3.2)
+---@field min_safe_width? number [m] [0, 50], default 1.2. Narrower estimates are never marked safe, nor chosen as the best.
 ---@field max_estimates? integer [1, 1024], default 32. Live estimates; further ones are refused and counted.
 ---@field max_queued? integer [1, 4096], default 64. Detections of each kind queued between steps; more are dropped and counted.
 
@@ -405,10 +406,17 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field max_tilt? number [rad] (0, π/2], default 0.6. Readings at larger roll or pitch are not used.
 ---@field exit_offset_decay? number [m/reading] [0, 1], default 0.002. After flying out, the offset carried over from inside goes back to zero this fast while the lower readings are stable; an edge (an obstacle below) ends it. 0 keeps the offset. (4.3.3, 5.3)
 
+---@class uavm.OpeningCheckParams
+---@field min_width? number [m] [0, 50], default 1.2. Free parts of an opening narrower than this are not reported as windows.
+---@field depth_front? number [m] [0, 10], default 0.3. Returns between the jambs up to this far in front of the window line block the opening.
+---@field depth_behind? number [m] [0, 20], default 1. … and up to this far behind it.
+---@field black_margin? number [m] [0, 10], default 0.5. A gap without returns farther than `black_range` minus this is no window to a scan that sees black only to `black_range`.
+
 ---@class uavm.BumperParams
 ---@field enabled? boolean default true. Cut trajectories short before LiDAR returns (uavm sim --no-bumper turns it off).
 ---@field radius? number [m] [0, 10], default 0.6. From the UAV's centre to a return.
 ---@field vertical_band? number [m] [0, 100], default 0.5. Only points within this of the scan's height are checked.
+---@field scans_kept? integer [scans] [1, 100], default 3. The returns of this many latest scans are checked.
 
 ---@class uavm.CommandLimits
 ---@field v_max? number [m/s] (0, 50], default 2. Largest speed between consecutive points of a trajectory, and from the UAV to the first.
@@ -463,6 +471,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field estimator? uavm.WindowEstimatorParams
 ---@field dark_gaps? uavm.DarkGapParams
 ---@field altitude? uavm.AltitudeFilterParams
+---@field opening? uavm.OpeningCheckParams
 
 ---The engine configuration file (--config FILE; docs/configuration.md).
 ---@class uavm.EngineConfig

@@ -2,8 +2,6 @@
 #include "engine/engine_pipeline.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 
 namespace uavm {
 
@@ -78,13 +76,6 @@ void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool sees_b
     drop(&gaps_);
   }
   lidar_dets_.swap(checked_);
-  if (std::getenv("UAVM_DEBUG_SAFE")) {
-    for (const LidarWindowDetection& d : lidar_dets_) {
-      const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
-      std::fprintf(stderr, "DBG det inside=%d uav=(%.2f %.2f) c=(%.2f %.2f) w=%.2f beams %d-%d\n", inside,
-                   pose.position.x(), pose.position.y(), c.x(), c.y(), (d.e1 - d.e2).norm(), d.beam1, d.beam2);
-    }
-  }
 }
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {

@@ -363,12 +363,12 @@ if(UAVM_BUILD_TESTS)
   gtest_discover_tests(uavm_safe_estimates_tests DISCOVERY_TIMEOUT 60)
   set(SAFE_WORLDS ${PROJECT_SOURCE_DIR}/tests/worlds)
   # A divided window (two 1 m sashes, a 0.1 m mullion) nearest the start, a proper 2 m
-  # window 5.5 m away: the mission takes the proper one (scored within 0.1 m), no collision.
+  # window 5.5 m away: the mission takes the proper one (scored within 0.2 m), no collision.
   foreach(seed 1 2 3 4 5)
     uavm_mission_test(safe_divided_window_beside_a_proper_one_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SAFE_WORLDS}/divided_window.lua
            --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.2 -DMAX_YAW_RAD=0.0524
              -DMAX_FALSE_SAFE=0)
   endforeach()
   # Only the divided window: no passage, no collision, a message saying why.

@@ -75,6 +75,7 @@ return {
       n_lost_max = 200,  -- [steps] [1, 1000000] Discard an estimate after this many steps without a detection. (3.3.2)
       sigma2_max_best = 0.002,  -- [m²] (0, 100] Largest var(cx), var(cy) for the best estimate. (3.3.2)
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
+      min_safe_width = 1.2,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
       max_estimates = 32,  -- [1, 1024] Live estimates; further ones are refused and counted.
       max_queued = 64,  -- [1, 4096] Detections of each kind queued between steps; more are dropped and counted.
     },
@@ -104,11 +105,18 @@ return {
       max_tilt = 0.6,  -- [rad] = 34.38° (0, π/2] Readings at larger roll or pitch are not used.
       exit_offset_decay = 0.002,  -- [m/reading] [0, 1] After flying out, the offset carried over from inside goes back to zero this fast while the lower readings are stable; an edge (an obstacle below) ends it. 0 keeps the offset. (4.3.3, 5.3)
     },
+    opening = {  -- OpeningCheckParams
+      min_width = 1.2,  -- [m] [0, 50] Free parts of an opening narrower than this are not reported as windows.
+      depth_front = 0.3,  -- [m] [0, 10] Returns between the jambs up to this far in front of the window line block the opening.
+      depth_behind = 1,  -- [m] [0, 20] … and up to this far behind it.
+      black_margin = 0.5,  -- [m] [0, 10] A gap without returns farther than `black_range` minus this is no window to a scan that sees black only to `black_range`.
+    },
   },
   bumper = {  -- BumperParams
     enabled = true,  -- Cut trajectories short before LiDAR returns (uavm sim --no-bumper turns it off).
     radius = 0.6,  -- [m] [0, 10] From the UAV's centre to a return.
     vertical_band = 0.5,  -- [m] [0, 100] Only points within this of the scan's height are checked.
+    scans_kept = 3,  -- [scans] [1, 100] The returns of this many latest scans are checked.
   },
   limits = {  -- CommandLimits
     v_max = 2,  -- [m/s] (0, 50] Largest speed between consecutive points of a trajectory, and from the UAV to the first.

@@ -45,7 +45,7 @@ TEST(EngineConfig, ErrorsNameTheFileAndTheKeyPath) {
   EXPECT_EQ(LoadError("return { pipeline = { lidar = { d_thr_sef = -1 } } }"),
             "cfg.lua: pipeline.lidar.d_thr_sef: expected a number in (0, 5] m, got -1");
   EXPECT_EQ(LoadError("return { pipeline = { lidr = {} } }"),
-            "cfg.lua: pipeline.lidr: unknown key (known here: lidar, depth, estimator, dark_gaps, altitude)");
+            "cfg.lua: pipeline.lidr: unknown key (known here: lidar, depth, estimator, dark_gaps, altitude, opening)");
   EXPECT_EQ(LoadError("return { pipline = {} }"),
             "cfg.lua: pipline: unknown key (known here: mode, apriori, pipeline, bumper, limits, wall_follow, runner)");
   EXPECT_EQ(LoadError("return { pipeline = { lidar = { d_thr_sf = 0.2 } } }").rfind(

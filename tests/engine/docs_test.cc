@@ -47,7 +47,7 @@ TEST(Docs, EveryParameterIsDescribed) {
   for (const uavm::DescribedStruct& d : uavm::AllDescriptions())
     for (const uavm::ParamSpec& f : d.fields) described[d.type_name].insert(f.member.substr(0, f.member.find('.')));
   // EnginePipelineParams groups described structs (the configuration's pipeline.* tables).
-  described["EnginePipelineParams"] = {"lidar", "depth", "estimator", "dark_gaps", "altitude"};
+  described["EnginePipelineParams"] = {"lidar", "depth", "estimator", "dark_gaps", "altitude", "opening"};
   std::vector<std::string> headers;
   Headers(root + "/engine", &headers);
   ASSERT_FALSE(headers.empty());
