@@ -2,6 +2,8 @@
 #include "engine/engine_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace uavm {
 
@@ -52,10 +54,24 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
 void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone) {
   const LidarDetectorParams& lp = lidar_.params();
   SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
-  if (inside && sees_black) space.black_reach = lp.black_range;
+  // How far this scan vouches for "no return = nothing there": to black_range in the
+  // sensitivity mode inside; nowhere in a scan blind to black or sunlit surfaces — Alg. 4
+  // refused those gaps already (or they were verified open), but Alg. 3 has no line 10
+  // and linked a black cover's empty gap to an estimate the depth camera had started.
+  const bool sees_black_here = inside && sees_black;
+  auto verified = [&](const LidarWindowDetection& d) {
+    const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
+    for (const Eigen::Vector3d& v : dark_gaps_.verified_open())
+      if ((c - v.head<2>()).norm() < lp.d_verified && std::abs(v.z() - d.z) < 0.5) return true;
+    return false;
+  };
   checked_.clear();
-  for (const LidarWindowDetection& d : lidar_dets_)
+  for (const LidarWindowDetection& d : lidar_dets_) {
+    space.black_reach = sees_black_here ? lp.black_range
+                        : (standalone || verified(d)) ? std::numeric_limits<double>::infinity()
+                                                      : 0.0;
     CheckOpening(lidar_.scan(), pose, inside, d, opening_, space, &checked_, &opening_stats_);
+  }
   gaps_.clear();
   if (standalone) gaps_.assign(lidar_.dark_gaps().begin(), lidar_.dark_gaps().end());
   if (!inside) {

@@ -122,11 +122,11 @@ echo "real scans at $d"
     uavm_mission_test(flythrough_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
            --param x=-2.5 --param y=-12 --param z=2.2 --param heading=1.5708
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
     uavm_mission_test(flythrough_university_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
            --param x=0 --param y=-5 --param z=3.7 --param heading=1.5708
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(seed 1 2)
     uavm_mission_test(wall_follow_room_seed${seed}
@@ -142,18 +142,18 @@ echo "real scans at $d"
   foreach(seed 1 2 3)
     uavm_mission_test(enter_explore_exit_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(mode realsense+lidar realsense+lidar+apriori)
     uavm_mission_test(enter_explore_exit_mbzirc_${mode}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --mode ${mode} --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(seed 1 2)
     uavm_mission_test(enter_explore_exit_university_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   # The smoke-filled top floor of the MBZIRC building with lidar+apriori: the open
   # window looks like a black cover to the outdoor LiDAR mode until looked at indoors.
@@ -161,23 +161,23 @@ echo "real scans at $d"
     uavm_mission_test(smoke_floor_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed}
            --param search_z=12.2 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   uavm_mission_test(smoke_room_university
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
          --param d_des=1.0 --param d_off=0.4 --param search_z=1.3 --quiet
-    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   foreach(seed 1 2)
     uavm_mission_test(enter_explore_exit_hut_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/desert_hut.lua --seed ${seed}
            --param d_search=3 --param search_z=1.0 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(mode realsense+lidar realsense+lidar+apriori)
     uavm_mission_test(enter_explore_exit_university_${mode}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --mode ${mode}
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(state approaching hover fly_through in_progress)
     uavm_mission_test(cancel_flythrough_in_${state}

@@ -1,6 +1,7 @@
 // window_estimator.cc — Linking, initialisation, filtering and selection of window estimates.
 #include "engine/estimation/window_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -431,7 +432,7 @@ void WindowEstimator::FilterTracks(int existing, double t) {
     if (!e.safe && e.iterations > params_.k_safe) {
       const WindowCovariance& p = tr.filter.P();
       const bool converged = p(kCx, kCx) < params_.sigma2_max_safe && p(kCy, kCy) < params_.sigma2_max_safe;
-      const bool seen_by_lidar = !needs_lidar || e.lidar_detections > 0;
+      const bool seen_by_lidar = !needs_lidar || e.lidar_detections >= std::max(1, params_.min_lidar_detections);
       const bool passable = tr.filter.x()[kWidth] >= params_.min_safe_width;
       if (converged && seen_by_lidar && passable) {
         e.safe = true;

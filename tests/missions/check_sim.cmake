@@ -10,8 +10,8 @@
 #                                  tick's command was a hover, the UAV stayed within MAX_DRIFT_M of
 #                                  where it was and was still (< 0.1 m/s) from 1 s after
 #   -DEXPECT_COLLISION=true -DMIN_TRAJECTORIES_CUT=1
-#   -DMAX_FALSE_SAFE=0             SAFE estimates not within 0.5 m of an open window (not
-#                                  checked unless given: the engine has some today, see docs/summary.md)
+#   -DMAX_FALSE_SAFE=0             SAFE estimates not within 0.5 m of an open window (checked
+#                                  when given; 0 for the shipped worlds since issue 11)
 # Or, for input that must be refused: -DEXPECT_EXIT=2 -DEXPECT_STDERR=regex (nothing else checked).
 cmake_minimum_required(VERSION 3.16)  # the policies of this CMake (IN_LIST, ...)
 string(REPLACE "|" ";" arg_list "${ARGS}")

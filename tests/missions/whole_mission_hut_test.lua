@@ -7,6 +7,7 @@ M.test = {
   world = "../../examples/worlds/desert_hut.lua",
   seed = 3,
   params = { d_search = 3.0, search_z = 1.0 },
-  expect = { success = true, passages = { "in", "out" }, max_position_m = 0.1, max_yaw_rad = 0.0524, max_mission_errors = 0 },
+  expect = { success = true, passages = { "in", "out" }, max_position_m = 0.1, max_yaw_rad = 0.0524, max_mission_errors = 0,
+              max_false_safe_estimates = 0 },
 }
 return M
