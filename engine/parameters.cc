@@ -238,10 +238,11 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                 "A SAFE window is one the UAV can fly through: the 0.8 m body with the bumper's margin (twice "
                 "`bumper.radius`). The sashes of a divided window (1 m each) are not."}),
           Integer("min_lidar_detections", &P::min_lidar_detections, "", Closed(1, 100000),
-                  {"3.3.2", "In the depth modes, LiDAR detections an estimate needs by `k_safe` to be marked safe.",
+                  {"3.3.2", "In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe.",
                    "The thesis asks for one; a stray pair linked once by Alg. 3 to an estimate the depth camera started "
                    "(inside the MBZIRC building, 1.1 m from a covered window) made it SAFE. A window in view gives ~13 "
-                   "in the second of `k_safe`."}),
+                   "in the second of `k_safe`. The a-priori modes' pairs match a known width: one is enough there (the desert "
+                   "hut's entrance is seen by Alg. 4 only from within ~3.3 m)."}),
           Integer("max_estimates", &P::max_estimates, "", Closed(1, 1024),
                   {"", "Live estimates; further ones are refused and counted.", ""}),
           Integer("max_queued", &P::max_queued, "", Closed(1, 4096),

@@ -432,7 +432,11 @@ void WindowEstimator::FilterTracks(int existing, double t) {
     if (!e.safe && e.iterations > params_.k_safe) {
       const WindowCovariance& p = tr.filter.P();
       const bool converged = p(kCx, kCx) < params_.sigma2_max_safe && p(kCy, kCy) < params_.sigma2_max_safe;
-      const bool seen_by_lidar = !needs_lidar || e.lidar_detections >= std::max(1, params_.min_lidar_detections);
+      // Alg. 3 links any pair near an estimate's corners; the a-priori modes' pairs match
+      // a known width, one of them is confirmation enough (the desert hut's entrance is
+      // seen by Alg. 4 only from within ~3.3 m).
+      const int lidar_needed = mode_ == EstimationMode::kRealsenseLidar ? std::max(1, params_.min_lidar_detections) : 1;
+      const bool seen_by_lidar = !needs_lidar || e.lidar_detections >= lidar_needed;
       const bool passable = tr.filter.x()[kWidth] >= params_.min_safe_width;
       if (converged && seen_by_lidar && passable) {
         e.safe = true;

@@ -70,8 +70,8 @@ struct WindowEstimatorParams {
   // [m] narrower estimates are never safe nor best: a SAFE window is one the UAV can fly
   // through (the 0.8 m body and the bumper's margin, twice BumperParams::radius).
   double min_safe_width = 1.2;
-  // In the depth modes, LiDAR detections an estimate needs by k_safe to be marked safe
-  // (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
+  // In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by k_safe to be
+  // marked safe (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
   int min_lidar_detections = 5;
 
   int max_estimates = 32;        // live estimates; more are refused and counted
