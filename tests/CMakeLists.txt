@@ -1,7 +1,7 @@
 # Unit tests (GoogleTest) and benchmarks (Google Benchmark).
 find_package(ZLIB REQUIRED)
 
-add_library(uavm_test_support STATIC support/carmen_log.cc)
+add_library(uavm_test_support STATIC support/carmen_log.cc support/labelled_scans.cc)
 target_link_libraries(uavm_test_support PUBLIC uavm_engine ZLIB::ZLIB)
 target_compile_definitions(uavm_test_support PUBLIC
   UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,6 +41,7 @@ if(UAVM_BUILD_TESTS)
     engine/bumper_test.cc
     engine/dark_gap_verifier_test.cc
     engine/real_scans_test.cc
+    engine/detection_recall_test.cc
     engine/bad_input_test.cc
     engine/docs_test.cc
     engine/lua_api_docs_test.cc
@@ -217,6 +218,39 @@ echo "real scans at $d"
   uavm_mission_test(estimate_lost_flythrough_escapes
     ARGS ${MISSIONS}/estimate_lost_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --time-limit 160 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0)
+  # Buildings the shipped worlds do not cover, flown with default parameters
+  # (tests/worlds/any_building/): the facade search rounds the corners to the open window
+  # on the far facade; wind with gusts; a building with no open window ends with the
+  # reason, not at the time limit.
+  set(ANY ${PROJECT_SOURCE_DIR}/tests/worlds/any_building)
+  uavm_mission_test(any_building_search_rounds_corners
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/search_round_corners.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  uavm_mission_test(any_building_windy
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/windy.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  uavm_mission_test(any_building_no_open_window_ends
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/no_open_window.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^search: no open window found" -DEXPECT_PASSAGES=0)
+  # Tests of those tests: each failure check forced true must fail the run (the first
+  # cmd:finish of a tick stands, so a success after it cannot hide it).
+  function(uavm_forced_copy name mission from message)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DUAVM=$<TARGET_FILE:uavm> -DMISSION=${MISSIONS}/${mission}
+                     "-DFROM=${from}" "-DTO=if true then" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name}.lua
+                     "-DARGS=sim|@MISSION@|${ARGN}" -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=${message}"
+                     -P ${MISSIONS}/forced_copy.cmake)
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  endfunction()
+  uavm_forced_copy(estimate_lost_forced_passed_blind estimate_lost_flythrough.lua
+    "if flythrough.last_passed() then" "^passed the window blind$"
+    --world|${WORLDS}/mbzirc_building.lua|--time-limit|160|--quiet)
+  uavm_forced_copy(estimate_lost_forced_escaped_far estimate_lost_flythrough.lua
+    "if d > 0.4 then" "^escaped to [0-9.]+ m from the hover point$"
+    --world|${WORLDS}/mbzirc_building.lua|--time-limit|160|--quiet)
+  uavm_forced_copy(cancel_forced_passed_after_cancel cancel_flythrough.lua
+    "if flythrough.last_passed() then" "^passed the window after cancel$"
+    --world|${WORLDS}/mbzirc_building.lua|--param|cancel_in=in_progress|--quiet)
   add_test(NAME uavm_attach_repl COMMAND ${MISSIONS}/attach_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
   set_tests_properties(uavm_attach_repl PROPERTIES PASS_REGULAR_EXPRESSION "attach ok" TIMEOUT 120)
   add_test(NAME uavm_hot_reload_midflight COMMAND ${MISSIONS}/hot_reload_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
@@ -353,6 +387,65 @@ endif()
 if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_mavlink_bench mavlink/mavlink_bench.cc rplidar/rplidar_emulator.cc)
   target_link_libraries(uavm_mavlink_bench PRIVATE uavm_drivers_mavlink uavm_drivers_rplidar benchmark::benchmark)
+endif()
+
+# campaign (branch campaign): uavm campaign — manifests, keys, shards and Wilson intervals
+# (uavm_campaign_tests); the small campaign flown with -j 2, resumed, sharded and gathered;
+# through GNU parallel; through a single-node Slurm; its report in headless Chromium
+# (tests/campaign/check_campaign.sh).
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_campaign_tests campaign/manifest_test.cc)
+  target_link_libraries(uavm_campaign_tests PRIVATE uavm_campaign PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_campaign_tests DISCOVERY_TIMEOUT 60)
+  set(CAMPAIGN_CHECK ${PROJECT_SOURCE_DIR}/tests/campaign/check_campaign.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR}
+      $<TARGET_FILE:png_ink>)
+  add_test(NAME campaign_local COMMAND ${CAMPAIGN_CHECK} local)
+  set_tests_properties(campaign_local PROPERTIES PASS_REGULAR_EXPRESSION "campaign local ok" TIMEOUT 300)
+  uavm_skippable_test(campaign_gnu_parallel ${CAMPAIGN_CHECK} parallel)
+  set_tests_properties(campaign_gnu_parallel PROPERTIES TIMEOUT 300)
+  # Slurm: a missing tool (77) fails under CI=true like every skip; daemons that cannot
+  # start on this machine (78: no root, a container without munge) are a skip everywhere.
+  set(UAVM_SLURM_GUARD [[ "$@"; rc=$?; if [ "$rc" = 78 ]; then exit 77; fi; if [ "$rc" = 77 ] && [ "${CI:-}" = true ]; then echo "FAIL: skipped under CI=true (scripts/setup installs slurm-wlm and munge)"; exit 1; fi; exit "$rc" ]])
+  add_test(NAME campaign_slurm COMMAND sh -c "${UAVM_SLURM_GUARD}" sh ${CAMPAIGN_CHECK} slurm)
+  set_tests_properties(campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+  uavm_skippable_test(campaign_report_renders_in_chromium ${CAMPAIGN_CHECK} browser)
+  set_tests_properties(campaign_report_renders_in_chromium PROPERTIES TIMEOUT 300)
+endif()
+
+# firsthour (issue 16): operator requests in every mission, fail-fast, the REPL's operator
+# globals, the flight's CSV, the report's legend and titles, the docs' missions flown.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_firsthour_tests firsthour/operator_test.cc)
+  target_link_libraries(uavm_firsthour_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_firsthour_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(uavm_firsthour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME firsthour_report_points
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/check_report_firsthour.sh $<TARGET_FILE:uavm>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_ink>)
+  set_tests_properties(firsthour_report_points PROPERTIES PASS_REGULAR_EXPRESSION "report points ok" TIMEOUT 240)
+  add_test(NAME firsthour_fail_fast
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/firsthour/fail_fast_check.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_fail_fast PROPERTIES PASS_REGULAR_EXPRESSION "fail-fast ok" TIMEOUT 120)
+  # lcm-spy and scripts: the Java and Python message types, the launcher (skipped without a JDK).
+  uavm_skippable_test(firsthour_lcm_types ${PROJECT_SOURCE_DIR}/tests/firsthour/check_lcm_types.sh ${CMAKE_BINARY_DIR}
+                      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(firsthour_lcm_types PROPERTIES TIMEOUT 120)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    # The docs' examples as written: docs/first-mission.md and lua-api.md's first mission
+    # flown, docs/repl.md's walkthrough replayed against `uavm repl`.
+    add_test(NAME firsthour_docs_missions
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} missions)
+    set_tests_properties(firsthour_docs_missions PROPERTIES PASS_REGULAR_EXPRESSION "docs missions ok" TIMEOUT 300)
+    add_test(NAME firsthour_docs_repl
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firsthour/docs_check.py $<TARGET_FILE:uavm>
+                     ${PROJECT_SOURCE_DIR} repl)
+    set_tests_properties(firsthour_docs_repl PROPERTIES PASS_REGULAR_EXPRESSION "repl walkthrough ok" TIMEOUT 300)
+  else()
+    uavm_missing_tool_test(firsthour_docs_missions "python3 not found")
+    uavm_missing_tool_test(firsthour_docs_repl "python3 not found")
+  endif()
 endif()
 
 # safe-estimates (branch safe-estimates, issue 11): a SAFE estimate is an open window the

@@ -48,6 +48,7 @@ struct LidarDetectorParams {
 
   // Alg. 4 (standalone detection from a-priori widths).
   int l_min = 8;                       // [beams] one edge must end a wall segment at least this long
+  double l_min_length = 0.25;          // [m] ... or one this long in metres (of >= 3 beams)
   double w_tol = 0.25;                 // [m] eq. 3.13
   double fov_min = DegToRad(3.0);      // [rad] eq. 3.15: minimal angle the window subtends
   double f_min_finite = 0.3;           // outside: min fraction of returns between the edges
@@ -136,6 +137,26 @@ class LidarWindowDetector {
   bool SpaceIsEmpty(const Gap& gap) const;
   LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
                                      const LidarScanContext& ctx) const;
+
+  // The steps of Alg. 4 for one pair of candidates, in the order they are tested.
+  // Line 6: the a-priori window (eq. 3.12 altitude, eq. 3.13 width) the pair fits best,
+  // -1 when none fits within w_tol; its width error in *match_err.
+  int MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z, double width,
+                   double* match_err) const;
+  // Line 5: the edge ends a wall segment of l_min beams, or of l_min_length metres.
+  bool LongEnoughWall(const EdgeCandidate& e) const;
+  // Line 12: outside, the pair lies in the half-plane towards the building.
+  bool FacesBuilding(const EdgeCandidate& a, const EdgeCandidate& b,
+                     const LidarScanContext& ctx) const;
+  // Inside with a scan that sees black: an empty gap reaching beyond black_range.
+  bool MaybeBeyondBlackRange(const EdgeCandidate& a, const EdgeCandidate& b, const Gap& gap,
+                             const LidarScanContext& ctx) const;
+  // sin of the largest angle between the pair's line and the walls its edges end.
+  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b) const;
+  // A dark gap at a centre a scan seeing black found open (ctx.verified_open).
+  bool VerifiedOpen(const LidarWindowDetection& det, const LidarScanContext& ctx) const;
+  // Appends the best-scored pair of each window to `out`, dropping the pairs near it.
+  void KeepBestPairs(std::vector<LidarWindowDetection>* out);
 
   LidarDetectorParams params_;
   PreparedScan scan_;
