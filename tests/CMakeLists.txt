@@ -471,12 +471,12 @@ if(UAVM_BUILD_TESTS)
            --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
       CHECKS -DEXPECT_SUCCESS=false -DEXPECT_PASSAGES=0 -DEXPECT_MESSAGE=no.open.window -DMAX_FALSE_SAFE=0)
   endforeach()
-  # The flythrough alone, the bumper off: it must not fly into the mullion (before issue 11
-  # it took the divided window for the best one and collided with the mullion).
+  # The flythrough alone, the bumper off: it flies through the proper window, not into the
+  # mullion (before issue 11 it took the divided window for the best one and collided).
   uavm_mission_test(safe_divided_window_flythrough_no_bumper_no_collision
     ARGS ${PROJECT_SOURCE_DIR}/missions/flythrough.lua --world ${SAFE_WORLDS}/divided_window.lua --no-bumper
          --time-limit 200 --quiet
-    CHECKS -DEXPECT_SUCCESS=false -DMAX_FALSE_SAFE=0)
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.2 -DMAX_FALSE_SAFE=0)
   # false_safe_estimates = 0 in every shipped world and mode (a few seeds each; the table
   # over 10 seeds is in docs/performance.md, "Safe estimates").
   foreach(mode lidar+apriori realsense+lidar realsense+lidar+apriori)
