@@ -477,6 +477,13 @@ if(UAVM_BUILD_TESTS)
     ARGS ${PROJECT_SOURCE_DIR}/missions/flythrough.lua --world ${SAFE_WORLDS}/divided_window.lua --no-bumper
          --time-limit 200 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.2 -DMAX_FALSE_SAFE=0)
+  # The corridor check on its own: with the opening check's cuts off (the divided window is
+  # then a SAFE estimate on the mullion) and the bumper off, the flythrough sees the mullion
+  # in its corridor and gives up ("passage blocked"): no collision.
+  uavm_mission_test(safe_corridor_check_stops_a_flythrough_into_a_mullion
+    ARGS ${PROJECT_SOURCE_DIR}/missions/flythrough.lua --world ${SAFE_WORLDS}/divided_window.lua --no-bumper
+         --config ${PROJECT_SOURCE_DIR}/tests/config/no_opening_cuts.lua --time-limit 200 --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DEXPECT_PASSAGES=0 -DEXPECT_MESSAGE=time.limit)
   # false_safe_estimates = 0 in every shipped world and mode (a few seeds each; the table
   # over 10 seeds is in docs/performance.md, "Safe estimates").
   foreach(mode lidar+apriori realsense+lidar realsense+lidar+apriori)
