@@ -163,6 +163,50 @@ function uavm.corridor_clear(from, to, half_width) end
 ---@return uavm.WallFollower
 function uavm.WallFollower(opts) end
 
+---A goal of the explorer: the first waypoint of its path (docs/lua-api.md, uavm.Explorer).
+---@class uavm.ExplorerGoal
+---@field x number
+---@field y number
+---@field z number the pose's altitude
+---@field yaw number along the leg
+---@field distance number [m] along the whole path
+---@field gx number the path's end
+---@field gy number
+---@field waypoints integer
+---@field frontier {x: number, y: number} the frontier cluster aimed at
+
+---@class uavm.Explorer
+local Explorer = {}
+---@param scan uavm.Scan
+---@param pose {x: number, y: number, z: number, yaw?: number, roll?: number, pitch?: number}
+---@return boolean? mapped, string? reason
+function Explorer:update(scan, pose) end
+---@param pose uavm.Point
+---@return uavm.ExplorerGoal? goal, string? reason
+function Explorer:next_goal(pose) end
+---@param pose uavm.Point
+---@param target {x: number, y: number}
+---@param radius? number
+---@return uavm.ExplorerGoal? goal, string? reason
+function Explorer:path_to(pose, target, radius) end
+---@param a {x: number, y: number}
+---@param b {x: number, y: number}
+function Explorer:block(a, b) end
+---@param point {x: number, y: number}
+function Explorer:give_up(point) end
+---@param centre? {x: number, y: number}
+function Explorer:reset(centre) end
+---@return number
+function Explorer:explored_fraction() end
+---@return table
+function Explorer:stats() end
+---@return table
+function Explorer:map() end
+---Any OccupancyGridParams or FrontierParams key (docs/parameters.md).
+---@param opts? table
+---@return uavm.Explorer
+function uavm.Explorer(opts) end
+
 -- Engine objects -----------------------------------------------------------------------
 
 ---@class uavm.Scan
@@ -454,6 +498,10 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field max_first_jump? number [m] (0, 100], default 1. Largest distance of a trajectory's first point from the UAV.
 ---@field fence_min? number[] [m] default {-10000, -10000, -10000}. Geofence: every point must be at or above these {x, y, z}.
 ---@field fence_max? number[] [m] default {10000, 10000, 10000}. Geofence: every point must be at or below these {x, y, z}.
+---@field dt_min? number [s] [0.001, 10], default 0.01. Smallest sampling step of a trajectory: a smaller dt is refused (the tracker divides by it).
+---@field dt_max? number [s] [0.001, 60], default 10. Largest sampling step of a trajectory.
+---@field ground_clearance? number [m] [0, 10], default 0.2. Every point at least this far above the ground the altitude filter and the lower rangefinder know.
+---@field ceiling_clearance? number [m] [0, 10], default 0.2. Inside, every point at least this far below the ceiling the upper rangefinder sees.
 
 ---@class uavm.WallFollowParams
 ---@field counter_clockwise? boolean default true. Counter-clockwise keeps the wall on the UAV's right; clockwise on its left. (5.2)

@@ -448,6 +448,148 @@ if(UAVM_BUILD_TESTS)
   endif()
 endif()
 
+# hardening-io (issue 10, causes 5-8): hostile LCM input, commands, worlds.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_lcm_attack_tests lcm/lcm_attack_test.cc)
+  target_link_libraries(uavm_lcm_attack_tests PRIVATE uavm_drivers_lcm uavm_runtime PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_lcm_attack_tests PRIVATE UAVM_BINARY="$<TARGET_FILE:uavm>")
+  add_dependencies(uavm_lcm_attack_tests uavm)
+  gtest_discover_tests(uavm_lcm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  uavm_skippable_test(lcm_live_attack_netns ${PROJECT_SOURCE_DIR}/tests/lcm/live_attack_check.sh $<TARGET_FILE:uavm>
+                      $<TARGET_FILE:uavm_lcm_attack_tests> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lcm_live_attack_netns PROPERTIES PASS_REGULAR_EXPRESSION "live attack ok" TIMEOUT 90)
+  add_executable(uavm_command_attack_tests engine/command_attack_test.cc)
+  target_link_libraries(uavm_command_attack_tests PRIVATE uavm_runtime uavm_drivers_synthetic PkgConfig::LUA
+                        GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_command_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  add_executable(uavm_world_attack_tests sim/world_attack_test.cc)
+  target_link_libraries(uavm_world_attack_tests PRIVATE uavm_drivers_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_world_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  uavm_mission_test(attack_tiny_dt_and_reference_into_the_floor
+    ARGS ${MISSIONS}/attack_tiny_dt_and_ground.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0)
+  set_tests_properties(mission_attack_tiny_dt_and_reference_into_the_floor PROPERTIES TIMEOUT 120)
+  uavm_mission_test(attack_absurd_world_size_is_refused
+    ARGS ${MISSIONS}/attack_tiny_dt_and_ground.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/absurd_wall_size.lua --quiet
+    CHECKS -DEXPECT_EXIT=2 "-DEXPECT_STDERR=absurd_wall_size.lua: walls.1..size.1.: expected a number in .0, 1000. m, got 1e.09")
+  set_tests_properties(mission_attack_absurd_world_size_is_refused PROPERTIES TIMEOUT 60)
+endif()
+
+# hardening-lua: the attack suite (tests/attacks, issue 10 causes 1-4). Each hostile
+# mission is flown in the simulator; the engine must end as documented (exit 0/1/2, never
+# a signal), within the TIMEOUT (no hang), hovering from the failing tick on, with the
+# error naming the attack's file and line. Plus the REPL, world and sandbox attacks in C++.
+if(UAVM_BUILD_TESTS)
+  set(ATTACKS ${PROJECT_SOURCE_DIR}/tests/attacks)
+  function(uavm_attack_test name)
+    cmake_parse_arguments(T "" "TIME_LIMIT" "CHECKS" ${ARGN})
+    if(NOT T_TIME_LIMIT)
+      set(T_TIME_LIMIT 5)
+    endif()
+    add_test(NAME attack_${name}
+             COMMAND ${CMAKE_COMMAND} -DUAVM=$<TARGET_FILE:uavm>
+                     "-DARGS=sim|${ATTACKS}/${name}.lua|--world|${PROJECT_SOURCE_DIR}/examples/worlds/desert_hut.lua|--seed|1|--time-limit|${T_TIME_LIMIT}|--lua-memory-mb|16|--quiet"
+                     ${T_CHECKS} -P ${ATTACKS}/check_attack.cmake)
+    set_tests_properties(attack_${name} PROPERTIES TIMEOUT 60)
+  endfunction()
+  # Cause 1: the host's own reads and writes of script tables.
+  uavm_attack_test(ctx_index_raises CHECKS -DMAX_MISSION_ERRORS=0)
+  uavm_attack_test(ctx_index_loops CHECKS -DMAX_MISSION_ERRORS=0 -DMAX_WALL_S=20)
+  uavm_attack_test(mission_table_index
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=mission_table_index.lua:8: mission table read: tick")
+  # Cause 2: escapes from the CPU budget.
+  foreach(a pcall_runaway xpcall_handler_loops sort_hostile)
+    uavm_attack_test(${a}
+      CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=${a}.lua:[0-9]+: CPU budget of")
+  endforeach()
+  uavm_attack_test(pattern_backtracking
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=pattern_backtracking.lua:8: string.find: the pattern could take")
+  uavm_attack_test(rep_and_move
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=rep_and_move.lua:12: table.move: [0-9]+ elements, more than [0-9]+ .the memory cap")
+  uavm_attack_test(gc_finalizer_loops
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=gc_finalizer_loops.lua:7: setmetatable: __gc is not allowed")
+  # Cause 3: one memory budget, bounded sizes.
+  uavm_attack_test(scan_bomb
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20
+           "-DEXPECT_STDERR=scan_bomb.lua:11: memory cap reached \\(16777216 bytes\\): a uavm.Scan's beams")
+  uavm_attack_test(log_bomb CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_WALL_S=20)
+  uavm_attack_test(estimator_size
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true
+           "-DEXPECT_STDERR=estimator_size.lua:6: .*max_queued: expected an integer in \\[1, 4096\\]")
+  # Cause 4: metatables and __gc out of the script's reach.
+  uavm_attack_test(gc_reachable
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=gc_reachable.lua:1[24]: attempt to call a nil value")
+  uavm_attack_test(shared_metatable
+    CHECKS -DMIN_MISSION_ERRORS=50 -DEXPECT_HOVER_AFTER_ERROR=true "-DEXPECT_STDERR=shared_metatable.lua:8: attempt to index a string")
+  add_executable(uavm_attack_tests attacks/attacks_test.cc)
+  target_link_libraries(uavm_attack_tests PRIVATE uavm_runtime uavm_drivers_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_attack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  # The last resort: a mission failing tick after tick is abandoned, the engine hovers on.
+  uavm_attack_test(keeps_failing TIME_LIMIT 8
+    CHECKS -DEXPECT_ABANDONED=true -DEXPECT_HOVER_AFTER_ERROR=true -DMIN_MISSION_ERRORS=250 -DMAX_MISSION_ERRORS=250)
+endif()
+
+# autopilot (branch autopilot): the MAVLink driver flown in the simulator behind the PX4-like
+# autopilot endpoint (heartbeat loss, leaving OFFBOARD, the whole mission), `uavm sim
+# --autopilot mavlink` against the direct flight, and the scan-to-set-point latency.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_autopilot_tests mavlink/sim_autopilot_test.cc)
+  target_link_libraries(uavm_autopilot_tests PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_autopilot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME autopilot_mavlink_sim_seed1
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/mavlink/sim_autopilot_compare.sh $<TARGET_FILE:uavm> ${PROJECT_SOURCE_DIR} 1)
+  set_tests_properties(autopilot_mavlink_sim_seed1 PROPERTIES PASS_REGULAR_EXPRESSION "same outcome through the MAVLink bridge"
+                       TIMEOUT 300)
+  add_executable(uavm_mavlink_endpoint mavlink/endpoint_tool.cc)
+  target_link_libraries(uavm_mavlink_endpoint PRIVATE uavm_drivers_mavlink)
+  add_test(NAME autopilot_mavlink_run
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/mavlink/run_autopilot_check.sh $<TARGET_FILE:uavm>
+                   $<TARGET_FILE:uavm_mavlink_endpoint> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(autopilot_mavlink_run PROPERTIES PASS_REGULAR_EXPRESSION "uavm run --autopilot mavlink ok" TIMEOUT 60)
+endif()
+if(UAVM_BUILD_BENCHMARKS)
+  add_executable(uavm_autopilot_bench bench/mavlink_latency_bench.cc)
+  target_link_libraries(uavm_autopilot_bench PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA benchmark::benchmark)
+endif()
+
+# explore (branch explore, issue 12): the occupancy grid and the frontier explorer on
+# synthetic floor plans, and the exploration missions on their own worlds.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_exploration_tests engine/frontier_exploration_test.cc)
+  target_link_libraries(uavm_exploration_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_exploration_tests DISCOVERY_TIMEOUT 60)
+endif()
+# explore: the whole mission on the exploration worlds (start outside, one open window):
+# in, explored until no reachable frontier is left, out through the same window, home.
+if(UAVM_BUILD_TESTS)
+  foreach(world l_room column_hall two_rooms)
+    foreach(seed 1 2)
+      uavm_mission_test(explore_${world}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/explore_${world}.lua
+             --seed ${seed} --quiet
+        CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524
+               "-DEXPECT_MESSAGE=explored \\(explored: no reachable frontier left\\), left, returned and landed")
+    endforeach()
+  endforeach()
+  # explore.lua on its own, starting inside the test room (window and cupboard).
+  uavm_mission_test(explore_room_standalone
+    ARGS ${PROJECT_SOURCE_DIR}/missions/explore.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/room.lua --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=0 "-DEXPECT_MESSAGE=explored: no reachable frontier left")
+endif()
+# explore: the coverage measurement of docs/performance.md ("Exploration"); not a test.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_explore_coverage bench/explore_coverage.cc)
+  target_link_libraries(uavm_explore_coverage PRIVATE uavm_programs_sim uavm_test_support PkgConfig::LUA)
+endif()
+# explore: the explorer's cost per call (docs/performance.md, "Exploration").
+if(UAVM_BUILD_BENCHMARKS)
+  add_executable(uavm_exploration_bench bench/exploration_bench.cc)
+  target_link_libraries(uavm_exploration_bench PRIVATE uavm_engine benchmark::benchmark)
+endif()
+
 # safe-estimates (branch safe-estimates, issue 11): a SAFE estimate is an open window the
 # UAV can fly through, and no flythrough collides with what is in the window.
 if(UAVM_BUILD_TESTS)

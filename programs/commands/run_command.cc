@@ -1,4 +1,5 @@
-// run_command.cc — `uavm run` (the engine live on LCM) and `uavm replay` (over an LCM log).
+// run_command.cc — `uavm run` (the engine live on LCM, or on a MAVLink autopilot) and
+// `uavm replay` (over an LCM log).
 //
 // Both fly the mission on the LCM driver (programs/lcm_programs.h) and share their
 // options: the mission, the a-priori windows and the geofence (from --world or
@@ -13,6 +14,7 @@
 #include "programs/commands/common.h"
 #include "programs/data_paths.h"
 #include "programs/lcm_programs.h"
+#include "programs/mavlink_run.h"
 
 namespace uavm::programs::cli {
 
@@ -24,6 +26,8 @@ struct RunCommandOptions {
   const CLI::Option* mode_option = nullptr;  // whether --mode was given (it wins over --config)
   std::vector<std::string> params, apriori;
   bool no_bumper = false;
+  std::string autopilot;        // run: "mavlink" flies a PX4 / ArduPilot autopilot instead of LCM
+  MavlinkRunOptions mavlink;    // its link, the RPLIDAR
 };
 
 // The options `uavm run` and `uavm replay` share.
@@ -115,8 +119,30 @@ Command AddRunCommand(CLI::App& uavm) {
       "data's clock (docs/lcm.md). Ends when the mission finishes, after --time-limit wall seconds,\n"
       "or on Ctrl-C, with the JSON summary on the last line of stdout; exit code 0 only when the\n"
       "mission finished with success. The REPL's socket is --socket PATH (default\n"
-      "$XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.");
-  app->add_option("--lcm", c->run.url, "the LCM instance to listen and publish on")->type_name("URL")->required();
+      "$XDG_RUNTIME_DIR or /tmp /uavm-PID.sock): uavm attach PATH.\n"
+      "With --autopilot mavlink --mavlink LINK instead: on a PX4 / ArduPilot autopilot over MAVLink,\n"
+      "odometry and rangefinders from it, set-points to it, the RPLIDAR in this process (--rplidar);\n"
+      "the mission is paused until the autopilot flies our set-points, which only the operator's\n"
+      "`offboard` on stdin asks for (also hold, land, return, arm, disarm, status: docs/hardware.md).");
+  auto* lcm = app->add_option("--lcm", c->run.url, "the LCM instance to listen and publish on")->type_name("URL");
+  auto* autopilot = app->add_option("--autopilot", c->autopilot,
+                                    "mavlink: fly a PX4 / ArduPilot autopilot over MAVLink instead of LCM "
+                                    "(docs/hardware.md)")
+                        ->type_name("KIND")
+                        ->check(CLI::IsMember({"mavlink"}))
+                        ->excludes(lcm);
+  auto* link = app->add_option("--mavlink", c->mavlink.link,
+                               "with --autopilot mavlink: udp:HOST:PORT (listen there, e.g. udp:127.0.0.1:14540), "
+                               "udp://BIND:PORT@REMOTE:PORT or serial:/dev/ttyACM0:921600")
+                   ->type_name("LINK")
+                   ->needs(autopilot);
+  autopilot->needs(link);
+  app->add_option("--rplidar", c->mavlink.rplidar, "with --autopilot mavlink: the RPLIDAR's serial port, in this process")
+      ->type_name("DEVICE")
+      ->needs(autopilot);
+  app->add_option("--rplidar-baud", c->mavlink.rplidar_baud, "the RPLIDAR's baud rate (default 256000: A3)")
+      ->type_name("BAUD")
+      ->check(CLI::Range(9600, 4000000));
   app->add_option("--mission", c->mission, "the mission to fly")->type_name("FILE")->required();
   AddEngineOptions(app, c.get());
   app->add_option("--time-limit", c->run.time_limit_s, "wall seconds before stopping (default: until the mission ends)")
@@ -126,17 +152,23 @@ Command AddRunCommand(CLI::App& uavm) {
   app->footer(
       "\nExample:\n"
       "  uavm run --lcm 'udpm://239.255.76.67:7667?ttl=0' --mission missions/enter_explore_exit.lua \\\n"
-      "           --world examples/worlds/mbzirc_building.lua");
+      "           --world examples/worlds/mbzirc_building.lua\n"
+      "  uavm run --autopilot mavlink --mavlink udp:127.0.0.1:14540 --rplidar /dev/ttyUSB0 \\\n"
+      "           --mission missions/enter_explore_exit.lua --world examples/worlds/mbzirc_building.lua");
   return {app, [c] {
             const std::string error = Finish(*c);
             if (!error.empty()) return BadInput("run", error);
+            if (c->autopilot.empty() && c->run.url.empty()) return BadInput("run", "--lcm URL is required (or --autopilot mavlink --mavlink LINK)");
+            if (!c->autopilot.empty() && !c->run.report.empty())
+              return BadInput("run", "--report: not with --autopilot (no report of a MAVLink flight yet)");
             RunOptions& o = c->run;
             if (o.socket.empty()) o.socket = DefaultSocketPath();  // a live engine can always be attached to
             std::signal(SIGINT, [](int) { g_stop_run = true; });
             std::signal(SIGTERM, [](int) { g_stop_run = true; });
             Json json;
             std::string err;
-            const int rc = RunEngineOnLcm(o, &g_stop_run, &json, &err);
+            const int rc = c->autopilot.empty() ? RunEngineOnLcm(o, &g_stop_run, &json, &err)
+                                                : RunEngineOnMavlink(o, c->mavlink, &g_stop_run, &json, &err);
             if (rc == kBadInput) return BadInput("run", err);
             std::printf("%s\n", SummaryLine(json).c_str());
             return rc;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <optional>
 
 #include "drivers/report/report_writer.h"
@@ -53,6 +54,11 @@ void AddFlightOptions(CLI::App* app, SimOptions* o) {
                   "the engine configuration (docs/configuration.md; every key with its default: "
                   "examples/configs/default.lua); --mode and --no-bumper win over it")
       ->type_name("FILE");
+  app->add_option("--autopilot", m.autopilot,
+                  "mavlink: fly through the MAVLink bridge, the simulator behind a PX4-like autopilot on "
+                  "loopback UDP (mavlink-ardupilot: an ArduPilot-Copter-like one; docs/hardware.md)")
+      ->type_name("KIND")
+      ->check(CLI::IsMember({"mavlink", "mavlink-ardupilot"}));
   auto* realtime = app->add_flag("--realtime", o->realtime, "pace the ticks to real time");
   app->add_option("--speed", o->speed, "pace to X times real time (default: as fast as possible)")
       ->type_name("X")
@@ -120,8 +126,10 @@ int RunSim(const SimOptions& options, SimResult* result) {
   std::unique_ptr<SimMission> sim;
   try {
     sim = std::make_unique<SimMission>(o.mission);
-  } catch (const sim::WorldError& e) {
+  } catch (const std::runtime_error& e) {  // sim::WorldError; the autopilot's sockets
     return fail(e.what());
+  } catch (const std::bad_alloc&) {  // the world's bounds should make this unreachable
+    return fail(o.mission.world + ": not enough memory to build the world");
   }
   std::string error;
   if (!sim->Start(&error)) return fail(error);
