@@ -123,11 +123,11 @@ echo "real scans at $d"
     uavm_mission_test(flythrough_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
            --param x=-2.5 --param y=-12 --param z=2.2 --param heading=1.5708
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
     uavm_mission_test(flythrough_university_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/search_and_flythrough.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
            --param x=0 --param y=-5 --param z=3.7 --param heading=1.5708
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(seed 1 2)
     uavm_mission_test(wall_follow_room_seed${seed}
@@ -143,18 +143,18 @@ echo "real scans at $d"
   foreach(seed 1 2 3)
     uavm_mission_test(enter_explore_exit_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed} --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(mode realsense+lidar realsense+lidar+apriori)
     uavm_mission_test(enter_explore_exit_mbzirc_${mode}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --mode ${mode} --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(seed 1 2)
     uavm_mission_test(enter_explore_exit_university_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --seed ${seed} --quiet
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   # The smoke-filled top floor of the MBZIRC building with lidar+apriori: the open
   # window looks like a black cover to the outdoor LiDAR mode until looked at indoors.
@@ -162,23 +162,23 @@ echo "real scans at $d"
     uavm_mission_test(smoke_floor_mbzirc_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua --seed ${seed}
            --param search_z=12.2 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   uavm_mission_test(smoke_room_university
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
          --param d_des=1.0 --param d_off=0.4 --param search_z=1.3 --quiet
-    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   foreach(seed 1 2)
     uavm_mission_test(enter_explore_exit_hut_seed${seed}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/desert_hut.lua --seed ${seed}
            --param d_search=3 --param search_z=1.0 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(mode realsense+lidar realsense+lidar+apriori)
     uavm_mission_test(enter_explore_exit_university_${mode}
       ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua --mode ${mode}
            --param d_des=1.0 --param d_off=0.4 --param search_z=3.7 --quiet
-      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524)
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524 -DMAX_FALSE_SAFE=0)
   endforeach()
   foreach(state approaching hover fly_through in_progress)
     uavm_mission_test(cancel_flythrough_in_${state}
@@ -588,4 +588,60 @@ endif()
 if(UAVM_BUILD_BENCHMARKS)
   add_executable(uavm_exploration_bench bench/exploration_bench.cc)
   target_link_libraries(uavm_exploration_bench PRIVATE uavm_engine benchmark::benchmark)
+endif()
+
+# safe-estimates (branch safe-estimates, issue 11): a SAFE estimate is an open window the
+# UAV can fly through, and no flythrough collides with what is in the window.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_safe_estimates_tests engine/safe_estimates_test.cc)
+  target_link_libraries(uavm_safe_estimates_tests PRIVATE uavm_engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_safe_estimates_tests DISCOVERY_TIMEOUT 60)
+  set(SAFE_WORLDS ${PROJECT_SOURCE_DIR}/tests/worlds)
+  # A divided window (two 1 m sashes, a 0.1 m mullion) nearest the start, a proper 2 m
+  # window 5.5 m away: the mission takes the proper one (scored within 0.2 m), no collision.
+  foreach(seed 1 2 3 4 5)
+    uavm_mission_test(safe_divided_window_beside_a_proper_one_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SAFE_WORLDS}/divided_window.lua
+           --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_POSITION_M=0.2 -DMAX_YAW_RAD=0.0524
+             -DMAX_FALSE_SAFE=0)
+  endforeach()
+  # Only the divided window: no passage, no collision, a message saying why.
+  foreach(seed 1 2)
+    uavm_mission_test(safe_divided_window_only_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SAFE_WORLDS}/divided_window_only.lua
+           --seed ${seed} --param d_des=1.0 --param d_off=0.4 --quiet
+      CHECKS -DEXPECT_SUCCESS=false -DEXPECT_PASSAGES=0 -DEXPECT_MESSAGE=no.open.window -DMAX_FALSE_SAFE=0)
+  endforeach()
+  # The flythrough alone, the bumper off: it flies through the proper window, not into the
+  # mullion (before issue 11 it took the divided window for the best one and collided).
+  uavm_mission_test(safe_divided_window_flythrough_no_bumper_no_collision
+    ARGS ${PROJECT_SOURCE_DIR}/missions/flythrough.lua --world ${SAFE_WORLDS}/divided_window.lua --no-bumper
+         --time-limit 200 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in -DMAX_POSITION_M=0.2 -DMAX_FALSE_SAFE=0)
+  # The corridor check on its own: with the opening check's cuts off (the divided window is
+  # then a SAFE estimate on the mullion) and the bumper off, the flythrough sees the mullion
+  # in its corridor and gives up ("passage blocked"): no collision.
+  uavm_mission_test(safe_corridor_check_stops_a_flythrough_into_a_mullion
+    ARGS ${PROJECT_SOURCE_DIR}/missions/flythrough.lua --world ${SAFE_WORLDS}/divided_window.lua --no-bumper
+         --config ${PROJECT_SOURCE_DIR}/tests/config/no_opening_cuts.lua --time-limit 200 --quiet
+    CHECKS -DEXPECT_SUCCESS=false -DEXPECT_PASSAGES=0 -DEXPECT_MESSAGE=time.limit)
+  # false_safe_estimates = 0 in every shipped world and mode (a few seeds each; the table
+  # over 10 seeds is in docs/performance.md, "Safe estimates").
+  foreach(mode lidar+apriori realsense+lidar realsense+lidar+apriori)
+    foreach(seed 4 5)
+      uavm_mission_test(safe_estimates_mbzirc_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/mbzirc_building.lua
+             --mode ${mode} --seed ${seed} --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+      uavm_mission_test(safe_estimates_university_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/university_building.lua
+             --mode ${mode} --seed ${seed} --param d_des=1.0 --param d_off=0.4 --param search_z=3.7 --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+      uavm_mission_test(safe_estimates_hut_${mode}_seed${seed}
+        ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${WORLDS}/desert_hut.lua
+             --mode ${mode} --seed ${seed} --param d_search=3 --param search_z=1.0 --quiet
+        CHECKS -DMAX_FALSE_SAFE=0)
+    endforeach()
+  endforeach()
 endif()

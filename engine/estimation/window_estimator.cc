@@ -1,6 +1,7 @@
 // window_estimator.cc — Linking, initialisation, filtering and selection of window estimates.
 #include "engine/estimation/window_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -431,8 +432,13 @@ void WindowEstimator::FilterTracks(int existing, double t) {
     if (!e.safe && e.iterations > params_.k_safe) {
       const WindowCovariance& p = tr.filter.P();
       const bool converged = p(kCx, kCx) < params_.sigma2_max_safe && p(kCy, kCy) < params_.sigma2_max_safe;
-      const bool seen_by_lidar = !needs_lidar || e.lidar_detections > 0;
-      if (converged && seen_by_lidar) {
+      // Alg. 3 links any pair near an estimate's corners; the a-priori modes' pairs match
+      // a known width, one of them is confirmation enough (the desert hut's entrance is
+      // seen by Alg. 4 only from within ~3.3 m).
+      const int lidar_needed = mode_ == EstimationMode::kRealsenseLidar ? std::max(1, params_.min_lidar_detections) : 1;
+      const bool seen_by_lidar = !needs_lidar || e.lidar_detections >= lidar_needed;
+      const bool passable = tr.filter.x()[kWidth] >= params_.min_safe_width;
+      if (converged && seen_by_lidar && passable) {
         e.safe = true;
       } else {
         discard = true;
@@ -463,6 +469,7 @@ void WindowEstimator::SelectBest(const Eigen::Vector3d& uav) {
   double best_dist = std::numeric_limits<double>::infinity();
   for (const WindowEstimate& e : estimates_) {
     if (!e.safe || e.detections <= params_.n_min) continue;
+    if (!(e.x[kWidth] >= params_.min_safe_width)) continue;  // shrunk below passable since it was marked
     if (!(e.P(kCx, kCx) < params_.sigma2_max_best && e.P(kCy, kCy) < params_.sigma2_max_best)) continue;
     const double dist = (e.x.head<3>() - uav).norm();
     if (dist < best_dist) {
