@@ -21,6 +21,7 @@
 
 #include "bindings/engine_config.h"
 #include "bindings/lua_engine_objects.h"
+#include "bindings/lua_sandbox.h"
 #include "engine/parameters.h"
 #include "engine/planning/frontier_exploration.h"
 
@@ -118,7 +119,10 @@ int UpdateL(lua_State* L) {
   }
   ud->last_ranges = scan.ranges;
   ud->last_pose = pose;
-  ud->explorer.Update(ud->prepared, pose);
+  {
+    const Sandbox::EngineWork work(L);
+    ud->explorer.Update(ud->prepared, pose);
+  }
   lua_pushboolean(L, true);
   return 1;
 }
@@ -166,7 +170,10 @@ int NextGoalL(lua_State* L) {
     lua_pushliteral(L, "no scan mapped yet");
     return 2;
   }
-  ud->plan = ud->explorer.Plan(pose.position.head<2>());
+  {
+    const Sandbox::EngineWork work(L);  // bounded by the grid's size, not the script's to pay
+    ud->plan = ud->explorer.Plan(pose.position.head<2>());
+  }
   return PushPlan(L, ud->plan, pose);
 }
 
@@ -182,7 +189,11 @@ int PathToL(lua_State* L) {
     lua_pushliteral(L, "no scan mapped yet");
     return 2;
   }
-  const ExplorationPlan plan = ud->explorer.PlanTo(pose.position.head<2>(), target, radius);
+  ExplorationPlan plan;
+  {
+    const Sandbox::EngineWork work(L);
+    plan = ud->explorer.PlanTo(pose.position.head<2>(), target, radius);
+  }
   return PushPlan(L, plan, pose);
 }
 

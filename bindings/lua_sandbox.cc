@@ -414,6 +414,7 @@ void Sandbox::Watchdog() {
       std::chrono::duration<double>(limits_.call_budget_s));
   long seen = -1;          // the call that was running at the previous wake
   double cpu_at_seen = 0;  // the calling thread's CPU time then
+  long long excused_at_seen = 0;  // its engine work then
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     wake_.wait_for(lock, period);
@@ -425,10 +426,13 @@ void Sandbox::Watchdog() {
     if (call_id_ != seen) {  // a call begun since the last wake: start counting its CPU time
       seen = call_id_;
       cpu_at_seen = CpuSeconds(cpu_clock_);
+      excused_at_seen = excused_ns_.load(std::memory_order_relaxed);
       continue;
     }
-    // CPU time since it was first seen (the watchdog reads the clock, the tick never does).
-    if (CpuSeconds(cpu_clock_) - cpu_at_seen < limits_.call_budget_s) continue;  // preempted, not busy
+    // CPU time since it was first seen (the watchdog reads the clock, the tick never does),
+    // less the engine work done for the script meanwhile.
+    const double excused = 1e-9 * double(excused_ns_.load(std::memory_order_relaxed) - excused_at_seen);
+    if (CpuSeconds(cpu_clock_) - cpu_at_seen - excused < limits_.call_budget_s) continue;  // preempted, not busy
     // The same call, its CPU budget spent: stop it at the next instruction.
     fired_ = true;
     spent_.store(true, std::memory_order_relaxed);
@@ -504,8 +508,21 @@ bool Sandbox::Arm() {
   armed_ = true;
   fired_ = false;
   spent_.store(false, std::memory_order_relaxed);
+  excused_ns_.store(0, std::memory_order_relaxed);
   ++call_id_;
   return true;
+}
+
+Sandbox::EngineWork::EngineWork(lua_State* L) : sandbox_(Of(L)) {
+  if (sandbox_ && sandbox_->depth_ > 0) cpu_at_start_ = CpuSeconds(sandbox_->cpu_clock_);
+}
+
+Sandbox::EngineWork::~EngineWork() {
+  if (!sandbox_ || sandbox_->depth_ == 0) return;
+  const long long spent = static_cast<long long>(1e9 * (CpuSeconds(sandbox_->cpu_clock_) - cpu_at_start_));
+  const long long cap = static_cast<long long>(1e9 * sandbox_->limits_.call_budget_s);
+  const long long before = sandbox_->excused_ns_.load(std::memory_order_relaxed);
+  sandbox_->excused_ns_.store(std::min(cap, before + std::max(0LL, spent)), std::memory_order_relaxed);
 }
 
 void Sandbox::Disarm() {

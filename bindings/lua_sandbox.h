@@ -83,6 +83,24 @@ class Sandbox {
   // or raises the memory-cap error naming `what`.
   static void ChargeOrRaise(lua_State* L, std::size_t bytes, const char* what);
 
+  // An engine computation of bounded cost run for the script (a frontier plan over the
+  // occupancy grid: a few milliseconds once a second) is not the script's to pay: its CPU
+  // time is left out of the call's budget — up to one budget's worth per outermost call,
+  // so that a script calling it in a loop is still stopped (at two budgets at most).
+  // Leaving it in made a legitimate plan trip the budget now and then on a loaded
+  // machine, so that the same seed flew differently.
+  class EngineWork {
+   public:
+    explicit EngineWork(lua_State* L);
+    ~EngineWork();
+    EngineWork(const EngineWork&) = delete;
+    EngineWork& operator=(const EngineWork&) = delete;
+
+   private:
+    Sandbox* sandbox_;
+    double cpu_at_start_ = 0.0;
+  };
+
   std::size_t memory_used() const { return used_ + external_; }
   bool memory_exhausted() const { return exhausted_; }
   const SandboxLimits& limits() const { return limits_; }
@@ -107,6 +125,7 @@ class Sandbox {
   long call_id_ = 0;
   int depth_ = 0;                  // calls under way (nested ones run under the outer budget)
   std::atomic<bool> spent_{false};  // the outermost call's budget is spent
+  std::atomic<long long> excused_ns_{0};  // engine work (EngineWork) in the outermost call
   clockid_t cpu_clock_{};   // CPU clock of the thread making the calls
   std::thread watchdog_;
 };

@@ -96,6 +96,21 @@ TEST(AttackSandbox, CloseHandlersRunUnderTheBudget) {
   EXPECT_LT(o.seconds, 5.0);
 }
 
+// Engine work done for the script (Sandbox::EngineWork: frontier plans) is left out of
+// the budget only up to one budget per call: a script planning in a loop is still stopped.
+TEST(AttackSandbox, EngineWorkInALoopIsStillStopped) {
+  Sandboxed s;
+  const Outcome o = RunChunk(s.host,
+      "local r = {} for i = 1, 720 do r[i] = 4 + (i % 90) / 90 end "
+      "local scan = uavm.Scan { ranges = r, angle_min = -math.pi, angle_increment = 2 * math.pi / #r } "
+      "local ex = uavm.Explorer {} "
+      "local pose = { x = 0, y = 0, z = 1, yaw = 0 } "
+      "ex:update(scan, pose) "
+      "while true do ex:next_goal(pose) end");
+  EXPECT_NE(o.error.find("CPU budget of"), std::string::npos) << o.error;
+  EXPECT_LT(o.seconds, 5.0);
+}
+
 TEST(AttackSandbox, LongCCallsAreBoundedBeforeTheyStart) {
   Sandboxed s;
   EXPECT_NE(RunChunk(s.host, "string.find(('a'):rep(60000), '.-b')").error.find("attack:1: string.find: the pattern could take"),
@@ -109,8 +124,11 @@ TEST(AttackSandbox, LongCCallsAreBoundedBeforeTheyStart) {
   EXPECT_NE(RunChunk(s.host, "table.insert(setmetatable({}, {__len = function() return 1 << 60 end}), 1, 0)").error.find("table.insert"),
             std::string::npos);
   EXPECT_NE(RunChunk(s.host, "load(('x = 1 '):rep(300000))").error.find("load: a chunk of"), std::string::npos);
-  EXPECT_NE(RunChunk(s.host, "local t = {} for i = 1, 300000 do t[i] = -i end table.sort(t)").error.find("table.sort"),
-            std::string::npos);
+  // Building the table takes a few milliseconds itself: under a budget that leaves it
+  // room, so that what stops the script is the sort's bound, not the budget.
+  Sandboxed roomy(2.0);
+  const std::string sort = RunChunk(roomy.host, "local t = {} for i = 1, 300000 do t[i] = -i end table.sort(t)").error;
+  EXPECT_NE(sort.find("table.sort"), std::string::npos) << sort;
   EXPECT_NE(RunChunk(s.host, "os.date(('%c'):rep(1000000))").error.find("os.date: a format of"), std::string::npos);
   // Ordinary use is untouched.
   EXPECT_EQ(RunChunk(s.host, "assert(('key = value'):match('^(%w+)%s*=%s*(%w+)$') == 'key')"
