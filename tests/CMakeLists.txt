@@ -645,3 +645,25 @@ if(UAVM_BUILD_TESTS)
     endforeach()
   endforeach()
 endif()
+
+# worldgen-check (issue 13): seeds 1-1000 of every class loaded from their Lua text and
+# checked for their class's promise, and docs/worlds.md's class statistics, are the GoogleTests
+# WorldGenerator.EveryClassThousandSeeds and WorldGenerator.ClassStatisticsInDocsAreCurrent
+# (uavm_sim_tests); here the command that prints the statistics, on a small range.
+if(UAVM_BUILD_TESTS)
+  add_test(NAME worldgen_stats_divided_small_range
+           COMMAND $<TARGET_FILE:uavm> worldgen --stats --seeds 1-20 --class divided)
+  # Every divided world has a divided window and a flyable one, and none failed to load.
+  set_tests_properties(worldgen_stats_divided_small_range PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| divided \\| 20 \\| 0 \\|.*\\| divided \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| 20 \\| [0-9]+ \\| [0-9]+ \\| 20 \\|"
+    TIMEOUT 60)
+  add_test(NAME worldgen_stats_interior_small_range
+           COMMAND $<TARGET_FILE:uavm> worldgen --stats --seeds 1-10 --class interior)
+  # Interior walls in all 10, and doorways counted.
+  set_tests_properties(worldgen_stats_interior_small_range PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| interior \\| 10 \\| 0 \\| [0-9]+ / [0-9]+ / [0-9]+ \\| [0-9]+ / [0-9]+ / [0-9]+ \\| 10 \\| [0-9]+ \\| [1-9][0-9]* \\|"
+    TIMEOUT 60)
+  add_test(NAME worldgen_stats_refuses_a_bad_range
+           COMMAND $<TARGET_FILE:uavm> worldgen --stats --seeds 5-1)
+  set_tests_properties(worldgen_stats_refuses_a_bad_range PROPERTIES PASS_REGULAR_EXPRESSION "needs --seeds A-B" TIMEOUT 60)
+endif()

@@ -10,6 +10,9 @@
 #             ports and config), the job array of --emit slurm through sbatch, gathered:
 #             equal; the daemons are stopped after
 #   browser   campaign.html and compare.html render in headless Chromium without console errors
+#             and are not blank; with a 5th argument CAMPAIGN_DIR (a campaign already flown,
+#             read only) those of that campaign instead of the small one's, e.g. the
+#             1008-mission campaign of docs/performance.md
 # Equal means the same result lines but for "timing" and "report" (jq, sorted by key).
 # Exit 77 = skipped: parallel, chromium or Slurm missing (the CMake guard fails that under
 # CI=true), or Slurm's daemons cannot start here (no root, no munge): that skip says why and
@@ -19,6 +22,7 @@ uavm=$1
 src=$2
 png_ink=$3
 what=$4
+given=${5:-}
 manifest="$src/tests/campaign/small.lua"
 dir=$(mktemp -d)
 cleanup() { :; }
@@ -35,10 +39,15 @@ if [ "$what" = slurm ]; then
   [ "$(id -u)" = 0 ] || { echo "SKIPPED: the single-node Slurm needs root (slurmd runs jobs as their users)"; exit 78; }
 fi
 
-# The reference: the campaign flown here on two processes.
-"$uavm" campaign "$manifest" -j 2 --out "$dir/local" > "$dir/local.out" 2> "$dir/local.err" ||
-  { cat "$dir/local.out" "$dir/local.err"; fail "the local campaign failed"; }
-[ "$(wc -l < "$dir/local/results.jsonl")" = 4 ] || fail "expected 4 results, got $(wc -l < "$dir/local/results.jsonl")"
+# The reference: the campaign flown here on two processes (not needed to look at a given one).
+if [ "$what" = browser ] && [ -n "$given" ]; then
+  [ -s "$given/campaign.html" ] && [ -s "$given/results.jsonl" ] || fail "$given has no campaign.html and results.jsonl"
+  ln -s "$(cd "$given" && pwd)" "$dir/local"
+else
+  "$uavm" campaign "$manifest" -j 2 --out "$dir/local" > "$dir/local.out" 2> "$dir/local.err" ||
+    { cat "$dir/local.out" "$dir/local.err"; fail "the local campaign failed"; }
+  [ "$(wc -l < "$dir/local/results.jsonl")" = 4 ] || fail "expected 4 results, got $(wc -l < "$dir/local/results.jsonl")"
+fi
 
 if [ "$what" = local ]; then
   grep -q 'campaign: 4/4 done' "$dir/local.err" || fail "no progress line with 4/4 done: $(cat "$dir/local.err")"
@@ -216,14 +225,33 @@ chromium=$(command -v chromium || command -v chromium-browser || true)
 "$uavm" campaign --compare "$dir/local" "$dir/local" --out "$dir/cmp" > /dev/null || fail "compare failed"
 for page in local/campaign.html cmp/compare.html; do
   rm -rf "$dir/profile"
+  started=$SECONDS
   timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking \
     --disable-component-update --disable-sync --user-data-dir="$dir/profile" --enable-logging=stderr --v=0 \
     --window-size=1280,2000 --screenshot="$dir/shot.png" "file://$dir/$page" > "$dir/chromium.out" 2> "$dir/chromium.err" \
     || { cat "$dir/chromium.err"; fail "chromium failed on $page"; }
+  [ -z "$given" ] || echo "$page: $(wc -c < "$dir/$page") bytes, rendered in $((SECONDS - started)) s"
   if grep -E "CONSOLE|Uncaught|Failed to load|ERR_FILE_NOT_FOUND|net::ERR" "$dir/chromium.err"; then fail "console errors in $page"; fi
   stats=$("$png_ink" "$dir/shot.png") || fail "cannot read the screenshot of $page"
   echo "$page: $stats"
   ink=$(echo "$stats" | sed 's/.*ink \([0-9.]*\).*/\1/')
   awk -v i="$ink" 'BEGIN { exit !(i > 0.01) }' || fail "$page looks blank ($stats)"
 done
+if [ -n "$given" ]; then
+  # The whole of a big report is in the page Chromium built: one failures row each, and
+  # every failure's report link points at a file of the campaign.
+  rm -rf "$dir/profile"
+  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking \
+    --disable-component-update --disable-sync --user-data-dir="$dir/profile" --dump-dom "file://$dir/local/campaign.html" \
+    > "$dir/dom.html" 2> /dev/null || fail "chromium could not dump the DOM of campaign.html"
+  want=$(jq '.failures | length' "$given/campaign.json")
+  rows=$(tr -d '\n' < "$dir/dom.html" | sed 's/.*<h2>Failures//' | grep -o '<tr>' | wc -l || true)
+  [ "$rows" = "$((want + 1))" ] || fail "the failures table has $rows rows in the DOM, campaign.json lists $want failures"
+  links=0
+  for r in $(grep -o 'href="reports/[^"]*"' "$given/campaign.html" | sed 's/^href="//; s/"$//'); do
+    [ -s "$given/$r" ] || fail "report link $r points nowhere"
+    links=$((links + 1))
+  done
+  echo "campaign.html: $(jq .overall.runs "$given/campaign.json") runs, $want failures in the DOM, $links report links resolve"
+fi
 echo "campaign report renders ok"
