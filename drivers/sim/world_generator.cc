@@ -1460,13 +1460,13 @@ std::string FormatWorldClassStatistics(const std::vector<WorldClassStatistics>& 
     for (std::size_t i = 0; i < cols.size(); ++i) s << "---|";
     s << "\n";
   };
-  s << "Buildings (worlds with the feature; rooms, columns and furniture are totals):\n\n";
-  header({"worlds", "load failures", "rect / L / U", "1 / 2 / 3 floors", "interior walls", "rooms", "columns",
-          "furniture", "annex / pillar"});
+  s << "Buildings (worlds with the feature; rooms, doorways, columns and furniture are totals):\n\n";
+  header({"worlds", "load failures", "rect / L / U", "1 / 2 / 3 floors", "interior walls", "rooms", "doorways",
+          "columns", "furniture", "annex / pillar"});
   for (const WorldClassStatistics& c : stats)
     s << "| " << c.world_class << " | " << c.worlds << " | " << c.load_failures << " | " << c.rectangle << " / " << c.l_shape
       << " / " << c.u_shape << " | " << c.floors[0] << " / " << c.floors[1] << " / " << c.floors[2] << " | "
-      << c.with_interior_walls << " | " << c.rooms << " | " << c.columns << " | " << c.furniture << " | " << c.with_annex
+      << c.with_interior_walls << " | " << c.rooms << " | " << c.doorways << " | " << c.columns << " | " << c.furniture << " | " << c.with_annex
       << " / " << c.with_pillar << " |\n";
   s << "\nWindows (totals, then worlds with at least one):\n\n";
   header({"windows", "open", "flyable", "covered", "closed", "at a corner", "beside structure", "with flyable",

@@ -7,8 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
+#include <iterator>
+
+#include <unistd.h>
 
 #include "drivers/sim/world_loader.h"
 
@@ -152,7 +158,8 @@ TEST(WorldGenerator, SameSeedSameWorldOtherSeedOtherWorld) {
 
 // Every world loads, and the class's feature, the layout's invariants and the metadata
 // hold on the loaded world.
-void CheckGeneratedWorld(std::uint64_t seed, const std::string& cls) {
+// With `path`, the Lua text is written there and read back by LoadWorldFile.
+void CheckGeneratedWorld(std::uint64_t seed, const std::string& cls, const std::string& path = "") {
   {
     const std::string where = cls + " seed " + std::to_string(seed);
     SCOPED_TRACE(where);
@@ -160,7 +167,12 @@ void CheckGeneratedWorld(std::uint64_t seed, const std::string& cls) {
     ASSERT_EQ(g.lua, GenerateWorld(seed, cls).lua);
     World world;
     try {
-      world = LoadWorldString(g.lua, where);
+      if (path.empty()) {
+        world = LoadWorldString(g.lua, where);
+      } else {
+        std::ofstream(path) << g.lua;
+        world = LoadWorldFile(path);
+      }
     } catch (const WorldError& e) {
       FAIL() << e.what();
     }
@@ -265,23 +277,54 @@ TEST(WorldGenerator, ThousandSeedsLoadAndKeepTheirPromises) {
   for (std::uint64_t seed = 1; seed <= 1000 && !HasFailure(); ++seed) CheckGeneratedWorld(seed, classes[seed % classes.size()]);
 }
 
-// Seeds 1-1000 of every class (~5 s; run by hand after changing the generator):
-//   build/bin/uavm_sim_tests --gtest_also_run_disabled_tests --gtest_filter='*EveryClassThousandSeeds'
-TEST(WorldGenerator, DISABLED_EveryClassThousandSeeds) {
+// Issue 13's must-show: seeds 1-1000 of every class, each written out as its Lua text and
+// read back by LoadWorldFile (what `uavm sim --world FILE` does), load and keep their
+// class's promise (CheckGeneratedWorld: a flyable open window unless no_open, the class's
+// feature measured on the loaded solids). 13 000 worlds, ~10-25 s on one loaded core.
+TEST(WorldGenerator, EveryClassThousandSeeds) {
+  const std::string dir = ::testing::TempDir() + "uavm_worldgen_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/world.lua";
+  int checked = 0;
   for (const std::string& cls : WorldClasses())
-    for (std::uint64_t seed = 1; seed <= 1000 && !HasFailure(); ++seed) CheckGeneratedWorld(seed, cls);
+    for (std::uint64_t seed = 1; seed <= 1000 && !HasFailure(); ++seed, ++checked)
+      CheckGeneratedWorld(seed, cls, path);
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(checked, 1000 * static_cast<int>(WorldClasses().size()));
 }
 
-// The statistics `uavm worldgen --stats` prints (not run by default: it generates and
-// loads 1000 worlds of every class, ~3 s). docs/worlds.md has its output for seeds 1-1000:
-//   build/bin/uavm_sim_tests --gtest_also_run_disabled_tests --gtest_filter='*PrintClassStatistics'
-TEST(WorldGenerator, DISABLED_PrintClassStatistics) {
+// The class statistics in docs/worlds.md are what `uavm worldgen --stats --seeds 1-1000`
+// prints now (the same FormatWorldClassStatistics over every class, every world loaded;
+// ~3-10 s). A generator change that moves a figure fails here; rewrite the tables with
+//   UAVM_UPDATE_DOCS=1 build/bin/uavm_sim_tests --gtest_filter='*ClassStatisticsInDocs*'
+// and review the diff.
+TEST(WorldGenerator, ClassStatisticsInDocsAreCurrent) {
   std::vector<WorldClassStatistics> stats;
   for (const std::string& cls : WorldClasses()) {
     stats.push_back(ComputeWorldClassStatistics(cls, 1, 1000, true));
-    EXPECT_EQ(stats.back().load_failures, 0) << stats.back().first_failure;
+    EXPECT_EQ(stats.back().load_failures, 0) << cls << ": " << stats.back().first_failure;
+    EXPECT_EQ(stats.back().worlds, 1000) << cls;
   }
-  std::cout << FormatWorldClassStatistics(stats);
+  const std::string tables = FormatWorldClassStatistics(stats);
+  const std::string path = std::string(UAVM_SOURCE_DIR) + "/docs/worlds.md";
+  std::string doc;
+  {
+    std::ifstream f(path);
+    ASSERT_TRUE(f) << path;
+    doc.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  const std::string begin = "<!-- uavm worldgen --stats --seeds 1-1000: begin -->\n";
+  const std::string end = "<!-- uavm worldgen --stats --seeds 1-1000: end -->";
+  const std::size_t b = doc.find(begin), e = doc.find(end);
+  ASSERT_TRUE(b != std::string::npos && e != std::string::npos && b < e) << path << " has no markers " << begin;
+  const std::string documented = doc.substr(b + begin.size(), e - b - begin.size());
+  const std::string want = "\n" + tables + "\n";
+  if (std::getenv("UAVM_UPDATE_DOCS")) {
+    std::ofstream(path) << doc.substr(0, b + begin.size()) << want << doc.substr(e);
+    return;
+  }
+  EXPECT_EQ(documented, want) << "docs/worlds.md's class statistics are not the generator's; regenerate with "
+                                 "UAVM_UPDATE_DOCS=1 build/bin/uavm_sim_tests --gtest_filter='*ClassStatisticsInDocs*'";
 }
 
 TEST(WorldGenerator, StatisticsCountWhatTheClassPromises) {
