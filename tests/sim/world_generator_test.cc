@@ -280,7 +280,8 @@ TEST(WorldGenerator, ThousandSeedsLoadAndKeepTheirPromises) {
 // Issue 13's must-show: seeds 1-1000 of every class, each written out as its Lua text and
 // read back by LoadWorldFile (what `uavm sim --world FILE` does), load and keep their
 // class's promise (CheckGeneratedWorld: a flyable open window unless no_open, the class's
-// feature measured on the loaded solids). 13 000 worlds, ~10-25 s on one loaded core.
+// feature measured on the loaded solids). 13 000 worlds: 6.7 s of CPU (49 s wall, niced,
+// on the shared 2-core machine at load 13).
 TEST(WorldGenerator, EveryClassThousandSeeds) {
   const std::string dir = ::testing::TempDir() + "uavm_worldgen_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
