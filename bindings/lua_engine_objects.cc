@@ -7,12 +7,15 @@
 #include <lua5.4/lua.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/engine_pipeline.h"
 #include "engine/estimation/altitude_filter.h"
 #include "engine/estimation/window_estimator.h"
 #include "engine/perception/depth_window_detector.h"
@@ -246,7 +249,17 @@ struct LidarDetectorUd {
   std::vector<AprioriWindow> apriori;
   std::vector<LidarWindowDetection> out;
   std::vector<EstimateForLinking> estimates;
+  // As EnginePipeline runs the detector: its opening check (engine defaults), the
+  // verified-open centres given to :detect, scratch and the last scan's dark gaps.
+  OpeningCheckParams opening;
+  OpeningCheckStats opening_stats;
+  std::uint64_t seen_through = 0;
+  std::vector<Eigen::Vector3d> verified_open;
+  std::vector<LidarWindowDetection> run, gaps, scratch, link_gaps;
 };
+
+// [entries] most verified-open centres one :detect takes (a flight has a few).
+constexpr lua_Integer kMaxVerifiedOpen = 1024;
 
 int NewLidarDetectorL(lua_State* L) {
   LidarDetectorParams p;
@@ -282,15 +295,80 @@ void PushLidarDetection(lua_State* L, const LidarWindowDetection& d) {
   SetNumber(L, t, "edge_var2", d.edge_var2);
 }
 
-// detector:detect(scan, pose [, {inside = false, estimates = ctx.windows}]) -> list
+// How the flight ran the detector, from :detect's options (checked; errors name the field).
+struct FlightArgs {
+  bool inside = false;
+  bool sees_black = false;  // mode = "sensitivity"
+  std::optional<double> building_direction;
+};
+
+// opts.mode, opts.building_direction and opts.verified_open of the options table at `arg`.
+FlightArgs ReadFlightArgs(lua_State* L, int arg, LidarDetectorUd* d, bool inside) {
+  FlightArgs f;
+  f.inside = inside;
+  d->verified_open.clear();
+  if (lua_isnoneornil(L, arg)) return f;
+  if (lua_getfield(L, arg, "mode") != LUA_TNIL) {
+    const char* m = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : nullptr;
+    if (m && std::strcmp(m, "sensitivity") == 0) {
+      f.sees_black = true;
+    } else if (!m || std::strcmp(m, "stability") != 0) {
+      luaL_argerror(L, arg, lua_pushfstring(L, "opts.mode: expected \"sensitivity\" or \"stability\", got %s",
+                                            m ? m : luaL_typename(L, -1)));
+    }
+  }
+  lua_pop(L, 1);
+  if (lua_getfield(L, arg, "building_direction") != LUA_TNIL) {
+    if (lua_type(L, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, -1)))
+      luaL_argerror(L, arg, lua_pushfstring(L, "opts.building_direction: expected a finite number [rad], got %s",
+                                            luaL_typename(L, -1)));
+    f.building_direction = lua_tonumber(L, -1);
+  }
+  lua_pop(L, 1);
+  if (lua_getfield(L, arg, "verified_open") != LUA_TNIL) {
+    if (!lua_istable(L, -1))
+      luaL_argerror(L, arg, lua_pushfstring(L, "opts.verified_open: expected a list of {x, y, z}, got %s",
+                                            luaL_typename(L, -1)));
+    const int t = lua_gettop(L);
+    const lua_Integer n = static_cast<lua_Integer>(lua_rawlen(L, t));
+    if (n > kMaxVerifiedOpen)
+      luaL_argerror(L, arg, lua_pushfstring(L, "opts.verified_open: at most %d centres, got %d",
+                                            static_cast<int>(kMaxVerifiedOpen), static_cast<int>(n)));
+    for (lua_Integer i = 1; i <= n; ++i) {
+      if (lua_rawgeti(L, t, i) != LUA_TTABLE)
+        luaL_argerror(L, arg, lua_pushfstring(L, "opts.verified_open[%d]: expected {x, y, z}, got %s",
+                                              static_cast<int>(i), luaL_typename(L, -1)));
+      double v[3];
+      const char* keys[3] = {"x", "y", "z"};
+      for (int k = 0; k < 3; ++k) {
+        lua_getfield(L, -1, keys[k]);
+        if (lua_type(L, -1) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, -1)))
+          luaL_argerror(L, arg, lua_pushfstring(L, "opts.verified_open[%d].%s: expected a finite number [m], got %s",
+                                                static_cast<int>(i), keys[k], luaL_typename(L, -1)));
+        v[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+      }
+      d->verified_open.emplace_back(v[0], v[1], v[2]);
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  return f;
+}
+
+// detector:detect(scan, pose [, {inside = false, mode = "stability", building_direction,
+//                                 verified_open = {{x, y, z}, ...}, estimates = ctx.windows}]) -> list
 // With estimates, pairs are linked to them (Alg. 3); with a-priori windows, found
-// standalone (Alg. 4); both when both are given.
+// standalone (Alg. 4); both when both are given. The context and the filter of each run
+// are EnginePipeline::OnScan's (FlightScanContext, FilterFlightDetections).
 int LidarDetectL(lua_State* L) {
   LidarDetectorUd* d = CheckLidar(L);
   const LaserScan& scan = CheckScan(L, 2);
-  LidarScanContext ctx;
-  ctx.uav = PoseArg(L, 3);
-  ReadOptions(L, 4, {Bool("inside", &ctx.inside)}, {"estimates"});
+  const Pose pose = PoseArg(L, 3);
+  bool inside = false;
+  ReadOptions(L, 4, {Bool("inside", &inside)}, {"estimates", "mode", "building_direction", "verified_open"});
+  const FlightArgs f = ReadFlightArgs(L, 4, d, inside);
+  const LidarScanContext ctx = FlightScanContext(pose, f.inside, f.building_direction, f.sees_black, &d->verified_open);
   d->estimates.clear();
   if (!lua_isnoneornil(L, 4) && lua_getfield(L, 4, "estimates") == LUA_TTABLE) {
     const int t = lua_gettop(L);
@@ -308,16 +386,44 @@ int LidarDetectL(lua_State* L) {
     lua_pop(L, 2);
   }
   d->out.clear();
+  d->gaps.clear();
   if (!d->detector.ProcessScan(scan)) {
     lua_pushnil(L);
     lua_pushstring(L, ToString(d->detector.stats().last_rejection));
     return 2;
   }
-  if (!d->estimates.empty()) d->detector.LinkToEstimates(d->estimates, ctx, &d->out);
-  if (!d->apriori.empty()) d->detector.DetectStandalone(d->apriori, ctx, &d->out);
+  auto run = [&](bool standalone) {
+    FilterFlightDetections(d->detector, pose, f.inside, f.sees_black, standalone, d->verified_open, d->opening,
+                           &d->run, standalone ? &d->gaps : &d->link_gaps, &d->scratch, &d->opening_stats,
+                           &d->seen_through);
+    d->out.insert(d->out.end(), d->run.begin(), d->run.end());
+  };
+  if (!d->estimates.empty()) {
+    d->run.clear();
+    d->detector.LinkToEstimates(d->estimates, ctx, &d->run);
+    run(false);
+  }
+  if (!d->apriori.empty()) {
+    d->run.clear();
+    d->detector.DetectStandalone(d->apriori, ctx, &d->run);
+    run(true);
+  }
   lua_createtable(L, static_cast<int>(d->out.size()), 0);
   for (std::size_t i = 0; i < d->out.size(); ++i) {
     PushLidarDetection(L, d->out[i]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  return 1;
+}
+
+// detector:dark_gaps() -> the last scan's dark gaps (as detections): pairs Alg. 4 refused
+// only for their missing returns (a black cover, or a window the scan could not see
+// through), as the pipeline hands them to its dark-gap verifier.
+int LidarDarkGapsL(lua_State* L) {
+  LidarDetectorUd* d = CheckLidar(L);
+  lua_createtable(L, static_cast<int>(d->gaps.size()), 0);
+  for (std::size_t i = 0; i < d->gaps.size(); ++i) {
+    PushLidarDetection(L, d->gaps[i]);
     lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
   }
   return 1;
@@ -697,7 +803,10 @@ void RegisterEngineObjects(lua_State* L) {
   static const luaL_Reg scan[] = {{"size", ScanSizeL}, {"range", ScanRangeL}, {"bearing", ScanBearingL},
                                   {"nearest", ScanNearestL}, {nullptr, nullptr}};
   DefineClass(L, kScanMeta, scan, Gc<LaserScan>, ScanToStringL, ScanSizeL);
-  static const luaL_Reg lidar[] = {{"detect", LidarDetectL}, {"candidates", LidarCandidatesL}, {nullptr, nullptr}};
+  static const luaL_Reg lidar[] = {{"detect", LidarDetectL},
+                                     {"dark_gaps", LidarDarkGapsL},
+                                     {"candidates", LidarCandidatesL},
+                                     {nullptr, nullptr}};
   DefineClass(L, kLidarMeta, lidar, Gc<LidarDetectorUd>, LidarToStringL);
   static const luaL_Reg depth[] = {{"detect", DepthDetectL}, {nullptr, nullptr}};
   DefineClass(L, kDepthMeta, depth, Gc<DepthDetectorUd>, DepthToStringL);

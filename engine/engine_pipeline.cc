@@ -7,6 +7,68 @@
 
 namespace uavm {
 
+LidarScanContext FlightScanContext(const Pose& pose, bool inside, std::optional<double> building_direction,
+                                   bool sees_black, const std::vector<Eigen::Vector3d>* verified_open) {
+  LidarScanContext ctx;
+  ctx.uav = pose;
+  ctx.inside = inside;
+  ctx.building_direction = building_direction;
+  // What a gap without returns says depends on the mode and the place: the stability
+  // mode never sees black; the sensitivity mode outside is blinded by every sunlit
+  // surface and sees black only to black_range. Only inside, in the sensitivity mode, is
+  // "no return" within black_range a look at empty space (the detector checks the range).
+  ctx.black_invisible = !sees_black || !inside;
+  ctx.verified_open = verified_open;
+  return ctx;
+}
+
+void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, bool inside, bool sees_black,
+                            bool standalone, const std::vector<Eigen::Vector3d>& verified_open,
+                            const OpeningCheckParams& opening, std::vector<LidarWindowDetection>* dets,
+                            std::vector<LidarWindowDetection>* gaps, std::vector<LidarWindowDetection>* scratch,
+                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through) {
+  const LidarDetectorParams& lp = lidar.params();
+  SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
+  // How far this scan vouches for "no return = nothing there": to black_range in the
+  // sensitivity mode inside; nowhere in a scan blind to black or sunlit surfaces — Alg. 4
+  // refused those gaps already (or they were verified open), but Alg. 3 has no line 10
+  // and linked a black cover's empty gap to an estimate the depth camera had started.
+  const bool sees_black_here = inside && sees_black;
+  auto verified = [&](const LidarWindowDetection& d) {
+    const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
+    for (const Eigen::Vector3d& v : verified_open)
+      if ((c - v.head<2>()).norm() < lp.d_verified && std::abs(v.z() - d.z) < 0.5) return true;
+    return false;
+  };
+  scratch->clear();
+  for (const LidarWindowDetection& d : *dets) {
+    space.black_reach = sees_black_here ? lp.black_range
+                        : (standalone || verified(d)) ? std::numeric_limits<double>::infinity()
+                                                      : 0.0;
+    CheckOpening(lidar.scan(), pose, inside, d, opening, space, scratch, opening_stats);
+  }
+  gaps->clear();
+  if (standalone) gaps->assign(lidar.dark_gaps().begin(), lidar.dark_gaps().end());
+  if (!inside) {
+    // Against everything the detector saw in this scan, windows and dark gaps alike.
+    auto behind_another = [&](const LidarWindowDetection& far) {
+      for (const LidarWindowDetection& near : *dets)
+        if (SeenThrough(far, near, pose)) return true;
+      for (const LidarWindowDetection& near : lidar.dark_gaps())
+        if (standalone && SeenThrough(far, near, pose)) return true;
+      return false;
+    };
+    auto drop = [&](std::vector<LidarWindowDetection>* v) {
+      const std::size_t before = v->size();
+      v->erase(std::remove_if(v->begin(), v->end(), behind_another), v->end());
+      *seen_through += before - v->size();
+    };
+    drop(scratch);
+    drop(gaps);
+  }
+  dets->swap(*scratch);
+}
+
 EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori,
                                const EnginePipelineParams& params)
     : lidar_(params.lidar),
@@ -27,16 +89,8 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
   lidar_dets_.clear();
   dark_gaps_.NextScan();
   if (!lidar_.ProcessScan(scan)) return;
-  LidarScanContext ctx;
-  ctx.uav = pose;
-  ctx.inside = inside;
-  ctx.building_direction = building_direction;
-  // What a gap without returns says depends on the mode and the place: the stability
-  // mode never sees black; the sensitivity mode outside is blinded by every sunlit
-  // surface and sees black only to black_range. Only inside, in the sensitivity mode, is
-  // "no return" within black_range a look at empty space (the detector checks the range).
-  ctx.black_invisible = !sees_black || !inside;
-  ctx.verified_open = &dark_gaps_.verified_open();
+  const LidarScanContext ctx =
+      FlightScanContext(pose, inside, building_direction, sees_black, &dark_gaps_.verified_open());
   if (UsesApriori(estimator_.mode())) {
     if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
@@ -52,46 +106,8 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
 }
 
 void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone) {
-  const LidarDetectorParams& lp = lidar_.params();
-  SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
-  // How far this scan vouches for "no return = nothing there": to black_range in the
-  // sensitivity mode inside; nowhere in a scan blind to black or sunlit surfaces — Alg. 4
-  // refused those gaps already (or they were verified open), but Alg. 3 has no line 10
-  // and linked a black cover's empty gap to an estimate the depth camera had started.
-  const bool sees_black_here = inside && sees_black;
-  auto verified = [&](const LidarWindowDetection& d) {
-    const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
-    for (const Eigen::Vector3d& v : dark_gaps_.verified_open())
-      if ((c - v.head<2>()).norm() < lp.d_verified && std::abs(v.z() - d.z) < 0.5) return true;
-    return false;
-  };
-  checked_.clear();
-  for (const LidarWindowDetection& d : lidar_dets_) {
-    space.black_reach = sees_black_here ? lp.black_range
-                        : (standalone || verified(d)) ? std::numeric_limits<double>::infinity()
-                                                      : 0.0;
-    CheckOpening(lidar_.scan(), pose, inside, d, opening_, space, &checked_, &opening_stats_);
-  }
-  gaps_.clear();
-  if (standalone) gaps_.assign(lidar_.dark_gaps().begin(), lidar_.dark_gaps().end());
-  if (!inside) {
-    // Against everything the detector saw in this scan, windows and dark gaps alike.
-    auto behind_another = [&](const LidarWindowDetection& far) {
-      for (const LidarWindowDetection& near : lidar_dets_)
-        if (SeenThrough(far, near, pose)) return true;
-      for (const LidarWindowDetection& near : lidar_.dark_gaps())
-        if (standalone && SeenThrough(far, near, pose)) return true;
-      return false;
-    };
-    auto drop = [&](std::vector<LidarWindowDetection>* v) {
-      const std::size_t before = v->size();
-      v->erase(std::remove_if(v->begin(), v->end(), behind_another), v->end());
-      seen_through_ += before - v->size();
-    };
-    drop(&checked_);
-    drop(&gaps_);
-  }
-  lidar_dets_.swap(checked_);
+  FilterFlightDetections(lidar_, pose, inside, sees_black, standalone, dark_gaps_.verified_open(), opening_,
+                         &lidar_dets_, &gaps_, &checked_, &opening_stats_, &seen_through_);
 }
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {

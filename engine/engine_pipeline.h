@@ -31,6 +31,25 @@ struct EnginePipelineParams {
   OpeningCheckParams opening;
 };
 
+// How the engine runs the LiDAR detector on a scan, as free functions so that the Lua
+// uavm.LidarDetector (offline analysis) runs it exactly as EnginePipeline::OnScan does.
+//
+// The detector's context for a scan taken at `pose`: `sees_black` = taken in the
+// sensitivity mode (cmd:lidar_mode "sensitivity"); `verified_open` the centres of dark
+// gaps a scan seeing black found open (DarkGapVerifier::verified_open), or null.
+LidarScanContext FlightScanContext(const Pose& pose, bool inside, std::optional<double> building_direction,
+                                   bool sees_black, const std::vector<Eigen::Vector3d>* verified_open);
+// What the estimator and the dark-gap verifier get of one detector run's output (*dets,
+// from Alg. 4 when `standalone`, else Alg. 3, on lidar's last scan): every detection
+// through CheckOpening (perpendicular SPACE_IS_EMPTY, passable parts only); from outside,
+// neither a detection nor a dark gap seen through a nearer one. *dets is replaced by the
+// result, *gaps by the dark gaps to verify (standalone only); *scratch is working space.
+void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, bool inside, bool sees_black,
+                            bool standalone, const std::vector<Eigen::Vector3d>& verified_open,
+                            const OpeningCheckParams& opening, std::vector<LidarWindowDetection>* dets,
+                            std::vector<LidarWindowDetection>* gaps, std::vector<LidarWindowDetection>* scratch,
+                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through);
+
 class EnginePipeline {
  public:
   EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> apriori, const EnginePipelineParams& params = {});
@@ -91,9 +110,7 @@ class EnginePipeline {
   std::uint64_t seen_through_ = 0;
   double next_step_ = 0.0;
 
-  // What the estimator and the dark-gap verifier get of the detector's output: every
-  // detection through CheckOpening (perpendicular SPACE_IS_EMPTY, passable parts only);
-  // from outside, neither a detection nor a dark gap seen through a nearer one.
+  // FilterFlightDetections on lidar_dets_ (gaps_ for the dark-gap verifier).
   void FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone);
 };
 

@@ -645,3 +645,10 @@ if(UAVM_BUILD_TESTS)
     endforeach()
   endforeach()
 endif()
+
+# lua-detector: uavm.LidarDetector:detect with the flight's arguments gives the pipeline's detections.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_lua_detector_tests bindings/lua_detector_flight_test.cc)
+  target_link_libraries(uavm_lua_detector_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_lua_detector_tests DISCOVERY_TIMEOUT 60)
+endif()
