@@ -2,7 +2,9 @@
 //
 //   uavm.Scan{ranges = {...}, angle_min = a, angle_increment = d [, range_min, range_max]}
 //   uavm.LidarDetector{apriori = {{width, height, altitude}, ...}, <LidarDetectorParams>}
-//     :detect(scan, pose [, {inside = false, estimates = ctx.windows}]) -> detections
+//     :detect(scan, pose [, {inside = false, mode = "stability", building_direction,
+//                            verified_open = {{x, y, z}...}, estimates = ctx.windows}]) -> detections
+//     (as EnginePipeline::OnScan runs it), :dark_gaps(), :candidates()
 //   uavm.DepthDetector{<DepthDetectorParams>}
 //     :detect({width, height, depth = {...}}, {fx, fy, cx, cy}, pose) -> detections
 //   uavm.WindowEstimator{mode = "lidar+apriori", apriori = {...}, <WindowEstimatorParams>}

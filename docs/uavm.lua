@@ -240,11 +240,22 @@ function Scan:nearest() end
 local LidarDetector = {}
 ---@param scan uavm.Scan
 ---@param pose uavm.Pose
----@param opts? {inside?: boolean, estimates?: uavm.Window[]}
+---@param opts? uavm.LidarDetectOptions how the flight ran the detector on this scan
 ---@return uavm.LidarDetection[]|nil detections, string|nil reason
 function LidarDetector:detect(scan, pose, opts) end
+---The last scan's dark gaps: pairs Alg. 4 refused only for their missing returns.
+---@return uavm.LidarDetection[]
+function LidarDetector:dark_gaps() end
 ---@return integer
 function LidarDetector:candidates() end
+
+---How EnginePipeline::OnScan runs the detector (defaults: outside, stability mode).
+---@class uavm.LidarDetectOptions
+---@field inside? boolean                       @the UAV is inside the building (ctx.inside)
+---@field mode? "sensitivity"|"stability"        @the scan's LiDAR mode (ctx.lidar_mode); "sensitivity" sees black
+---@field building_direction? number            @[rad, world] towards the building; pairs behind are skipped
+---@field verified_open? {x: number, y: number, z: number}[] @dark-gap centres a sensitivity look found open
+---@field estimates? uavm.Window[]              @link to these (Alg. 3), e.g. ctx.windows
 
 ---@class uavm.DepthDetection
 ---@field x number
