@@ -192,7 +192,7 @@ TEST(LuaDetectorFlight, VerifiedOpenGapBecomesADetectionAsInFlight) {
 TEST(LuaDetectorFlight, BadOptionsNameTheField) {
   Lua lua;
   auto error = [&](const std::string& opts) { return lua.Run("\n\ndet:detect(scan, pose, " + opts + ")"); };
-  EXPECT_NE(error("{ mode = \"indoor\" }").find("flight.lua:3: bad argument #4 to 'detect' (opts.mode: expected "
+  EXPECT_NE(error("{ mode = \"indoor\" }").find("flight.lua:3: bad argument #3 to 'detect' (opts.mode: expected "
                                                 "\"sensitivity\" or \"stability\", got indoor)"),
             std::string::npos)
       << error("{ mode = \"indoor\" }");
