@@ -667,3 +667,16 @@ if(UAVM_BUILD_TESTS)
            COMMAND $<TARGET_FILE:uavm> worldgen --stats --seeds 5-1)
   set_tests_properties(worldgen_stats_refuses_a_bad_range PROPERTIES PASS_REGULAR_EXPRESSION "needs --seeds A-B" TIMEOUT 60)
 endif()
+
+# lua-detector: uavm.LidarDetector:detect with the flight's arguments gives the pipeline's detections.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_lua_detector_tests bindings/lua_detector_flight_test.cc)
+  target_link_libraries(uavm_lua_detector_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_lua_detector_tests DISCOVERY_TIMEOUT 60)
+  find_program(LUA54 lua5.4)
+  if(LUA54 AND NOT UAVM_SANITIZE)
+    add_test(NAME lua_lidar_detector_flight COMMAND ${LUA54} ${PROJECT_SOURCE_DIR}/tests/lua/lidar_detector_flight.lua)
+    set_tests_properties(lua_lidar_detector_flight PROPERTIES ENVIRONMENT "LUA_CPATH=${CMAKE_BINARY_DIR}/lib/?.so"
+                         PASS_REGULAR_EXPRESSION "lidar detector flight ok")
+  endif()
+endif()
