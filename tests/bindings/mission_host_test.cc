@@ -2,6 +2,7 @@
 #include "bindings/mission_host.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <lua5.4/lua.hpp>
 
 #include <fstream>
@@ -12,7 +13,7 @@ namespace uavm::lua {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }

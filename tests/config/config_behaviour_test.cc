@@ -22,7 +22,7 @@ namespace {
 // A mission file in a private directory, removed with the object.
 struct MissionFile {
   explicit MissionFile(const std::string& source) {
-    dir = ::testing::TempDir() + "/uavm_cfg_behaviour_" + std::to_string(getpid());
+    dir = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_uavm_cfg_behaviour_" + std::to_string(getpid());
     ::mkdir(dir.c_str(), 0755);
     path = dir + "/mission.lua";
     std::ofstream(path) << source;

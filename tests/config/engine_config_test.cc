@@ -201,7 +201,7 @@ TEST(EngineConfig, TheEffectiveConfigurationReadsBackTheSame) {
 }
 
 TEST(EngineConfig, EveryDescribedFieldSetInAFileReachesTheRuntime) {
-  const std::string dir = ::testing::TempDir() + "/uavm_cfg_" + std::to_string(getpid());
+  const std::string dir = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_uavm_cfg_" + std::to_string(getpid());
   ::mkdir(dir.c_str(), 0755);
   const std::string mission = dir + "/hover.lua";
   std::ofstream(mission) << "return { tick = function(ctx, cmd) cmd:hover() end }\n";

@@ -2,6 +2,7 @@
 // should fly: a dt of 1e-300, references below the ground or above a known ceiling; and
 // the bumper keeps the latest scan that sees black.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -74,7 +75,7 @@ TEST(CommandAttack, ReferencesAboveAKnownCeilingAreRefused) {
 }
 
 struct MissionFile {
-  explicit MissionFile(const std::string& source) : path(::testing::TempDir() + "/command_attack_" +
+  explicit MissionFile(const std::string& source) : path(::testing::TempDir() + "/" + std::to_string(::getpid()) + "_command_attack_" +
                                                          std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".lua") {
     std::ofstream(path) << source;
   }

@@ -4,6 +4,7 @@
 // They are not ours to ship: the test reads them where they lie and is skipped, saying
 // so, when they are absent.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 
@@ -78,7 +79,7 @@ TEST(RealScans, AllScansThroughTheLidarDetector) {
 }
 
 TEST(CarmenLog, MalformedLineNamesFileAndLine) {
-  const std::string path = ::testing::TempDir() + "/bad.log";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_bad.log";
   FILE* f = std::fopen(path.c_str(), "w");
   ASSERT_NE(f, nullptr);
   std::fprintf(f, "# comment\nFLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 1.0 host 1.0\nFLASER 5 1.0 2.0\n");

@@ -2,6 +2,7 @@
 // mission, the REPL's operator globals, ctx.landed, mission.params in use and the
 // fail-fast option (--max-mission-errors).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
@@ -22,7 +23,7 @@ using runtime::ReplEvaluator;
 using runtime::TickInput;
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }

@@ -2,6 +2,7 @@
 // fault, never an abort, an endless tick loop or an engine that never starts; odometry
 // silence gives the failsafe hover whatever else keeps arriving.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
@@ -61,7 +62,7 @@ uavm_lcm::laser_scan_t Scan(std::int64_t utime, std::int32_t seq) {
 }
 
 runtime::EngineLoopConfig HoverMission() {
-  const std::string path = ::testing::TempDir() + "/lcm_attack_hover.lua";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_lcm_attack_hover.lua";
   std::ofstream(path) << "local M = {}\nfunction M.tick(ctx, cmd) cmd:hover() end\nreturn M\n";
   runtime::EngineLoopConfig c;
   c.mission = path;
@@ -296,7 +297,7 @@ TEST(LcmAttack, OdometrySilenceGivesTheFailsafeWhateverElseArrives) {
 // `uavm replay` over a log with every attack above in it: it ends by itself (ctest's
 // timeout is the hang check), with an exit code, not a signal.
 TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
-  const std::string path = ::testing::TempDir() + "/hostile.lcmlog";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_hostile.lcmlog";
   {
     lcm::LogFile log(path, "w");
     ASSERT_TRUE(log.good());
@@ -332,7 +333,7 @@ TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
       if (k == 150) write(kRangefinders, Bytes(uavm_lcm::rangefinders_t{-(std::int64_t{1} << 62), 1, 1.0, 1.0}), t);
     }
   }
-  const std::string out = ::testing::TempDir() + "/hostile_replay.out";
+  const std::string out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_hostile_replay.out";
   const std::string command = std::string(UAVM_BINARY) + " replay " + path + " --quiet > " + out + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << status;

@@ -3,6 +3,7 @@
 #include "drivers/lcm/lcm_driver.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include <cmath>
@@ -53,7 +54,7 @@ uavm_lcm::laser_scan_t Scan(std::int64_t utime, std::int32_t seq) {
 }
 
 runtime::EngineLoopConfig HoverMission() {
-  const std::string path = ::testing::TempDir() + "/lcm_hover.lua";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_lcm_hover.lua";
   std::ofstream(path) << "local M = {}\nfunction M.tick(ctx, cmd) cmd:hover() end\nreturn M\n";
   runtime::EngineLoopConfig c;
   c.mission = path;

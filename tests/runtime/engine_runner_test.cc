@@ -4,6 +4,7 @@
 #include "runtime/engine_runner.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -13,7 +14,7 @@ namespace uavm::runtime {
 namespace {
 
 std::string WriteMission(const std::string& name, const std::string& body) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << body;
   return path;
 }

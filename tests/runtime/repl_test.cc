@@ -184,7 +184,7 @@ struct RawClient {
 TEST(ReplServer, UnixSocketIsPrivateAndAnswersBetweenTicks) {
   Fixture f;
   ReplServer server;
-  const std::string path = ::testing::TempDir() + "/repl_test.sock";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_repl_test.sock";
   unlink(path.c_str());
   ReplListenOptions o;
   o.unix_path = path;
