@@ -5,19 +5,26 @@
 #   build-fuzz/bin/uavm_fuzz_world_loader -max_total_time=60 tests/fuzz/corpus/world
 # Everything is built with AddressSanitizer and UndefinedBehaviorSanitizer (the top-level
 # CMakeLists.txt); docs/fuzzing.md has the measured runs.
-foreach(target world_loader lcm_decode lcm_driver)
+set(UAVM_FUZZ_TARGETS world_loader lcm_decode lcm_driver lidar_detector depth_detector repl_frame mission_host)
+foreach(target ${UAVM_FUZZ_TARGETS})
   add_executable(uavm_fuzz_${target} ${target}_fuzz.cc)
   target_link_options(uavm_fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
 target_link_libraries(uavm_fuzz_world_loader PRIVATE uavm_drivers_sim PkgConfig::LUA)
 target_link_libraries(uavm_fuzz_lcm_decode PRIVATE uavm_drivers_lcm)
 target_link_libraries(uavm_fuzz_lcm_driver PRIVATE uavm_drivers_lcm)
+# Scans and depth images into the detectors and the pipeline; REPL frames; mission
+# snippets through the host (fuzz_input.h: the shared number helpers).
+target_link_libraries(uavm_fuzz_lidar_detector PRIVATE uavm_engine)
+target_link_libraries(uavm_fuzz_depth_detector PRIVATE uavm_engine)
+target_link_libraries(uavm_fuzz_repl_frame PRIVATE uavm_runtime PkgConfig::LUA)
+target_link_libraries(uavm_fuzz_mission_host PRIVATE uavm_lua PkgConfig::LUA)
 add_executable(uavm_fuzz_seeds seeds.cc)
 target_link_libraries(uavm_fuzz_seeds PRIVATE uavm_lcm_types)
 
 # A short run of each target (seconds) as a test of the fuzz build: the seeds and what the
 # run finds go into the build tree, the repository's corpus is only read.
-foreach(target world_loader lcm_decode lcm_driver)
+foreach(target ${UAVM_FUZZ_TARGETS})
   set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   if(target STREQUAL "world_loader")
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/world)

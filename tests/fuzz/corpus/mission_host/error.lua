@@ -1,0 +1,3 @@
+local M = {}
+function M.tick(ctx, cmd) error({}) end
+return M

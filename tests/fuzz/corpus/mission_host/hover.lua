@@ -1,0 +1,1 @@
+return { tick = function(ctx, cmd) cmd:hover() end }
