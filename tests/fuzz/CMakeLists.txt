@@ -1,8 +1,10 @@
 # libFuzzer targets (issue 10): -DUAVM_FUZZ=ON with clang, e.g.
 #   CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DUAVM_FUZZ=ON \
 #     -DUAVM_BUILD_TESTS=OFF -DUAVM_BUILD_BENCHMARKS=OFF
-#   cmake --build build-fuzz --target uavm_fuzz_world_loader uavm_fuzz_lcm_decode uavm_fuzz_lcm_driver
+#   cmake --build build-fuzz --target uavm_fuzz_world_loader uavm_fuzz_lcm_decode uavm_fuzz_lcm_driver \
+#     uavm_fuzz_lidar_detector uavm_fuzz_depth_detector uavm_fuzz_repl_frame uavm_fuzz_mission_host
 #   build-fuzz/bin/uavm_fuzz_world_loader -max_total_time=60 tests/fuzz/corpus/world
+#   tests/fuzz/long_run.sh lidar_detector 600      (a long run into a scratch corpus)
 # Everything is built with AddressSanitizer and UndefinedBehaviorSanitizer (the top-level
 # CMakeLists.txt); docs/fuzzing.md has the measured runs.
 set(UAVM_FUZZ_TARGETS world_loader lcm_decode lcm_driver lidar_detector depth_detector repl_frame mission_host)

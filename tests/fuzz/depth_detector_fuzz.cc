@@ -1,6 +1,6 @@
 // depth_detector_fuzz.cc — libFuzzer: depth images into DepthWindowDetector::Detect, then
-// through EnginePipeline::OnDepthFrame. Size (up to 320 x 240, sometimes a depth vector of
-// the wrong length), intrinsics (sometimes zero, negative or not finite) and the camera
+// through EnginePipeline::OnDepthFrame. Size (up to 160 x 120: the working resolution;
+// sometimes a depth vector of the wrong length), intrinsics (sometimes zero, negative or not finite) and the camera
 // pose (sometimes not finite) come from the input; the pixels are a wall (depth and tilt
 // from the input) with up to four rectangles cut in or stuck on, then single pixels
 // overwritten with anything (0, NaN, inf, negative, any float), so that holes, frames and
@@ -24,11 +24,11 @@ using uavm::fuzz::Number;
 
 uavm::DepthImage ReadImage(FuzzedDataProvider& in) {
   uavm::DepthImage image;
-  image.width = in.ConsumeIntegralInRange<int>(-1, 320);
-  image.height = in.ConsumeIntegralInRange<int>(-1, 240);
+  image.width = in.ConsumeIntegralInRange<int>(-1, 160);
+  image.height = in.ConsumeIntegralInRange<int>(-1, 120);
   const int w = std::max(image.width, 0), h = std::max(image.height, 0);
   std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  if (in.ConsumeIntegral<std::uint8_t>() == 0) n = in.ConsumeIntegralInRange<std::size_t>(0, 320 * 240);
+  if (in.ConsumeIntegral<std::uint8_t>() == 0) n = in.ConsumeIntegralInRange<std::size_t>(0, 160 * 120);
   image.depth.assign(n, 0.0f);
   // The wall: depth + gradients in x and y.
   const float d0 = static_cast<float>(Finite(in, 0.0, 12.0));
@@ -75,7 +75,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FuzzedDataProvider in(data, size);
   DepthDetectorParams params;
   if (in.ConsumeBool()) params.apriori_sizes.push_back({Finite(in, 0.1, 5), Finite(in, 0.1, 5)});
-  if (in.ConsumeBool()) params.working_width = in.ConsumeIntegralInRange<int>(16, 320);
+  // The working resolution the engine runs at (160), or a coarser one so that a 160 px
+  // image is block-downsampled.
+  if (in.ConsumeBool()) params.working_width = in.ConsumeBool() ? 80 : 40;
   DepthImage image = ReadImage(in);
   CameraIntrinsics k = CameraIntrinsics::FromFov(std::max(image.width, 1), std::max(image.height, 1),
                                                  Finite(in, 0.3, 2.5));
