@@ -479,10 +479,14 @@ bool DepthWindowDetector::FitRectangle(const Region& r, const WallPlane& wall, R
     return false;
   }
   const int xc = (r.min_x + r.max_x) / 2, yc = (r.min_y + r.max_y) / 2;
+  // One pixel's size from a neighbour of the centre pixel: the one before it when the
+  // centre is in the last column or row (a hole at the image border; found by fuzzing,
+  // docs/fuzzing.md), none in an image one pixel wide or high.
+  const int xn = xc + 1 < w_ ? xc + 1 : xc - 1, yn = yc + 1 < h_ ? yc + 1 : yc - 1;
   Eigen::Vector2d c0, cx1, cy1;
   double fa = 0.0, fb = 0.0;
-  if (PlaneCoordinates(wall, xc, yc, &c0) && PlaneCoordinates(wall, xc + 1, yc, &cx1) &&
-      PlaneCoordinates(wall, xc, yc + 1, &cy1)) {
+  if (xn >= 0 && yn >= 0 && PlaneCoordinates(wall, xc, yc, &c0) && PlaneCoordinates(wall, xn, yc, &cx1) &&
+      PlaneCoordinates(wall, xc, yn, &cy1)) {
     fa = (cx1 - c0).norm();
     fb = (cy1 - c0).norm();
   }

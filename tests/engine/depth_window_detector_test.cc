@@ -1,6 +1,8 @@
 // depth_window_detector_test.cc — Rectangular holes in rendered depth images.
 #include "engine/perception/depth_window_detector.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "drivers/synthetic/depth_scene.h"
@@ -175,6 +177,37 @@ TEST(DepthWindowDetector, RefusesMalformedFrames) {
   // NaN and negative pixels are just "no data".
   for (std::size_t i = 0; i < img.depth.size(); i += 7) img.depth[i] = (i % 2) ? std::nanf("") : -3.0f;
   EXPECT_TRUE(det.Detect(img, k, CameraPose{}, &out));
+}
+
+// Found by uavm_fuzz_depth_detector (docs/fuzzing.md): a hole one pixel wide in the last
+// column (or one pixel high in the last row), seen with the camera rolled so that its
+// pixels spread along the wall, had its pixel size measured against a neighbour beyond
+// the image (a heap read past the ray table; ASan reports it in a -DUAVM_SANITIZE=ON build).
+TEST(DepthWindowDetector, AHoleInTheLastColumnOrRowReadsNoRayBeyondTheImage) {
+  const int w = 40, h = 30;
+  const CameraIntrinsics k = CameraIntrinsics::FromFov(w, h, DegToRad(87.0));
+  for (const bool column : {true, false}) {
+    for (const double roll : {-0.4, 0.0, 0.4}) {
+      DepthImage img;
+      img.width = w;
+      img.height = h;
+      img.depth.assign(static_cast<std::size_t>(w * h), 3.0f);
+      for (int i = 5; i < (column ? h - 5 : w - 5); ++i) {
+        const int x = column ? w - 1 : i, y = column ? i : h - 1;
+        img.depth[static_cast<std::size_t>(y * w + x)] = 0.0f;  // no data: behind the wall
+      }
+      Pose uav = At(-3.0, 0.0, 2.0, 0.0);
+      uav.roll = roll;
+      DepthWindowDetector det;
+      std::vector<DepthWindowDetection> out;
+      ASSERT_TRUE(det.Detect(img, k, CameraPose::FromUav(uav), &out));
+      EXPECT_GE(det.stats().candidates, 1u) << "column " << column << " roll " << roll;
+      for (const DepthWindowDetection& d : out) {
+        EXPECT_TRUE(d.center.allFinite());
+        EXPECT_TRUE(std::isfinite(d.width) && std::isfinite(d.height));
+      }
+    }
+  }
 }
 
 }  // namespace
