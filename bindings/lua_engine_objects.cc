@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <new>
 #include <string>
@@ -34,8 +35,11 @@ Opt Num(const char* n, double* p) { return {n, Opt::kNumber, p}; }
 Opt Bool(const char* n, bool* p) { return {n, Opt::kBoolean, p}; }
 
 // Reads the options table at `arg` (absent = defaults) into `opts`; `extra` names keys the
-// caller reads itself. Any other key is refused, listing the known ones.
-void ReadOptions(lua_State* L, int arg, const std::vector<Opt>& opts, const std::vector<const char*>& extra = {}) {
+// caller reads itself. Any other key is refused, listing the known ones. The errors are
+// Lua errors (a longjmp past C++ frames), so nothing here or in the caller's arguments
+// owns heap memory: initializer lists, and the list of names built in a Lua buffer (a
+// std::vector / std::string leaked on every refused option: found by uavm_fuzz_mission_host).
+void ReadOptions(lua_State* L, int arg, std::initializer_list<Opt> opts, std::initializer_list<const char*> extra = {}) {
   if (lua_isnoneornil(L, arg)) return;
   luaL_checktype(L, arg, LUA_TTABLE);
   lua_pushnil(L);
@@ -60,10 +64,21 @@ void ReadOptions(lua_State* L, int arg, const std::vector<Opt>& opts, const std:
       }
     }
     if (!known) {
-      std::string names;
-      for (const Opt& o : opts) names += (names.empty() ? "" : ", ") + std::string(o.name);
-      for (const char* e : extra) names += (names.empty() ? "" : ", ") + std::string(e);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (%s)", key, names.c_str()));
+      luaL_Buffer names;
+      luaL_buffinit(L, &names);
+      bool first = true;
+      for (const Opt& o : opts) {
+        if (!first) luaL_addstring(&names, ", ");
+        luaL_addstring(&names, o.name);
+        first = false;
+      }
+      for (const char* e : extra) {
+        if (!first) luaL_addstring(&names, ", ");
+        luaL_addstring(&names, e);
+        first = false;
+      }
+      luaL_pushresult(&names);
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (%s)", key, lua_tostring(L, -1)));
     }
     lua_pop(L, 1);
   }
@@ -174,26 +189,32 @@ constexpr const char* kScanMeta = "uavm.Scan";
 
 int NewScanL(lua_State* L) {
   luaL_checktype(L, 1, LUA_TTABLE);
+  // Every check comes before the beams are allocated, and they are allocated inside the
+  // userdata: a Lua error (a longjmp) must never skip a C++ destructor (found by
+  // uavm_fuzz_mission_host: a refused beam leaked the vector of beams read so far).
   LaserScan s;
   ReadOptions(L, 1, {Num("angle_min", &s.angle_min), Num("angle_increment", &s.angle_increment),
                      Num("range_min", &s.range_min), Num("range_max", &s.range_max)},
               {"ranges"});
+  if (!(s.angle_increment > 0)) return luaL_argerror(L, 1, "field 'angle_increment' must be > 0");
   if (lua_getfield(L, 1, "ranges") != LUA_TTABLE) return luaL_argerror(L, 1, "field 'ranges' must be a list of numbers");
   const lua_Integer n = static_cast<lua_Integer>(lua_rawlen(L, -1));
   if (n < 1) return luaL_argerror(L, 1, "field 'ranges' is empty");
-  Sandbox::ChargeOrRaise(L, static_cast<std::size_t>(n) * sizeof(double), "a uavm.Scan's beams");
-  s.ranges.reserve(static_cast<std::size_t>(n));
   for (lua_Integer i = 1; i <= n; ++i) {
-    lua_rawgeti(L, -1, i);
-    if (lua_type(L, -1) != LUA_TNUMBER)
+    if (lua_rawgeti(L, -1, i) != LUA_TNUMBER)
       return luaL_argerror(L, 1, lua_pushfstring(L, "ranges[%d] must be a number (math.huge for no return)", static_cast<int>(i)));
-    s.ranges.push_back(lua_tonumber(L, -1));
     lua_pop(L, 1);
   }
-  lua_pop(L, 1);
-  if (!(s.angle_increment > 0)) return luaL_argerror(L, 1, "field 'angle_increment' must be > 0");
-  *NewObject<LaserScan>(L, kScanMeta) = std::move(s);  // the beams are charged above
-  return 1;
+  Sandbox::ChargeOrRaise(L, static_cast<std::size_t>(n) * sizeof(double), "a uavm.Scan's beams");
+  LaserScan* scan = NewObject<LaserScan>(L, kScanMeta);  // the ranges table is now at -2
+  *scan = s;                                             // no beams yet: nothing to leak
+  scan->ranges.reserve(static_cast<std::size_t>(n));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, -2, i);
+    scan->ranges.push_back(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+  }
+  return 1;  // the userdata (charged above)
 }
 
 const LaserScan& CheckScan(lua_State* L, int arg) { return *static_cast<LaserScan*>(luaL_checkudata(L, arg, kScanMeta)); }
