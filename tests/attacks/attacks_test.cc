@@ -370,5 +370,24 @@ TEST(AttackWorld, MemoryIsCapped) {
   EXPECT_NE(e.find("not enough memory"), std::string::npos) << e;
 }
 
+// Found by uavm_fuzz_mission_host (branch fuzz, docs/fuzzing.md): a refused uavm.Scan{}
+// (a beam that is not a number, or angle_increment <= 0) had charged its beams to the
+// script's memory budget and leaked them (a Lua error skipped the C++ destructors), so that
+// refused scans in a pcall loop used up the cap for good.
+TEST(AttackSandbox, RefusedScansChargeAndLeakNothing) {
+  Sandboxed s(10.0);  // 16 MB; 3000 refused scans of 1000 beams would have charged 24 MB
+  const Outcome o = RunChunk(s.host, R"(
+    local beams = {} for i = 1, 1000 do beams[i] = 1.0 end
+    local bad = {} for i = 1, 999 do bad[i] = 1.0 end bad[1000] = 'x'
+    for i = 1, 1500 do
+      assert(not pcall(uavm.Scan, {ranges = bad, angle_min = 0, angle_increment = 0.01}))
+      assert(not pcall(uavm.Scan, {ranges = beams, angle_min = 0, angle_increment = 0}))
+      assert(not pcall(uavm.Scan, {ranges = beams, angle_increment = 0.01, colour = 'red'}))
+    end
+    local ok, err = pcall(uavm.Scan, {ranges = beams, angle_min = 0, angle_increment = 0.01})
+    assert(ok, err))");
+  EXPECT_EQ(o.error, "");
+}
+
 }  // namespace
 }  // namespace uavm
