@@ -1,11 +1,11 @@
 // depth_detector_fuzz.cc — libFuzzer: depth images into DepthWindowDetector::Detect, then
 // through EnginePipeline::OnDepthFrame. Size (up to 160 x 120: the working resolution;
-// sometimes a depth vector of the wrong length), intrinsics (sometimes zero, negative or not finite) and the camera
-// pose (sometimes not finite) come from the input; the pixels are a wall (depth and tilt
-// from the input) with up to four rectangles cut in or stuck on, then single pixels
-// overwritten with anything (0, NaN, inf, negative, any float), so that holes, frames and
-// noise are all cheap to reach. Invariants: a refused frame gives no detections; at most
-// max_detections, every one finite with positive sizes.
+// sometimes a depth vector of the wrong length), intrinsics (sometimes zero, negative or
+// not finite) and the camera pose (sometimes not finite) come from the input; the pixels
+// are a wall (depth and tilt from the input) with up to four rectangles cut in or stuck
+// on, then single pixels overwritten with anything (0, NaN, inf, negative, any float), so
+// that holes, frames and noise are all cheap to reach. Invariants: a refused frame gives
+// no detections; at most max_detections, every one finite with positive sizes.
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstddef>
