@@ -116,7 +116,7 @@ const ParamStruct<DarkGapParams>& Description<DarkGapParams>() {
                {"", "Beams this close to an edge are not counted.", "They may graze the jambs."}),
           Real("d_behind", &P::d_behind, "m", Closed(0, 20),
                {"", "A return this far behind the gap's line comes from the room.",
-                "A cover in the wall's middle plane is 0.15 m behind the face."}),
+                "A cover in the wall's middle plane is up to ~0.25 m behind the face; the margin covers the localisation's drift between the scan that found the gap and the look (1 m: the opening check's depth_behind)."}),
           Integer("min_beams", &P::min_beams, "beams", Closed(1, 1000),
                   {"", "Fewer crossing beams give no verdict.", ""}),
           Real("min_open_fraction", &P::min_open_fraction, "", Closed(0, 1),

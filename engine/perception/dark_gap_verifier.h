@@ -33,7 +33,13 @@ struct DarkGapParams {
   // opening, not the wall above or the window of another floor.
   double plane_tol = 0.3;
   double edge_margin = 0.15;     // [m] beams this close to an edge are not counted (the jambs)
-  double d_behind = 0.5;         // [m] a return this far behind the gap's line (perpendicular to it) comes from the room
+  // [m] a return this far behind the gap's line (perpendicular to it) comes from the room.
+  // The gap's line is from an earlier scan, placed with that scan's pose: a cover (in the
+  // wall's middle plane, up to ~0.25 m behind the face) looked at with a localisation
+  // that drifted since (GPS-like outside: 0.15-0.35 m, correlated over tens of seconds,
+  // plus yaw noise x range) can seem 0.5 m behind it. 1 m is also the free depth the
+  // opening check (depth_behind) requires of a passable window anyway.
+  double d_behind = 1.0;
   int min_beams = 4;             // beams that must cross the gap for a verdict
   // Fraction of the crossing beams that must return from behind. Smoke thins returns in
   // the sensitivity mode too (a 10 m path through density 0.8/m keeps ~2 in 3); a cover
