@@ -392,7 +392,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field w_w_min? number [m] (0, 20], default 0.6. Narrowest plausible window of a linked pair. (eq. 3.9)
 ---@field w_w_max? number [m] (0, 50], default 5. Widest plausible window of a linked pair. (eq. 3.9)
 ---@field f_max? number [0, 1], default 0.2. Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
----@field d_beyond_outside? number [m] [0, 10], default 0.2. A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
+---@field d_beyond_outside? number [m] [0, 10], default 0.5. A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
 ---@field d_empty? number [m] [0, 20], default 1. Free space required behind a window seen from inside. (eq. 3.14)
 ---@field black_range? number [m] (0, 100], default 10. From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
 ---@field l_min? integer [beams] [1, 1000], default 8. One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
@@ -460,7 +460,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_same? number [m] [0, 10], default 0.5. Dark gaps with closer centres (at one altitude) are one gap.
 ---@field plane_tol? number [m] [0, 10], default 0.3. Only a scan within this of the plane the gap was seen in looks at it.
 ---@field edge_margin? number [m] [0, 5], default 0.15. Beams this close to an edge are not counted.
----@field d_behind? number [m] [0, 20], default 0.5. A return this far behind the gap's line comes from the room.
+---@field d_behind? number [m] [0, 20], default 1. A return this far behind the gap's line comes from the room.
 ---@field min_beams? integer [beams] [1, 1000], default 4. Fewer crossing beams give no verdict.
 ---@field min_open_fraction? number [0, 1], default 0.3. Of the crossing beams, this many must return from behind.
 ---@field max_pending? integer [1, 1024], default 16. Dark gaps waiting for a look (fixed storage).

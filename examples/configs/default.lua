@@ -18,7 +18,7 @@ return {
       w_w_min = 0.6,  -- [m] (0, 20] Narrowest plausible window of a linked pair. (eq. 3.9)
       w_w_max = 5,  -- [m] (0, 50] Widest plausible window of a linked pair. (eq. 3.9)
       f_max = 0.2,  -- [0, 1] Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
-      d_beyond_outside = 0.2,  -- [m] [0, 10] A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
+      d_beyond_outside = 0.5,  -- [m] [0, 10] A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
       d_empty = 1,  -- [m] [0, 20] Free space required behind a window seen from inside. (eq. 3.14)
       black_range = 10,  -- [m] (0, 100] From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
       l_min = 8,  -- [beams] [1, 1000] One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
@@ -86,7 +86,7 @@ return {
       d_same = 0.5,  -- [m] [0, 10] Dark gaps with closer centres (at one altitude) are one gap.
       plane_tol = 0.3,  -- [m] [0, 10] Only a scan within this of the plane the gap was seen in looks at it.
       edge_margin = 0.15,  -- [m] [0, 5] Beams this close to an edge are not counted.
-      d_behind = 0.5,  -- [m] [0, 20] A return this far behind the gap's line comes from the room.
+      d_behind = 1,  -- [m] [0, 20] A return this far behind the gap's line comes from the room.
       min_beams = 4,  -- [beams] [1, 1000] Fewer crossing beams give no verdict.
       min_open_fraction = 0.3,  -- [0, 1] Of the crossing beams, this many must return from behind.
       max_pending = 16,  -- [1, 1024] Dark gaps waiting for a look (fixed storage).
