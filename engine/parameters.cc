@@ -41,7 +41,7 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                {"eq. 3.11", "Largest fraction of beams between the edges that do not go beyond the window.", ""}),
           Real("d_beyond_outside", &P::d_beyond_outside, "m", Closed(0, 10),
                {"SPACE_IS_EMPTY", "A beam counts as through the window when it reaches this far behind the window line.",
-                "Above range noise and deeper than a cover in the wall's middle plane (half the wall: 0.23 m in a 0.45 m wall; the thesis' 0.2 m let such covers pass). See [algorithms](algorithms.md#space_is_empty)."}),
+                "Above range noise, below a window reveal's depth of view. See [algorithms](algorithms.md#space_is_empty)."}),
           Real("d_empty", &P::d_empty, "m", Closed(0, 20),
                {"eq. 3.14", "Free space required behind a window seen from inside.", ""}),
           Real("black_range", &P::black_range, "m", OpenClosed(0, 100),

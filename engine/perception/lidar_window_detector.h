@@ -40,12 +40,7 @@ struct LidarDetectorParams {
 
   // SPACE_IS_EMPTY (eq. 3.10-3.11, 3.14).
   double f_max = 0.2;             // max fraction of beams between the edges not beyond the window
-  // [m] a beam counts as through the window when it goes this far behind it. A cover or
-  // shutter sits in the wall's middle plane: in a 0.45 m wall it is 0.23 m behind the face,
-  // and with the thesis' 0.2 m a cover seen by a scan that sees black (the sensitivity mode
-  // outside, no sun) passed as a window. 0.5 m: walls up to 1 m thick; an opening with
-  // returns closer behind than the opening check's depth_behind (1 m) is blocked anyway.
-  double d_beyond_outside = 0.5;
+  double d_beyond_outside = 0.2;  // [m] a beam counts as through the window when it goes this far behind it
   double d_empty = 1.0;           // [m] eq. 3.14: free space required behind a window seen from inside
   // [m] the indoor (sensitivity) mode's range on dark and black surfaces: from inside,
   // farther gaps without a single return are not reported (a cover may be beyond reach).

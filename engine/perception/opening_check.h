@@ -47,7 +47,7 @@ struct OpeningCheckParams {
 // verified open).
 struct SpaceIsEmptyThresholds {
   double f_max = 0.2;
-  double d_beyond_outside = 0.5;
+  double d_beyond_outside = 0.2;
   double d_empty = 1.0;
   double f_min_finite = 0.3;
   double black_reach = std::numeric_limits<double>::infinity();

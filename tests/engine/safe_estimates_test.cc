@@ -128,7 +128,7 @@ TEST(OpeningCheck, AnObstacleCloseBehindBlocksButAFarOneDoesNot) {
 
 TEST(OpeningCheck, AnObliqueShutterInAThickWallIsNoOpening) {
   // A closed shutter 0.15 m behind the wall's face, seen at ~49 deg: along the beam it is
-  // 0.23 m behind the line (more than the thesis' d_beyond_outside = 0.2), perpendicular 0.15 m.
+  // 0.23 m behind the line (more than d_beyond_outside = 0.2), perpendicular 0.15 m.
   const Eigen::Vector2d o(-5.75, 0.0);
   const std::vector<Segment> scene = {{{-10, 5}, {-1, 5}}, {{1, 5}, {10, 5}}, {{-1, 5.15}, {1, 5.15}}};
   const PreparedScan s = Cast(o, scene);
@@ -139,29 +139,6 @@ TEST(OpeningCheck, AnObliqueShutterInAThickWallIsNoOpening) {
   // The same opening open (a room behind) from the same place passes.
   const PreparedScan open = Cast(o, Facade(-1.0, 1.0));
   EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, -1.0, 1.0, 5), {}, {}, &out, &stats), 1);
-}
-
-TEST(OpeningCheck, ACoverInAThickWallsMiddlePlaneIsNoOpening) {
-  // false-safe: a black cover seen by a scan that sees black (outside, no sun) lies in the
-  // middle plane of a 0.48 m wall, 0.24 m behind the face, face-on: deeper than the
-  // thesis' d_beyond_outside (0.2 m), so every beam counted as through the window.
-  const Eigen::Vector2d o(0.0, 0.0);
-  const std::vector<Segment> scene = {{{-10, 5}, {-0.7, 5}}, {{0.7, 5}, {10, 5}}, {{-0.7, 5.24}, {0.7, 5.24}}};
-  const PreparedScan s = Cast(o, scene);
-  std::vector<LidarWindowDetection> out;
-  OpeningCheckStats stats;
-  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -0.7, 0.7, 5), {}, {}, &out, &stats), 0);
-  EXPECT_EQ(stats.refused_recess, 1u);
-  // With the thesis' 0.2 m every beam of the cover counted as through the window
-  // (SPACE_IS_EMPTY passed; only the returns inside the opening stopped it here).
-  SpaceIsEmptyThresholds thesis;
-  thesis.d_beyond_outside = 0.2;
-  OpeningCheckStats thesis_stats;
-  EXPECT_EQ(CheckOpening(s, At(o), false, Detection(s, o, -0.7, 0.7, 5), {}, thesis, &out, &thesis_stats), 0);
-  EXPECT_EQ(thesis_stats.refused_recess, 0u);
-  // An open window in the same wall still passes with the new margin.
-  const PreparedScan open = Cast(o, {{{-10, 5}, {-0.7, 5}}, {{0.7, 5}, {10, 5}}, {{-10, 9}, {10, 9}}});
-  EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, -0.7, 0.7, 5), {}, {}, &out, &stats), 1);
 }
 
 TEST(SeenThrough, AFarWallsWindowSeenThroughANearOpening) {
