@@ -392,7 +392,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field w_w_min? number [m] (0, 20], default 0.6. Narrowest plausible window of a linked pair. (eq. 3.9)
 ---@field w_w_max? number [m] (0, 50], default 5. Widest plausible window of a linked pair. (eq. 3.9)
 ---@field f_max? number [0, 1], default 0.2. Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
----@field d_beyond_outside? number [m] [0, 10], default 0.5. A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
+---@field d_beyond_outside? number [m] [0, 10], default 0.2. A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
 ---@field d_empty? number [m] [0, 20], default 1. Free space required behind a window seen from inside. (eq. 3.14)
 ---@field black_range? number [m] (0, 100], default 10. From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
 ---@field l_min? integer [beams] [1, 1000], default 8. One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)

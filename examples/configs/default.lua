@@ -18,7 +18,7 @@ return {
       w_w_min = 0.6,  -- [m] (0, 20] Narrowest plausible window of a linked pair. (eq. 3.9)
       w_w_max = 5,  -- [m] (0, 50] Widest plausible window of a linked pair. (eq. 3.9)
       f_max = 0.2,  -- [0, 1] Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
-      d_beyond_outside = 0.5,  -- [m] [0, 10] A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
+      d_beyond_outside = 0.2,  -- [m] [0, 10] A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
       d_empty = 1,  -- [m] [0, 20] Free space required behind a window seen from inside. (eq. 3.14)
       black_range = 10,  -- [m] (0, 100] From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
       l_min = 8,  -- [beams] [1, 1000] One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
