@@ -74,6 +74,25 @@ TEST(DarkGapVerifier, ABlackCoverIsNeverVerified) {
   EXPECT_EQ(v.pending(), 1);  // still waiting (a cover stays closed)
 }
 
+// false-safe: the gap's line comes from an earlier scan placed with that scan's pose; the
+// look's pose has drifted 0.35 m away from the wall since (GPS-like localisation
+// outside, the windy worlds), so a cover in a 0.46 m wall's middle plane (0.23 m behind
+// the face) returns 0.58 m behind the remembered line. Not a room behind the window.
+TEST(DarkGapVerifier, ACoverLookedAtWithADriftedPoseIsNotVerified) {
+  DarkGapVerifier v;
+  v.AddCandidates({Gap()});
+  v.Look(Look(5.0 + 0.23 + 0.35), At(2.0), 10.0);
+  EXPECT_TRUE(v.verified_open().empty());
+  EXPECT_EQ(v.stats().refused, 1u);
+  // With the former 0.5 m margin the same look verified the cover open.
+  DarkGapParams former;
+  former.d_behind = 0.5;
+  DarkGapVerifier old(former);
+  old.AddCandidates({Gap()});
+  old.Look(Look(5.0 + 0.23 + 0.35), At(2.0), 10.0);
+  EXPECT_EQ(old.verified_open().size(), 1u);
+}
+
 // Seen from the side at a grazing angle: a beam crossing the gap's line and hitting a
 // cover 0.15 m behind it travels far "behind the line" along the beam, but not in depth.
 PreparedScan Oblique(Eigen::Vector2d origin, double behind_y, double half_extent) {
