@@ -471,7 +471,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_same? number [m] [0, 10], default 0.5. Dark gaps with closer centres (at one altitude) are one gap.
 ---@field plane_tol? number [m] [0, 10], default 0.3. Only a scan within this of the plane the gap was seen in looks at it.
 ---@field edge_margin? number [m] [0, 5], default 0.15. Beams this close to an edge are not counted.
----@field d_behind? number [m] [0, 20], default 0.5. A return this far behind the gap's line comes from the room.
+---@field d_behind? number [m] [0, 20], default 1. A return this far behind the gap's line comes from the room.
 ---@field min_beams? integer [beams] [1, 1000], default 4. Fewer crossing beams give no verdict.
 ---@field min_open_fraction? number [0, 1], default 0.3. Of the crossing beams, this many must return from behind.
 ---@field max_pending? integer [1, 1024], default 16. Dark gaps waiting for a look (fixed storage).

@@ -86,7 +86,7 @@ return {
       d_same = 0.5,  -- [m] [0, 10] Dark gaps with closer centres (at one altitude) are one gap.
       plane_tol = 0.3,  -- [m] [0, 10] Only a scan within this of the plane the gap was seen in looks at it.
       edge_margin = 0.15,  -- [m] [0, 5] Beams this close to an edge are not counted.
-      d_behind = 0.5,  -- [m] [0, 20] A return this far behind the gap's line comes from the room.
+      d_behind = 1,  -- [m] [0, 20] A return this far behind the gap's line comes from the room.
       min_beams = 4,  -- [beams] [1, 1000] Fewer crossing beams give no verdict.
       min_open_fraction = 0.3,  -- [0, 1] Of the crossing beams, this many must return from behind.
       max_pending = 16,  -- [1, 1024] Dark gaps waiting for a look (fixed storage).
