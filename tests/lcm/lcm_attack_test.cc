@@ -297,7 +297,8 @@ TEST(LcmAttack, OdometrySilenceGivesTheFailsafeWhateverElseArrives) {
 // `uavm replay` over a log with every attack above in it: it ends by itself (ctest's
 // timeout is the hang check), with an exit code, not a signal.
 TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_hostile.lcmlog";
+  // tests/lcm/live_attack_check.sh plays this file (it gives the test a TMPDIR of its own).
+  const std::string path = ::testing::TempDir() + "/hostile.lcmlog";
   {
     lcm::LogFile log(path, "w");
     ASSERT_TRUE(log.good());
@@ -333,7 +334,7 @@ TEST(LcmAttack, ReplayOfAHostileLogEndsCleanly) {
       if (k == 150) write(kRangefinders, Bytes(uavm_lcm::rangefinders_t{-(std::int64_t{1} << 62), 1, 1.0, 1.0}), t);
     }
   }
-  const std::string out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_hostile_replay.out";
+  const std::string out = ::testing::TempDir() + "/hostile_replay.out";
   const std::string command = std::string(UAVM_BINARY) + " replay " + path + " --quiet > " + out + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << status;
