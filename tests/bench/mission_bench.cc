@@ -17,16 +17,34 @@
 namespace uavm::programs {
 namespace {
 
+// The flights measured: the whole mission in each estimation mode, and two misbehaving
+// missions (an error every tick after 3 s; a runaway loop every tick after 2 s, stopped by
+// the CPU budget) for 60 s in the MBZIRC arena.
+struct Flight {
+  const char* label;
+  const char* mission;  // relative to the source directory
+  EstimationMode mode;
+  double time_limit;
+};
+const Flight kFlights[] = {
+    {"lidar+apriori", "missions/enter_explore_exit.lua", EstimationMode::kLidarApriori, 600.0},
+    {"realsense+lidar+apriori", "missions/enter_explore_exit.lua", EstimationMode::kRealsenseLidarApriori, 600.0},
+    {"realsense+lidar", "missions/enter_explore_exit.lua", EstimationMode::kRealsenseLidar, 600.0},
+    {"error every tick (lidar+apriori)", "tests/missions/error_midflight.lua", EstimationMode::kLidarApriori, 60.0},
+    {"runaway loop every tick (lidar+apriori)", "tests/missions/endless_loop.lua", EstimationMode::kLidarApriori, 60.0},
+};
+
 void BM_WholeMission(benchmark::State& state) {
-  const bool depth = state.range(0) != 0;
+  const Flight& f = kFlights[state.range(0)];
   std::vector<double> ticks;
   ticks.reserve(1 << 16);
   SimSummary summary;
   for (auto _ : state) {
     SimMissionOptions o;
-    o.mission = std::string(UAVM_SOURCE_DIR) + "/missions/enter_explore_exit.lua";
+    o.mission = std::string(UAVM_SOURCE_DIR) + "/" + f.mission;
     o.world = std::string(UAVM_SOURCE_DIR) + "/examples/worlds/mbzirc_building.lua";
-    o.mode = depth ? EstimationMode::kRealsenseLidarApriori : EstimationMode::kLidarApriori;
+    o.mode = f.mode;
+    o.time_limit = f.time_limit;
     o.library_dirs = {std::string(UAVM_SOURCE_DIR) + "/missions"};
     SimMission sim(o);
     std::string error;
@@ -47,9 +65,9 @@ void BM_WholeMission(benchmark::State& state) {
   state.counters["tick_p99.9_us"] = pct(0.999);
   state.counters["tick_max_us"] = ticks.back();
   state.counters["success"] = summary.success ? 1 : 0;
-  state.SetLabel(depth ? "realsense+lidar+apriori" : "lidar+apriori");
+  state.SetLabel(f.label);
 }
-BENCHMARK(BM_WholeMission)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_WholeMission)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace uavm::programs
