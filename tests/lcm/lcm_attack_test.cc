@@ -16,6 +16,7 @@
 #include "drivers/lcm/lcm_driver.h"
 #include "runtime/engine_loop.h"
 #include "runtime/engine_runner.h"
+#include "tests/lcm/lcm_test_messages.h"
 #include "runtime/tick_clock.h"
 #include "uavm_lcm/depth_detections_t.hpp"
 #include "uavm_lcm/depth_image_t.hpp"
@@ -27,12 +28,9 @@
 namespace uavm::lcmio {
 namespace {
 
-template <typename Msg>
-std::vector<std::uint8_t> Bytes(const Msg& m) {
-  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
-  m.encode(b.data(), 0, static_cast<int>(b.size()));
-  return b;
-}
+using testing::Bytes;
+using testing::Odom;
+using testing::Scan;
 
 // Overwrites the big-endian int32 at `offset` (a count on the wire).
 void PatchInt32(std::vector<std::uint8_t>* b, std::size_t offset, std::int32_t v) {
@@ -40,34 +38,8 @@ void PatchInt32(std::vector<std::uint8_t>* b, std::size_t offset, std::int32_t v
   for (int k = 0; k < 4; ++k) (*b)[offset + k] = static_cast<std::uint8_t>(u >> (24 - 8 * k));
 }
 
-uavm_lcm::odometry_t Odom(std::int64_t utime, std::int32_t seq) {
-  uavm_lcm::odometry_t o{};
-  o.utime = utime;
-  o.seq = seq;
-  o.pose.position[2] = 1.5;
-  return o;
-}
 
-uavm_lcm::laser_scan_t Scan(std::int64_t utime, std::int32_t seq) {
-  uavm_lcm::laser_scan_t s{};
-  s.utime = utime;
-  s.seq = seq;
-  s.angle_min = -M_PI;
-  s.angle_increment = 2 * M_PI / 360;
-  s.range_min = 0.1;
-  s.range_max = 20;
-  s.ranges.assign(360, 3.0f);
-  s.nranges = 360;
-  return s;
-}
-
-runtime::EngineLoopConfig HoverMission() {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_lcm_attack_hover.lua";
-  std::ofstream(path) << "local M = {}\nfunction M.tick(ctx, cmd) cmd:hover() end\nreturn M\n";
-  runtime::EngineLoopConfig c;
-  c.mission = path;
-  return c;
-}
+runtime::EngineLoopConfig HoverMission() { return testing::HoverMission("lcm_attack_hover.lua"); }
 
 struct Fixture {
   Fixture() : driver(LcmDriverConfig{}, nullptr), loop(HoverMission()), runner(&loop, &driver) {
