@@ -256,6 +256,7 @@ void MissionHost::UpdateContext(const MissionInput& in) {
   SetNumber(L, ctx, "t", in.t);
   SetNumber(L, ctx, "altitude", in.altitude);
   SetNumber(L, ctx, "range_down", in.range_down);
+  SetNumber(L, ctx, "range_up", in.range_up);
   range_down_ = in.range_down;
   lua_pushboolean(L, in.inside);
   RawSetField(L, ctx, "inside");
@@ -448,6 +449,7 @@ int MissionHost::CmdLine(lua_State* L) {
   if (!SampleLineTrajectory(from, goal, heading, p, &self->command_.trajectory))
     return luaL_error(L, "cmd:line: goal, speed, dt and heading must be finite, speed and dt > 0");
   self->command_.kind = MissionCommand::Kind::kTrajectory;
+  self->command_.landing = false;
   return 0;
 }
 
@@ -455,6 +457,7 @@ int MissionHost::CmdHover(lua_State* L) {
   MissionHost* self = Self(L);
   self->command_.kind = MissionCommand::Kind::kHover;
   self->command_.trajectory.Clear();
+  self->command_.landing = false;
   return 0;
 }
 
@@ -483,6 +486,7 @@ int MissionHost::CmdLand(lua_State* L) {
   if (!SampleLineTrajectory(from, goal, HeadingRule::Fixed(yaw), p, &self->command_.trajectory))
     return luaL_error(L, "cmd:land: the pose is not finite");
   self->command_.kind = MissionCommand::Kind::kTrajectory;
+  self->command_.landing = true;
   return 0;
 }
 

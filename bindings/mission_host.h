@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,7 @@ struct MissionInput {
   int best_id = -1;
   double altitude = 0.0;
   double range_down = 0.0;  // [m] the lower rangefinder, unfiltered, NaN: none
+  double range_up = std::numeric_limits<double>::quiet_NaN();  // [m] the upper one, vertical, NaN: none (sky)
   bool inside = false;
   bool landed = false;      // down at kLandHeight above what is below, not moving (ctx.landed)
   const char* lidar_mode = "stability";

@@ -48,6 +48,7 @@
 ---@field dark_gaps integer      @facade gaps waiting for a look in the indoor LiDAR mode
 ---@field apriori uavm.AprioriWindow[] @the a-priori windows the mission knows beforehand
 ---@field range_down number     @[m] the lower rangefinder, unfiltered (NaN without a reading)
+---@field range_up number       @[m] the upper rangefinder as a vertical distance, unfiltered: the ceiling above (NaN without a reading: sky, or beyond its range)
 ---@field scan uavm.Scan|nil     @the latest scan (UAV frame)
 ---@field scan_pose uavm.Pose|nil @where it was taken
 

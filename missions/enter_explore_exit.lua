@@ -57,6 +57,11 @@ M.params = {
   explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
   log_map = true,          -- the exploration's map into the mission log
   explore_verbose = false, -- every plan of the exploration into the mission log
+  -- Inside, the upper rangefinder always sees a ceiling; without one for this long the UAV
+  -- has left the building through an opening the map did not know (the exploration ends,
+  -- the mission flies home from where it is).
+  no_ceiling_time = 1.0,   -- [s]
+  land_time = 30.0,        -- [s] a landing not down in this long fails (saying so)
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -90,6 +95,25 @@ end
 
 -- Windows a flythrough gave up on: { x, y, z, tries, why }.
 local doubtful = {}
+
+-- Every window the estimator offered while the UAV was outside: all in the outer walls
+-- (the search faces the facades), covered ones too. Inside they become walls of the
+-- exploration's map, so that no frontier seen through one draws the UAV out through it.
+local facade_windows = {}
+local function remember_facade_windows(ctx)
+  if ctx.inside then return end
+  for _, w in ipairs(ctx.windows) do
+    local known = false
+    for _, f in ipairs(facade_windows) do
+      if uavm.distance(f, w) < 1.0 then
+        f.x, f.y, f.z, f.yaw, f.width = w.x, w.y, w.z, w.yaw, math.max(f.width, w.width)
+        known = true
+        break
+      end
+    end
+    if not known and #facade_windows < 100 then facade_windows[#facade_windows + 1] = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width } end
+  end
+end
 
 -- The way flown outside, a point every trail_step metres: home is flown back along it
 -- (a straight line home may cross the building).
@@ -299,13 +323,25 @@ states.explore_turn = {
     local c = { x = m.data.centre.x, y = m.data.centre.y, z = ctx.pose.z }
     if not m.data.at_centre then
       cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw })
-      if uavm.distance(ctx.pose, c, "xy") < 0.2 then m.data.at_centre, m.data.last_yaw = true, ctx.pose.yaw end
+      -- The bumper may hold the UAV short of the centre (furniture there): turn where it is.
+      local stuck = m:age(ctx) > 30
+      if uavm.distance(ctx.pose, c, "xy") < 0.2 or stuck then
+        if stuck then cmd:log(string.format("the room's centre not reached in 30 s: turning %.1f m from it",
+                                            uavm.distance(ctx.pose, c, "xy"))) end
+        m.data.at_centre, m.data.last_yaw = true, ctx.pose.yaw
+        m.data.centre = { x = ctx.pose.x, y = ctx.pose.y }
+        m.data.turn_started = ctx.t
+      end
       return
     end
     m.data.turned = m.data.turned + uavm.angle_diff(ctx.pose.yaw, m.data.last_yaw)
     m.data.last_yaw = ctx.pose.yaw
     cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw + 0.6 })  -- keeps turning left
     if m.data.turned >= 2 * math.pi then return leave(cmd, "room explored by a full turn") end
+    if ctx.t - m.data.turn_started > 60 then
+      return leave(cmd, string.format("room explored by turning %.0f deg in 60 s (a full turn did not complete)",
+                                      math.deg(m.data.turned)))
+    end
   end,
 }
 
@@ -319,27 +355,108 @@ states.explore = {
   end,
 }
 
--- The entry window as walls in the exploration's map (its plane and 0.3 m inside), so
--- that no frontier seen through it draws the UAV back out.
-local function window_walls(ctx)
-  local tx, ty = -math.sin(window.yaw), math.cos(window.yaw)
-  local nx, ny = math.cos(window.yaw), math.sin(window.yaw)
-  local side = uavm.window_side(window, ctx.pose)
-  local h = window.width / 2 + 0.3
-  local out = {}
-  for _, off in ipairs({ 0.0, 0.3 }) do
-    local cx, cy = window.x + side * off * nx, window.y + side * off * ny
+-- A window as walls in the exploration's map: its plane, and each of `offsets` [m]
+-- further on the UAV's side, 0.3 m wider than it on either side.
+local function walls_of(w, ctx, offsets, out)
+  local tx, ty = -math.sin(w.yaw), math.cos(w.yaw)
+  local nx, ny = math.cos(w.yaw), math.sin(w.yaw)
+  local side = uavm.window_side(w, ctx.pose)
+  local h = w.width / 2 + 0.3
+  for _, off in ipairs(offsets) do
+    local cx, cy = w.x + side * off * nx, w.y + side * off * ny
     out[#out + 1] = { { x = cx - h * tx, y = cy - h * ty }, { x = cx + h * tx, y = cy + h * ty } }
   end
   return out
 end
 
+-- The entry window (its plane and 0.3 m inside) and every other window seen from outside
+-- (its plane: it lies in an outer wall) as walls of the exploration's map.
+local function window_walls(ctx)
+  local out = walls_of(window, ctx, { 0.0, 0.3 }, {})
+  for _, f in ipairs(facade_windows) do
+    if uavm.distance(f, window) > 0.5 then walls_of(f, ctx, { 0.0 }, out) end
+  end
+  return out
+end
+
+-- True once the upper rangefinder has seen no ceiling for no_ceiling_time while the UAV
+-- explores inside: it has left the building through an opening the map did not know.
+local function left_the_building(m, ctx)
+  local d = m.data
+  if ctx.range_up == ctx.range_up then
+    d.ceiling_seen, d.ceiling_lost = ctx.t, nil
+    d.last_inside = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
+    return false
+  end
+  d.ceiling_seen = d.ceiling_seen or ctx.t
+  d.ceiling_lost = d.ceiling_lost or { x = ctx.pose.x, y = ctx.pose.y }
+  return ctx.t - d.ceiling_seen >= P.no_ceiling_time
+end
+
+-- Out of the building without the flythrough: back in the way it came (the opening then
+-- a wall of the map) and on with `phase_state`, at most twice; else home from here.
+local function out_unplanned(m, ctx, cmd, phase, phase_state)
+  local d = m.data
+  d.reentries = (d.reentries or 0) + 1
+  if d.reentries <= 2 and d.last_inside and d.ceiling_lost then
+    local dx, dy = d.ceiling_lost.x - d.last_inside.x, d.ceiling_lost.y - d.last_inside.y
+    local n = math.sqrt(dx * dx + dy * dy)
+    if n > 0.05 then dx, dy = dx / n, dy / n else dx, dy = math.cos(ctx.pose.yaw), math.sin(ctx.pose.yaw) end
+    -- 1.6 m back from where the ceiling was lost: clear of the new walls by more than the
+    -- exploration's clearance, so that it can plan from there.
+    d.reenter = { to = { x = d.ceiling_lost.x - 1.6 * dx, y = d.ceiling_lost.y - 1.6 * dy, z = d.last_inside.z },
+                  at = d.ceiling_lost, dx = dx, dy = dy, phase = phase, state = phase_state }
+    cmd:log(string.format("left the building through an unknown opening near (%.1f, %.1f) while %s (no ceiling "
+                          .. "for %.1f s): back in the way it came", d.ceiling_lost.x, d.ceiling_lost.y, phase,
+                          P.no_ceiling_time))
+    cmd:hover()
+    return "reenter"
+  end
+  cmd:set_inside(false)
+  cmd:lidar_mode("stability")
+  m.data.partly = true
+  m.data.explored = string.format("left the building through an unknown opening near (%.1f, %.1f) while %s",
+                                  ctx.pose.x, ctx.pose.y, phase)
+  cmd:log(m.data.explored .. " (no ceiling for " .. P.no_ceiling_time .. " s); returning")
+  cmd:hover()
+  return "home"
+end
+
+-- Back inside through the opening just left by (the way it came, which was free), the
+-- opening then walls of the exploration's map (across the way, 1.6 m either side: the
+-- widest window plus margin; at the point the ceiling was lost and 0.3 m back inside).
+states.reenter = {
+  tick = function(m, ctx, cmd)
+    local r = m.data.reenter
+    cmd:line(r.to, { speed = P.v_wall, heading = ctx.pose.yaw })
+    if ctx.range_up == ctx.range_up and uavm.distance(ctx.pose, r.to, "xy") < 0.4 then
+      local ex = explore.explorer()
+      for _, back in ipairs({ 0.0, 0.3 }) do
+        local cx, cy = r.at.x - back * r.dx, r.at.y - back * r.dy
+        ex:block({ x = cx - 1.6 * r.dy, y = cy + 1.6 * r.dx }, { x = cx + 1.6 * r.dy, y = cy - 1.6 * r.dx })
+      end
+      cmd:log(string.format("back inside; the opening near (%.1f, %.1f) is a wall of the map now", r.at.x, r.at.y))
+      m.data.ceiling_seen, m.data.resume_explore = ctx.t, true
+      return r.state
+    end
+    if m:age(ctx) > 20 then
+      m.data.reentries = math.huge
+      return out_unplanned(m, ctx, cmd, r.phase .. ", and not back inside in 20 s")
+    end
+  end,
+}
+
 states.explore_frontier = {
   enter = function(m, ctx, cmd)
+    if m.data.resume_explore then  -- back from an unplanned excursion: the same map goes on
+      m.data.resume_explore = nil
+      return
+    end
     explore.init(ctx, { v_des = P.v_wall, clearance = P.explore_clearance, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
                         log_map = P.log_map, verbose = P.explore_verbose }, { block = window_walls(ctx) })
   end,
   tick = function(m, ctx, cmd)
+    if left_the_building(m, ctx) then return out_unplanned(m, ctx, cmd, "exploring", "explore_frontier") end
     explore.tick(ctx, cmd)
     if explore.done() then
       m.data.explored = explore.result().why
@@ -356,6 +473,9 @@ states.back_to_window = {
     m.data.leg, m.data.planned = nil, nil
   end,
   tick = function(m, ctx, cmd)
+    if left_the_building(m, ctx) then
+      return out_unplanned(m, ctx, cmd, "flying back to the window", "back_to_window")
+    end
     local target = m.data.target
     local how = "room explored (" .. m.data.explored .. ")"
     if uavm.distance(ctx.pose, target, "xy") < 0.6 then return leave(cmd, how) end
@@ -370,6 +490,19 @@ states.back_to_window = {
   end,
 }
 
+-- Another way out when the entry window is blocked from inside: the nearest SAFE
+-- estimate that is not the entry window and not given up (nil when there is none).
+local function other_exit(ctx)
+  local best, best_d = nil, math.huge
+  for _, w in ipairs(ctx.windows) do
+    if w.safe and uavm.distance(w, window) > 1.0 and not given_up(w) then
+      local d = uavm.distance(ctx.pose, w)
+      if d < best_d then best, best_d = w, d end
+    end
+  end
+  return best
+end
+
 states.exit = {
   tick = function(m, ctx, cmd)
     return through(ctx, cmd, "home", function(why)
@@ -379,14 +512,27 @@ states.exit = {
         flythrough.request("fly_through", window)
         return
       end
-      cmd:finish(false, "exit: could not leave through the window the UAV came in by: " .. why)
+      for _ = 1, P.tries_per_window do doubt(window, why) end
+      local w = other_exit(ctx)
+      if w then
+        cmd:log(string.format("leaving: %s; the window the UAV came in by is given up, out through window %d at "
+                              .. "(%.2f, %.2f, %.2f) instead", why, w.id, w.x, w.y, w.z))
+        window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+        m.data.exit_tries = 0
+        if explore.explorer() then return "back_to_window" end
+        flythrough.request("fly_through", w.id)
+        return
+      end
+      cmd:finish(false, "exit: could not leave through the window the UAV came in by (" .. why
+                        .. ") and no other SAFE window is known")
     end, "outside; returning")
   end,
 }
 
 -- "explored", with the frontier exploration's reason when it flew one.
 local function explored_how(m)
-  return m.data.explored and "explored (" .. m.data.explored .. ")" or "explored"
+  if not m.data.explored then return "explored" end
+  return (m.data.partly and "explored partly (" or "explored (") .. m.data.explored .. ")"
 end
 
 states.home = {
@@ -411,12 +557,17 @@ states.home = {
       cmd:land()
       if ctx.range_down < 0.45 or (ctx.range_down ~= ctx.range_down and ctx.altitude < 0.45) then
         cmd:finish(m.data.failure == nil, m.data.failure or "entered, " .. explored_how(m) .. ", left, returned and landed")
+      elseif ctx.t - m.data.landing > P.land_time then
+        local why = string.format("home: not down %.0f s after the landing began (%.2f m above the ground below)",
+                                  P.land_time, ctx.range_down)
+        cmd:hover()
+        cmd:finish(false, m.data.failure and (m.data.failure .. "; " .. why) or why)
       end
       return
     end
     cmd:line(start, { speed = P.v_home, heading = start.yaw })
     if uavm.distance(ctx.pose, start) < 0.3 then
-      if P.land_at_home then m.data.landing = true; return end
+      if P.land_at_home then m.data.landing = ctx.t; return end
       cmd:finish(m.data.failure == nil, m.data.failure or "entered, " .. explored_how(m) .. ", left and returned")
     end
   end,
@@ -425,6 +576,7 @@ states.home = {
 function M.init(ctx, given)
   P = params.merge(M.params, given, "enter_explore_exit")
   start = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z, yaw = ctx.pose.yaw }
+  doubtful, trail, facade_windows = {}, {}, {}
   flythrough.init(ctx, { autostart = false, finish = false })
   machine = fsm.new(states, "search")
   -- Facade following outside: the wall on the right, facing it (-90 deg to the motion).
@@ -444,6 +596,7 @@ end
 
 function M.tick(ctx, cmd)
   mark_trail(ctx, machine.state)
+  if machine.state == "search" or machine.state == "enter" then remember_facade_windows(ctx) end
   if ctx.t > P.max_time then
     cmd:hover()
     cmd:finish(false, string.format("out of time (%.0f s) in phase %s", P.max_time, M.state()))

@@ -209,6 +209,11 @@ SimSummary SimMission::Summary() const {
   r.finished = run.finished;
   r.success = run.finished && run.success && r.collisions == 0;
   r.message = run.finished ? run.message : stopped_by_.empty() ? "time limit reached" : stopped_by_;
+  // A mission the engine abandoned (it kept hovering) did not run out of time: say why.
+  if (!run.finished && stopped_by_.empty() && loop_->host().abandoned()) {
+    const std::string& e = loop_->host().last_error();
+    r.message = "time limit reached, the mission abandoned: " + e.substr(0, e.find('\n'));
+  }
   r.mission_errors = loop_->host().errors();
   r.last_error = loop_->host().last_error();
   r.commands_refused = loop_->stats().commands_refused;

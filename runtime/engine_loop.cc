@@ -26,19 +26,19 @@ constexpr std::uint64_t kSensitivityScanAge = 40;
 
 double EngineLoop::OnRangefinders(double lower, double upper, double roll, double pitch) {
   const double out = pipeline_.OnRangefinders(lower, upper, roll, pitch);
+  const double tilt = std::cos(roll) * std::cos(pitch);
+  const double up = upper * tilt;
+  const AltitudeFilterParams& ap = pipeline_.altitude_filter().params();
+  const bool up_valid = std::isfinite(up) && up >= ap.range_min && upper <= ap.range_max &&
+                        std::abs(roll) <= ap.max_tilt && std::abs(pitch) <= ap.max_tilt;
+  range_up_ = up_valid ? up : std::nan("");
   if (!have_uav_) return out;
   // World heights from the UAV's height now: they stay right as the UAV moves on.
   const double z = last_uav_.pose.position.z();
   const double below = pipeline_.altitude_filter().lower_reading();
   around_.ground_z = std::isfinite(out) ? z - out : std::nan("");
   around_.below_z = std::isfinite(below) ? z - below : std::nan("");
-  const double tilt = std::cos(roll) * std::cos(pitch);
-  const double up = upper * tilt;
-  const AltitudeFilterParams& ap = pipeline_.altitude_filter().params();
-  around_.ceiling_z = std::isfinite(up) && up >= ap.range_min && upper <= ap.range_max && std::abs(roll) <= ap.max_tilt &&
-                              std::abs(pitch) <= ap.max_tilt
-                          ? z + up
-                          : std::nan("");
+  around_.ceiling_z = up_valid ? z + up : std::nan("");
   return out;
 }
 
@@ -51,6 +51,7 @@ lua::MissionInput EngineLoop::Input(const TickInput& uav) const {
   in.best_id = pipeline_.estimator().best_id();
   in.altitude = uav.altitude;
   in.range_down = uav.range_down;
+  in.range_up = range_up_;
   in.inside = inside_;
   in.landed = Landed(uav);
   in.lidar_mode = uav.lidar_mode;
@@ -246,6 +247,7 @@ void EngineLoop::FailFast(double t) {
 void EngineLoop::Check(const Eigen::Vector3d& uav_position, double t) {
   CommandSurroundings around = around_;
   if (!inside_) around.ceiling_z = std::nan("");  // outside, the upper rangefinder sees sky and eaves
+  if (command_.landing && std::isfinite(around.below_z)) around.ground_z = around.below_z;
   const std::string why = CheckTrajectory(command_.trajectory, uav_position, config_.limits, around);
   if (!why.empty()) {
     ++stats_.commands_refused;

@@ -22,6 +22,7 @@
 // failure, its message saying why (fail-fast instead of hovering until the time limit).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -136,6 +137,7 @@ class EngineLoop {
   Bumper sensitivity_bumper_;            // the latest scan that sees black
   std::uint64_t sensitivity_scan_ = 0;   // its number (scans_), 0 before the first
   CommandSurroundings around_;           // ground and ceiling as the rangefinders last saw them
+  double range_up_ = std::numeric_limits<double>::quiet_NaN();  // ctx.range_up
   bool have_uav_ = false;                // a pose is known (Start or a tick)
   MissionCommand command_;
   EngineLoopStats stats_;

@@ -204,7 +204,7 @@ echo "real scans at $d"
   # held the UAV where it was.
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
-    CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^time limit reached$" -DMIN_SIM_TIME_S=10 -DMIN_MISSION_ERRORS=100
+    CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^time limit reached, the mission abandoned: mission abandoned after 250 failed ticks" -DMIN_SIM_TIME_S=10 -DMIN_MISSION_ERRORS=100
            -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_DRIFT_M=1.0 -DEXPECT_PASSAGES=0)
   uavm_mission_test(endless_loop_stopped
     ARGS ${MISSIONS}/endless_loop.lua --world ${WORLDS}/desert_hut.lua --time-limit 4 --quiet

@@ -15,6 +15,10 @@ namespace uavm {
 struct MissionCommand {
   enum class Kind { kNone, kHover, kTrajectory } kind = Kind::kNone;
   TrajectoryReference trajectory;
+  // The trajectory is a landing (cmd:land): it descends to what the lower rangefinder sees,
+  // so the command check takes the ground from that reading, not from the altitude filter
+  // (whose held offset over sills and obstacles is right for flying, wrong for touching down).
+  bool landing = false;
   std::optional<bool> lidar_indoor;  // switch the LiDAR to sensitivity (true) or stability
   std::optional<bool> inside;        // tell the altitude filter: flown in / out
   int used_window = -1;              // estimate id the mission flies through (for evaluation)
@@ -25,6 +29,7 @@ struct MissionCommand {
   void Reset() {
     kind = Kind::kNone;
     trajectory.Clear();
+    landing = false;
     lidar_indoor.reset();
     inside.reset();
     used_window = -1;

@@ -105,7 +105,11 @@ double AltitudeFilter::Update(double r_lower, double r_upper, double roll, doubl
   }
   // else: no usable reading this sample; hold the last output.
 
-  if (up_ok) {
+  // Eq. 4.30 differences consecutive readings of the flat ceiling: only a stable reading
+  // may be the one the next is differenced against. A reading the median filter refused
+  // (a lintel, a beam, a lamp: one sample at 0.47 m under a 1.9 m ceiling) kept as the
+  // previous one turned the next ceiling reading into a 1.4 m fall of the altitude.
+  if (upper_stable) {
     r_up_prev_ = r_up;
     have_up_prev_ = true;
   } else {

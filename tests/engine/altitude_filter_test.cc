@@ -113,5 +113,24 @@ TEST(AltitudeFilter, MissingReadingsHoldTheLastOutput) {
   EXPECT_GE(f.stats().lower_missing, 7u);
 }
 
+
+// Inside, a single reading of something under the ceiling (a lintel as the UAV passes an
+// opening, a beam, a lamp) is refused by the upper median filter; the next ceiling reading
+// must be differenced against the last ceiling reading, not against it. (It was: one
+// lintel sample at 0.47 m under a 1.9 m ceiling dropped the altitude by 1.43 m, and the
+// UAV that had left through an unknown window thought itself on the ground.)
+TEST(AltitudeFilter, AnUpperReadingTheMedianRefusedIsNotDifferencedAgainst) {
+  for (int lintel_samples : {1, 2, 3}) {
+    AltitudeFilter f;
+    f.SetInside(true);
+    double out = 0.0;
+    for (int i = 0; i < 100; ++i) out = f.Update(1.4, 1.9, 0.0, 0.0);
+    ASSERT_NEAR(out, 1.4, 1e-9);
+    for (int i = 0; i < lintel_samples; ++i) f.Update(1.4, 0.47, 0.0, 0.0);
+    for (int i = 0; i < 20; ++i) out = f.Update(1.4, 1.9, 0.0, 0.0);
+    EXPECT_NEAR(out, 1.4, 1e-9) << lintel_samples << " lintel sample(s)";
+  }
+}
+
 }  // namespace
 }  // namespace uavm

@@ -144,5 +144,37 @@ TEST(CommandAttack, TheBumperRemembersWhatTheSensitivityModeSaw) {
   EXPECT_EQ(fly(true), 1);
 }
 
+
+// A landing descends to what the lower rangefinder sees. When the altitude filter holds an
+// offset (here: the ground dropped 0.4 m below the UAV, an edge absorbed as over a sill,
+// or a vertical localisation error of the same size), the filter's ground is 0.4 m above
+// the rangefinder's: cmd:land's goal, 0.35 m over the rangefinder's ground, must not be
+// refused as "below the ground" (the UAV hovered at home until the time limit), while a
+// cmd:line to the same point still is.
+TEST(CommandAttack, ALandingIsCheckedAgainstTheGroundTheRangefinderSees) {
+  auto first_tick = [](const char* command, std::string* refusal) {
+    MissionFile m(std::string("return { tick = function(ctx, cmd) ") + command + " end }");
+    runtime::EngineLoopConfig c;
+    c.mission = m.path;
+    runtime::EngineLoop loop(c);
+    std::string error;
+    EXPECT_TRUE(loop.Start(At(0, 0, 2, 0), &error)) << error;
+    for (int k = 0; k < 20; ++k) loop.OnRangefinders(2.0, NAN, 0, 0);
+    double out = 0;
+    for (int k = 0; k < 5; ++k) out = loop.OnRangefinders(2.4, NAN, 0, 0);
+    EXPECT_LT(out, 2.2) << "the filter was to hold the ground it had (the premise of this test)";
+    runtime::TickInput in = At(0, 0, 2, 0.02);
+    in.range_down = 2.4;
+    const MissionCommand::Kind kind = loop.Tick(in).kind;
+    *refusal = loop.stats().last_refusal;
+    return kind;
+  };
+  std::string why;
+  EXPECT_EQ(first_tick("cmd:land()", &why), MissionCommand::Kind::kTrajectory) << why;
+  // The same descent as a line (to 0.35 m over the rangefinder's ground, z = -0.05) is refused.
+  EXPECT_EQ(first_tick("cmd:line({ x = 0, y = 0, z = -0.05 }, { speed = 0.3 })", &why), MissionCommand::Kind::kHover);
+  EXPECT_NE(why.find("below the ground"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace uavm

@@ -103,9 +103,11 @@ awk -v a="$px" -v b="$py" -v c="$rx" -v d="$ry" 'BEGIN { e = sqrt((a-c)^2 + (b-d
   || fail "the played log gave other estimates ($px $py vs $rx $ry)"
 
 # The simulator sped up 10 times on its own (engine in process), recorded by lcm-logger
-# with a 4 MB receive buffer and ahead of the others for the CPU: nothing lost on the way.
-# (At 20 times with the test suite running beside it on this 2-vCPU machine, 1 run in 4
-# lost 6 of 2300 in the receiving path, none of them refused to the sender: docs/lcm.md.)
+# with a 4 MB receive buffer and ahead of the others for the CPU. UDP multicast may still
+# lose a datagram in the receiving path when the machine is loaded (at 20 times with the
+# test suite beside it on a 2-vCPU machine, 1 run in 4 lost 6 of 2300; at 10 times under
+# a load average of 10, 1 of 2307: docs/lcm.md): what must hold is that losses are rare
+# (at most 1 %) and that the engine reading the log sees every gap as `dropped`.
 nice -n -10 lcm-logger --lcm-url="$url&recv_buf_size=4194304" -f "$dir/fast.lcmlog" > "$dir/logger2.out" 2>&1 &
 logger2=$!
 pids+=($logger2)
@@ -119,6 +121,15 @@ published=$(tail -1 "$dir/fast.out" | sed -n 's/.*"messages_published": \([0-9]*
 fast=$(tail -1 "$dir/fast_replay.out")
 received=$(echo "$fast" | sed -n 's/.*"messages": \([0-9]*\).*/\1/p')
 echo "speed 10: $published sensor messages published, $received in the log"
-[ "$published" = "$received" ] || fail "messages lost at --speed 10 ($published published, $received logged): $(echo "$fast" | grep -o '"faults": {[^}]*}'); logger: $(tail -2 "$dir/logger2.out")"
-echo "$fast" | grep -q '"dropped": 0' || fail "the fast log has gaps"
+lost=$((published - received))
+dropped=$(echo "$fast" | sed -n 's/.*"dropped": \([0-9]*\).*/\1/p')
+faults="$(echo "$fast" | grep -o '"faults": {[^}]*}'); logger: $(tail -2 "$dir/logger2.out")"
+[ "$lost" -ge 0 ] && [ $((lost * 100)) -le "$published" ] ||
+  fail "messages lost at --speed 10 ($published published, $received logged, more than 1 %): $faults"
+if [ "$lost" -gt 0 ]; then
+  [ "${dropped:-0}" -ge 1 ] || fail "$lost messages lost at --speed 10 and the engine saw no gap: $faults"
+  echo "speed 10: $lost lost in the receiving path, $dropped counted dropped by the engine"
+else
+  [ "${dropped:-0}" = 0 ] || fail "nothing lost but the engine counted $dropped dropped: $faults"
+fi
 echo "lcm multiprocess ok (replay difference $diff m over $compared estimates)"
