@@ -61,6 +61,7 @@ M.params = {
   -- has left the building through an opening the map did not know (the exploration ends,
   -- the mission flies home from where it is).
   no_ceiling_time = 1.0,   -- [s]
+  max_reentries = 8,       -- flights back in through such openings before flying home from outside
   land_time = 30.0,        -- [s] a landing not down in this long fails (saying so)
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
@@ -394,11 +395,12 @@ local function left_the_building(m, ctx)
 end
 
 -- Out of the building without the flythrough: back in the way it came (the opening then
--- a wall of the map) and on with `phase_state`, at most twice; else home from here.
+-- a wall of the map) and on with `phase_state`, at most max_reentries times (a building
+-- has few openings, and each is walled off once flown out of); else home from here.
 local function out_unplanned(m, ctx, cmd, phase, phase_state)
   local d = m.data
   d.reentries = (d.reentries or 0) + 1
-  if d.reentries <= 2 and d.last_inside and d.ceiling_lost then
+  if d.reentries <= P.max_reentries and d.last_inside and d.ceiling_lost then
     local dx, dy = d.ceiling_lost.x - d.last_inside.x, d.ceiling_lost.y - d.last_inside.y
     local n = math.sqrt(dx * dx + dy * dy)
     if n > 0.05 then dx, dy = dx / n, dy / n else dx, dy = math.cos(ctx.pose.yaw), math.sin(ctx.pose.yaw) end

@@ -680,3 +680,35 @@ if(UAVM_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION "lidar detector flight ok")
   endif()
 endif()
+
+# campaign-fix (issue 12): failures of the generated-building campaign, each flown on the
+# generated building it was seen on (`uavm worldgen` writes it first: the generator is
+# deterministic per class and seed).
+if(UAVM_BUILD_TESTS)
+  set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
+  file(MAKE_DIRECTORY ${GEN_DIR})
+  foreach(world l_shape:10 simple:24)
+    string(REPLACE ":" ";" cs ${world})
+    list(GET cs 0 class)
+    list(GET cs 1 seed)
+    add_test(NAME worldgen_${class}_${seed}
+             COMMAND $<TARGET_FILE:uavm> worldgen --class ${class} --seed ${seed}
+                     --out ${GEN_DIR}/${class}-${seed}.lua)
+    set_tests_properties(worldgen_${class}_${seed} PROPERTIES FIXTURES_SETUP gen_${class}_${seed})
+  endforeach()
+  # l_shape 10: exploring, the UAV flew out through an open window the search had not seen
+  # (and the altitude filter took a lintel reading for a 1.4 m fall); it notices the lost
+  # ceiling, flies back in the way it came, walls the opening off and leaves by its own.
+  uavm_mission_test(generated_l_shape_10_back_in_through_an_unknown_opening
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/l_shape-10.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true)
+  set_tests_properties(mission_generated_l_shape_10_back_in_through_an_unknown_opening PROPERTIES
+                       FIXTURES_REQUIRED gen_l_shape_10)
+  # simple 24: the localisation's height is 0.2 m below the truth at home; the landing was
+  # refused as "below the ground" for 470 s. It lands on what the lower rangefinder sees.
+  uavm_mission_test(generated_simple_24_lands_with_a_height_error
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/simple-24.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true "-DEXPECT_MESSAGE=returned and landed$" -DEXPECT_PASSAGES=in,out)
+  set_tests_properties(mission_generated_simple_24_lands_with_a_height_error PROPERTIES
+                       FIXTURES_REQUIRED gen_simple_24)
+endif()
