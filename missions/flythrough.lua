@@ -26,6 +26,8 @@ M.params = {
   timeout = 25.0,      -- [s] flythrough in progress
   max_attempts = 2,    -- passages tried (escaping back in between) before the window is given up
   max_hover = 20.0,    -- [s] waiting in front for a fresh estimate before giving up
+  approach_stuck = 10.0, -- [s] approaching without getting 0.3 m nearer the point in front: nearer, or given up
+  d_front_min = 1.0,   -- [m] the nearest hover point tried when the one at d_front cannot be reached
   autostart = true,    -- fly through the best window as soon as there is one
   finish = true,       -- finish the mission after one passage (standalone use)
   search_time = 120.0, -- [s] give up when no window was found by then (standalone)
@@ -127,17 +129,36 @@ states.idle = {
 local function to_front(m, ctx, cmd, speed, state)
   local w = find(ctx, m.data.target)
   if not w then cmd:log(state .. ": estimate lost"); return nil end
-  local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+  local x, y, z, h = uavm.approach_goal(w, ctx.pose, m.data.d_front or P.d_front)
   cmd:line({ x = x, y = y, z = z }, { speed = speed, face = w })
   return w, reached(ctx, x, y, z, h)
 end
 
--- Flying to the point in front of the window.
+-- Flying to the point in front of the window. When the UAV stops getting nearer (the
+-- bumper holding it short of a column or furniture near that point, inside) the point
+-- comes 0.5 m nearer the window, down to d_front_min; then the window is given up.
 states.approaching = {
+  enter = function(m, ctx, cmd)
+    m.data.nearest, m.data.nearer_at, m.data.d_front = math.huge, ctx.t, P.d_front
+  end,
   tick = function(m, ctx, cmd)
     local w, there = to_front(m, ctx, cmd, P.v_appr, "approaching")
     if not w then return give_up(m, cmd, "estimate lost while approaching") end
     if there then return "hover" end
+    local x, y, z = uavm.approach_goal(w, ctx.pose, m.data.d_front)
+    local d = uavm.distance(ctx.pose, { x = x, y = y, z = z })
+    if d < m.data.nearest - 0.3 then m.data.nearest, m.data.nearer_at = d, ctx.t end
+    if ctx.t - m.data.nearer_at > P.approach_stuck then
+      if m.data.d_front - 0.5 >= P.d_front_min - 1e-9 then
+        m.data.d_front = m.data.d_front - 0.5
+        m.data.nearest, m.data.nearer_at = math.huge, ctx.t
+        cmd:log(string.format("approaching: held %.1f m short of the point in front; trying %.1f m in front",
+                              d, m.data.d_front))
+        return
+      end
+      return give_up(m, cmd, string.format("approach blocked: held %.1f m short of the point %.1f m in front of "
+                                           .. "the window for %.0f s", d, m.data.d_front, P.approach_stuck))
+    end
   end,
 }
 
@@ -157,7 +178,7 @@ states.fly_through = {
     local w = find(ctx, m.data.target)
     if not w then return give_up(m, cmd, "estimate lost before the passage") end
     if m:age(ctx) > P.max_hover then return give_up(m, cmd, "no fresh detection of the window in front of it") end
-    local x, y, z = uavm.approach_goal(w, ctx.pose, P.d_front)
+    local x, y, z = uavm.approach_goal(w, ctx.pose, m.data.d_front or P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
     -- A remembered window (no id) has no detections to wait for.
     -- The line through the window must be free before the passage starts.
@@ -239,7 +260,7 @@ states.escaping = {
   tick = function(m, ctx, cmd)
     local w = find(ctx, m.data.target) or m.data.window
     track_inside(m, ctx, cmd)
-    local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
+    local x, y, z, h = uavm.approach_goal(w, ctx.pose, m.data.d_front or P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_appr, face = w })
     if reached(ctx, x, y, z, h) then
       if (m.data.attempts or 0) >= P.max_attempts then
