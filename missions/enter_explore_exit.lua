@@ -118,13 +118,22 @@ end
 
 -- The way flown outside, a point every trail_step metres: home is flown back along it
 -- (a straight line home may cross the building).
+-- Loops are erased as they close (back within half a step of an earlier point, in plan
+-- view: a round of the building at another altitude): home is then the way out without
+-- the rounds, not every round of the search flown backwards.
 local trail = {}
 local function mark_trail(ctx, state)
   if ctx.inside or (state ~= "search" and state ~= "enter") then return end
   local last = trail[#trail]
-  if not last or uavm.distance(last, ctx.pose) >= P.trail_step then
-    trail[#trail + 1] = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
+  if last and uavm.distance(last, ctx.pose) < P.trail_step then return end
+  for k = 1, #trail - 3 do
+    if uavm.distance(trail[k], ctx.pose, "xy") < 0.5 * P.trail_step then
+      for i = #trail, k + 1, -1 do trail[i] = nil end
+      trail[k] = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
+      return
+    end
   end
+  trail[#trail + 1] = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
 end
 
 local function doubt(w, why)
@@ -143,6 +152,27 @@ local function given_up(w)
     if d.tries >= P.tries_per_window and uavm.distance(d, w) < 1.0 then return true end
   end
   return false
+end
+
+-- Windows given up because their estimate was lost (a transient: the detector lost it at
+-- a corner, in a gust) get one more try, once per mission, in one more round at the
+-- altitude of the first of them. False when there is none.
+local function retry_transient(m)
+  local first
+  for _, d in ipairs(doubtful) do
+    if d.tries >= P.tries_per_window and d.why:find("estimate lost") then
+      d.tries = P.tries_per_window - 1
+      first = first or d
+    end
+  end
+  if not first then return false end
+  m.data.retried = true
+  local best, best_dz = m.data.level, math.huge
+  for i, a in ipairs(m.data.altitudes) do
+    if math.abs(a - first.z) < best_dz then best, best_dz = i, math.abs(a - first.z) end
+  end
+  m.data.level, m.data.rounds = best, 0
+  return true
 end
 
 -- The window to fly through now: the estimator's best if it is safe and not given up;
@@ -229,10 +259,13 @@ states.search = {
     if m.data.round_started and m.data.facade:round_done(ctx) then
       m.data.rounds = m.data.rounds + 1
       if m.data.rounds >= P.search_rounds then
-        if m.data.level < #m.data.altitudes then
+        if m.data.level < #m.data.altitudes and not m.data.retried then
           m.data.level, m.data.rounds = m.data.level + 1, 0
           cmd:log(string.format("no open window at %.2f m after going round the building; searching at %.2f m",
                                 m.data.altitudes[m.data.level - 1], m.data.altitudes[m.data.level]))
+        elseif not m.data.retried and ctx.t < P.max_time - 150 and retry_transient(m) then
+          cmd:log(string.format("no open window after going round the building at every altitude; one more round "
+                                .. "at %.2f m for the window(s) whose estimate was lost", m.data.altitudes[m.data.level]))
         else
           local levels = {}
           for _, a in ipairs(m.data.altitudes) do levels[#levels + 1] = string.format("%.2f", a) end
