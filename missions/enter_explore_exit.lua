@@ -107,12 +107,14 @@ local function remember_facade_windows(ctx)
     local known = false
     for _, f in ipairs(facade_windows) do
       if uavm.distance(f, w) < 1.0 then
-        f.x, f.y, f.z, f.yaw, f.width = w.x, w.y, w.z, w.yaw, math.max(f.width, w.width)
+        f.x, f.y, f.z, f.yaw, f.width, f.height = w.x, w.y, w.z, w.yaw, math.max(f.width, w.width), w.height
         known = true
         break
       end
     end
-    if not known and #facade_windows < 100 then facade_windows[#facade_windows + 1] = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width } end
+    if not known and #facade_windows < 100 then
+      facade_windows[#facade_windows + 1] = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+    end
   end
 end
 
