@@ -123,19 +123,25 @@ end
 -- Loops are erased as they close (back within half a step of an earlier point, in plan
 -- view: a round of the building at another altitude): home is then the way out without
 -- the rounds, not every round of the search flown backwards.
-local trail = {}
-local function mark_trail(ctx, state)
-  if ctx.inside or (state ~= "search" and state ~= "enter") then return end
-  local last = trail[#trail]
-  if last and uavm.distance(last, ctx.pose) < P.trail_step then return end
-  for k = 1, #trail - 3 do
-    if uavm.distance(trail[k], ctx.pose, "xy") < 0.5 * P.trail_step then
-      for i = #trail, k + 1, -1 do trail[i] = nil end
-      trail[k] = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
+-- The same inside (a point every metre from where the exploration began): the way back
+-- to the window when the map has none.
+local trail, inside_trail = {}, {}
+local function extend_trail(t, pose, step)
+  local last = t[#t]
+  if last and uavm.distance(last, pose) < step then return end
+  for k = 1, #t - 3 do
+    if uavm.distance(t[k], pose, "xy") < 0.5 * step then
+      for i = #t, k + 1, -1 do t[i] = nil end
+      t[k] = { x = pose.x, y = pose.y, z = pose.z }
       return
     end
   end
-  trail[#trail + 1] = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }
+  t[#t + 1] = { x = pose.x, y = pose.y, z = pose.z }
+end
+local exploring = { explore = true, explore_turn = true, explore_frontier = true, back_to_window = true }
+local function mark_trail(ctx, state)
+  if not ctx.inside and (state == "search" or state == "enter") then extend_trail(trail, ctx.pose, P.trail_step) end
+  if ctx.inside and exploring[state] then extend_trail(inside_trail, ctx.pose, 1.0) end
 end
 
 local function doubt(w, why)
@@ -502,6 +508,35 @@ states.explore_frontier = {
   end,
 }
 
+-- No way back through the map (the target in front of the window not reachable with the
+-- exploration's clearance): back along the way flown inside, loops erased, to where the
+-- exploration began, then out; straight out when there is no such way either.
+local function retrace_or_leave(m, cmd, how)
+  if #inside_trail < 2 then return leave(cmd, how .. ", flying straight") end
+  m.data.retrace_how = how .. ", back along the way flown inside"
+  return "retrace"
+end
+
+states.retrace = {
+  enter = function(m, ctx, cmd)
+    local nearest, best = #inside_trail, math.huge
+    for i, p in ipairs(inside_trail) do
+      local d = uavm.distance(p, ctx.pose, "xy")
+      if d < best then nearest, best = i, d end
+    end
+    m.data.back_i = nearest
+  end,
+  tick = function(m, ctx, cmd)
+    if left_the_building(m, ctx) then return out_unplanned(m, ctx, cmd, "flying back to the window", "back_to_window") end
+    if m.data.back_i < 1 or m:age(ctx) > 120 then return leave(cmd, m.data.retrace_how) end
+    local p = inside_trail[m.data.back_i]
+    local dx, dy = p.x - ctx.pose.x, p.y - ctx.pose.y
+    cmd:line({ x = p.x, y = p.y, z = window.z },
+             { speed = P.v_wall, heading = (dx * dx + dy * dy > 0.01) and math.atan(dy, dx) or ctx.pose.yaw })
+    if uavm.distance(ctx.pose, p, "xy") < 0.4 then m.data.back_i = m.data.back_i - 1 end
+  end,
+}
+
 -- Back through the map to d_back in front of the window, then out through it.
 states.back_to_window = {
   enter = function(m, ctx, cmd)
@@ -520,7 +555,7 @@ states.back_to_window = {
     if not m.data.planned or ctx.t - m.data.planned > 1.0 or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 then
       local leg, why = explore.way_to(ctx, target, 0.5)
       m.data.planned = ctx.t
-      if not leg then return leave(cmd, how .. "; no way back through the map (" .. why .. "), flying straight") end
+      if not leg then return retrace_or_leave(m, cmd, how .. "; no way back through the map (" .. why .. ")") end
       m.data.leg = leg
     end
     cmd:line({ x = m.data.leg.x, y = m.data.leg.y, z = target.z }, { speed = P.v_wall, heading = m.data.leg.yaw })
@@ -613,7 +648,7 @@ states.home = {
 function M.init(ctx, given)
   P = params.merge(M.params, given, "enter_explore_exit")
   start = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z, yaw = ctx.pose.yaw }
-  doubtful, trail, facade_windows = {}, {}, {}
+  doubtful, trail, inside_trail, facade_windows = {}, {}, {}, {}
   flythrough.init(ctx, { autostart = false, finish = false })
   machine = fsm.new(states, "search")
   -- Facade following outside: the wall on the right, facing it (-90 deg to the motion).
