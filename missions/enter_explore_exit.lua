@@ -55,6 +55,8 @@ M.params = {
   explore_budget_m = 300.0, -- [m] of flight inside
   d_back = 2.0,            -- [m] in front of the window, the end of the way back to it
   explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
+  explore_height = 1.4,    -- [m] above the floor at least, exploring (tables, beds, sideboards are below it)
+  ceiling_margin = 0.6,    -- [m] below the ceiling at least, exploring
   log_map = true,          -- the exploration's map into the mission log
   explore_verbose = false, -- every plan of the exploration into the mission log
   -- Inside, the upper rangefinder always sees a ceiling; without one for this long the UAV
@@ -489,14 +491,29 @@ states.reenter = {
   end,
 }
 
+-- The altitude to explore at: at least explore_height above the floor (furniture below
+-- the LiDAR's plane is invisible to it: a window 0.85 m above the floor had the UAV fly
+-- into a 0.72 m table), at most ceiling_margin below the ceiling, never below the window's.
+local function explore_altitude(ctx)
+  local z = ctx.pose.z
+  if ctx.altitude == ctx.altitude and ctx.altitude < P.explore_height then z = z + P.explore_height - ctx.altitude end
+  if ctx.range_up == ctx.range_up then z = math.min(z, ctx.pose.z + ctx.range_up - P.ceiling_margin) end
+  return math.max(z, ctx.pose.z)
+end
+
 states.explore_frontier = {
   enter = function(m, ctx, cmd)
     if m.data.resume_explore then  -- back from an unplanned excursion: the same map goes on
       m.data.resume_explore = nil
       return
     end
+    m.data.explore_z = explore_altitude(ctx)
+    if m.data.explore_z > ctx.pose.z + 0.05 then
+      cmd:log(string.format("exploring at %.2f m, %.2f m above the floor (the window is %.2f m above it)",
+                            m.data.explore_z, ctx.altitude + m.data.explore_z - ctx.pose.z, ctx.altitude))
+    end
     explore.init(ctx, { v_des = P.v_wall, clearance = P.explore_clearance, max_time = P.explore_time, budget_m = P.explore_budget_m, finish = false,
-                        log_map = P.log_map, verbose = P.explore_verbose }, { block = window_walls(ctx) })
+                        log_map = P.log_map, verbose = P.explore_verbose, z = m.data.explore_z }, { block = window_walls(ctx) })
   end,
   tick = function(m, ctx, cmd)
     if left_the_building(m, ctx) then return out_unplanned(m, ctx, cmd, "exploring", "explore_frontier") end
@@ -531,7 +548,7 @@ states.retrace = {
     if m.data.back_i < 1 or m:age(ctx) > 120 then return leave(cmd, m.data.retrace_how) end
     local p = inside_trail[m.data.back_i]
     local dx, dy = p.x - ctx.pose.x, p.y - ctx.pose.y
-    cmd:line({ x = p.x, y = p.y, z = window.z },
+    cmd:line({ x = p.x, y = p.y, z = m.data.explore_z or ctx.pose.z },
              { speed = P.v_wall, heading = (dx * dx + dy * dy > 0.01) and math.atan(dy, dx) or ctx.pose.yaw })
     if uavm.distance(ctx.pose, p, "xy") < 0.4 then m.data.back_i = m.data.back_i - 1 end
   end,
@@ -541,7 +558,7 @@ states.retrace = {
 states.back_to_window = {
   enter = function(m, ctx, cmd)
     local x, y = uavm.approach_goal(window, ctx.pose, P.d_back)
-    m.data.target = { x = x, y = y, z = window.z }
+    m.data.target = { x = x, y = y, z = m.data.explore_z or window.z }
     m.data.leg, m.data.planned = nil, nil
   end,
   tick = function(m, ctx, cmd)

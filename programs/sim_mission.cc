@@ -220,6 +220,7 @@ SimSummary SimMission::Summary() const {
   r.trajectories_cut = loop_->stats().trajectories_cut;
   r.windows_entered = driver_->passages();
   r.passages = driver_->passage_log();
+  r.collision_events = s.collisions();
   r.min_clearance_m = s.min_clearance();
   r.sim_time_s = s.time();
   r.wall_time_s = wall_s_;

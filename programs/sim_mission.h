@@ -69,6 +69,7 @@ struct SimSummary {
   std::vector<SafeEstimateScore> safe_estimates;
   int false_safe_estimates = 0;
   std::vector<sim::Passage> passages;
+  std::vector<sim::Collision> collision_events;  // when and where (for people; the JSON has the count)
   std::optional<AfterFirstError> after_first_error;
   double max_position_error = 0, max_yaw_error = 0;
   bool used_closed_window = false;

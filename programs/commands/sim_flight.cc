@@ -104,6 +104,10 @@ void PrintSummary(const SimOptions& o, const SimSummary& r) {
               r.PassageCounts().c_str());
   for (const sim::Passage& p : r.passages)
     std::printf("  passage %s through %s at %.1f s\n", sim::ToString(p.direction), p.name.c_str(), p.t);
+  for (std::size_t i = 0; i < r.collision_events.size() && i < 5; ++i) {
+    const sim::Collision& c = r.collision_events[i];
+    std::printf("  collision at %.2f s at (%.2f, %.2f, %.2f)\n", c.time, c.position.x(), c.position.y(), c.position.z());
+  }
   if (r.false_safe_estimates > 0)
     std::printf("  %d of %zu SAFE estimates not at an open window\n", r.false_safe_estimates, r.safe_estimates.size());
   if (r.mission_errors > 0) std::printf("  mission errors: %d, last: %s\n", r.mission_errors, r.last_error.c_str());
