@@ -2,24 +2,39 @@
 //
 //   local ex = uavm.Explorer { clearance = 0.75, budget_m = 300 }  -- OccupancyGridParams and FrontierParams keys
 //   ex:update(ctx.scan, pose)                 -- true when the scan was new (mapped); pose with roll, pitch
-//   local goal, why = ex:next_goal(ctx.pose)  -- {x, y, z, yaw, distance, frontier = {x, y}} or nil, reason
-//   ex:path_to(ctx.pose, target [, radius])   -- the same towards a point (back to the window)
+//   ex:plan(ctx.pose)                         -- asks for the next frontier (planned off the tick) ...
+//   local goal, why = ex:goal()               -- ... and takes it, a tick later: as next_goal's
+//   ex:plan_to(ctx.pose, target [, radius])   -- asks for a path likewise (back to the window); ex:goal()
+//   local goal, why = ex:next_goal(ctx.pose)  -- at once: {x, y, z, yaw, distance, frontier = {x, y}} or nil, reason
+//   ex:path_to(ctx.pose, target [, radius])   -- the same towards a point, at once
 //   ex:block(a, b), ex:give_up(point)         -- a virtual wall (the entry window); a frontier not to aim at
-//   ex:explored_fraction(), ex:stats(), ex:map(), ex:reset([centre])
+//   ex:explored_fraction(), ex:stats(), ex:map(), ex:reset([centre]), ex:pending()
 //
 // The map is centred on the first pose given (the entry) unless reset elsewhere. Options
 // are read through the parameter descriptions (engine/parameters.cc), strictly.
+//
+// Off the tick: the first kWorkersPerState explorers of a Lua state each own an
+// ExplorerWorker (bindings/explorer_worker.h), a thread that maps the scans update hands
+// it and makes the plans plan / plan_to ask for, in call order; every other method waits
+// for those jobs first, so results depend on the calls alone, never on timing. Further
+// explorers (and any whose thread could not be started) run the same calls synchronously:
+// a script cannot multiply threads. The worker's CPU time a call waits for is charged to
+// the script's budget as engine work (Sandbox::ChargeWorkerCpu), and the explorer's memory
+// (its grid, scratch and scan buffers: ~12 MB at the defaults) to its memory cap.
 #include "bindings/lua_exploration.h"
 
 #include <lua5.4/lua.hpp>
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "bindings/engine_config.h"
+#include "bindings/explorer_worker.h"
 #include "bindings/lua_engine_objects.h"
 #include "bindings/lua_sandbox.h"
 #include "engine/parameters.h"
@@ -32,17 +47,60 @@ namespace {
 constexpr const char* kExplorerMeta = "uavm.Explorer";
 constexpr const char* kScanMeta = "uavm.Scan";
 
+// Explorers with a worker thread of their own in one Lua state; further ones are synchronous.
+constexpr int kWorkersPerState = 2;
+const char kWorkerCountKey = 0;  // registry: the state's explorers with a worker
+
+int WorkerCount(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kWorkerCountKey);
+  const int n = static_cast<int>(lua_tointeger(L, -1));
+  lua_pop(L, 1);
+  return n;
+}
+
+void SetWorkerCount(lua_State* L, int n) {
+  lua_pushinteger(L, n);
+  lua_rawsetp(L, LUA_REGISTRYINDEX, &kWorkerCountKey);
+}
+
 struct ExplorerUd {
-  FrontierExplorer explorer;
+  // Exactly one of the two: the explorer on a worker thread, or held here and run in the call.
+  std::unique_ptr<ExplorerWorker> worker;
+  std::unique_ptr<FrontierExplorer> local;
   PreparedScan prepared;
   BeamDefects defects;
   std::vector<double> last_ranges;  // the scan mapped last: ctx.scan is the same until a new one
   Pose last_pose;
   bool started = false;
-  ExplorationPlan plan;
+  ExplorationPlan plan;             // the last frontier plan (stats' status)
+  ExplorationPlan local_request;    // a synchronous explorer's requested plan
+  bool requested = false;           // plan / plan_to asked, goal not yet taken
+  bool request_is_frontier = false; // by plan (a frontier), not plan_to
+  Pose request_pose;
+  std::size_t charged = 0;          // bytes charged to the sandbox
 };
 
 ExplorerUd* Check(lua_State* L) { return static_cast<ExplorerUd*>(luaL_checkudata(L, 1, kExplorerMeta)); }
+
+// Charges what the worker's jobs that the call waited for cost, and raises a job's failure.
+void Settle(lua_State* L, ExplorerUd* ud) {
+  if (!ud->worker) return;
+  ud->worker->Wait();
+  Sandbox::ChargeWorkerCpu(L, ud->worker->TakeWaitedCpu());
+  {
+    std::string e = ud->worker->TakeError();
+    if (e.empty()) return;
+    lua_pushlstring(L, e.data(), e.size());
+  }
+  lua_error(L);
+}
+
+// The explorer, every job it was given done.
+FrontierExplorer& Explorer(lua_State* L, ExplorerUd* ud) {
+  if (!ud->worker) return *ud->local;
+  Settle(L, ud);
+  return ud->worker->explorer();
+}
 
 double Number(lua_State* L, int idx, const char* key, int arg, double def, bool required) {
   lua_getfield(L, idx, key);
@@ -90,9 +148,26 @@ int NewExplorerL(lua_State* L) {
     luaL_checktype(L, 1, LUA_TTABLE);
     if (PushOptionsError(L, &grid, &frontier)) return luaL_argerror(L, 1, lua_tostring(L, -1));
   }
+  // Charged at its largest (scans of ScanLimits' most beams in every buffer), before anything
+  // is made: a refused charge leaves nothing behind.
+  const int beams = ScanLimits{}.max_beams;
+  const std::size_t bytes = sizeof(ExplorerUd) + FrontierExplorer::MemoryBytes(grid) + ExplorerWorker::MaxBufferBytes(beams) +
+                            static_cast<std::size_t>(beams) * (2 * sizeof(double) + sizeof(Eigen::Vector2d));
+  Sandbox::ChargeOrRaise(L, bytes, "a uavm.Explorer");
+  const int workers = WorkerCount(L);
   void* mem = lua_newuserdatauv(L, sizeof(ExplorerUd), 0);
-  new (mem) ExplorerUd{FrontierExplorer(grid, frontier), {}, {}, {}, {}, false, {}};
-  luaL_setmetatable(L, kExplorerMeta);
+  ExplorerUd* ud = new (mem) ExplorerUd();
+  ud->charged = bytes;
+  luaL_setmetatable(L, kExplorerMeta);  // from here on __gc releases the charge
+  if (workers < kWorkersPerState) {
+    try {
+      ud->worker = std::make_unique<ExplorerWorker>(grid, frontier);
+      SetWorkerCount(L, workers + 1);
+    } catch (const std::system_error&) {  // no thread to be had: synchronous
+      ud->worker.reset();
+    }
+  }
+  if (!ud->worker) ud->local = std::make_unique<FrontierExplorer>(grid, frontier);
   return 1;
 }
 
@@ -114,14 +189,17 @@ int UpdateL(lua_State* L) {
     return 2;
   }
   if (!ud->started) {
-    ud->explorer.Reset(pose.position.head<2>());
+    Explorer(L, ud).Reset(pose.position.head<2>());
     ud->started = true;
   }
   ud->last_ranges = scan.ranges;
   ud->last_pose = pose;
-  {
+  if (ud->worker) {
+    ud->worker->SubmitUpdate(ud->prepared, pose);  // waits only when kQueueDepth jobs are queued
+    Sandbox::ChargeWorkerCpu(L, ud->worker->TakeWaitedCpu());
+  } else {
     const Sandbox::EngineWork work(L);
-    ud->explorer.Update(ud->prepared, pose);
+    ud->local->Update(ud->prepared, pose);
   }
   lua_pushboolean(L, true);
   return 1;
@@ -170,9 +248,10 @@ int NextGoalL(lua_State* L) {
     lua_pushliteral(L, "no scan mapped yet");
     return 2;
   }
+  FrontierExplorer& ex = Explorer(L, ud);
   {
     const Sandbox::EngineWork work(L);  // bounded by the grid's size, not the script's to pay
-    ud->plan = ud->explorer.Plan(pose.position.head<2>());
+    ud->plan = ex.Plan(pose.position.head<2>());
   }
   return PushPlan(L, ud->plan, pose);
 }
@@ -189,17 +268,92 @@ int PathToL(lua_State* L) {
     lua_pushliteral(L, "no scan mapped yet");
     return 2;
   }
+  FrontierExplorer& ex = Explorer(L, ud);
   ExplorationPlan plan;
   {
     const Sandbox::EngineWork work(L);
-    plan = ud->explorer.PlanTo(pose.position.head<2>(), target, radius);
+    plan = ex.PlanTo(pose.position.head<2>(), target, radius);
   }
   return PushPlan(L, plan, pose);
 }
 
+// ex:plan(pose) -> true, or nil, reason: asks for next_goal(pose), made off the tick; the
+// result is taken by ex:goal() (a later tick). A request not yet taken is replaced.
+int PlanL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const Pose pose = PoseArg(L, 2);
+  if (!ud->started) {
+    lua_pushnil(L);
+    lua_pushliteral(L, "no scan mapped yet");
+    return 2;
+  }
+  ud->requested = true;
+  ud->request_is_frontier = true;
+  ud->request_pose = pose;
+  if (ud->worker) {
+    ud->worker->SubmitPlan(pose.position.head<2>());
+    Sandbox::ChargeWorkerCpu(L, ud->worker->TakeWaitedCpu());
+  } else {
+    const Sandbox::EngineWork work(L);
+    ud->local_request = ud->local->Plan(pose.position.head<2>());
+  }
+  lua_pushboolean(L, true);
+  return 1;
+}
+
+// ex:plan_to(pose, target [, radius]) -> true, or nil, reason: asks for path_to's result,
+// made off the tick; taken by ex:goal().
+int PlanToL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  const Pose pose = PoseArg(L, 2);
+  const Eigen::Vector2d target = PointArg(L, 3);
+  const double radius = luaL_optnumber(L, 4, 0.5);
+  if (!ud->started) {
+    lua_pushnil(L);
+    lua_pushliteral(L, "no scan mapped yet");
+    return 2;
+  }
+  ud->requested = true;
+  ud->request_is_frontier = false;
+  ud->request_pose = pose;
+  if (ud->worker) {
+    ud->worker->SubmitPlanTo(pose.position.head<2>(), target, radius);
+    Sandbox::ChargeWorkerCpu(L, ud->worker->TakeWaitedCpu());
+  } else {
+    const Sandbox::EngineWork work(L);
+    ud->local_request = ud->local->PlanTo(pose.position.head<2>(), target, radius);
+  }
+  lua_pushboolean(L, true);
+  return 1;
+}
+
+// ex:goal() -> the result of the last plan / plan_to, as next_goal / path_to return it
+// (waiting for it if need be), once; nil, "no plan requested" otherwise.
+int GoalL(lua_State* L) {
+  ExplorerUd* ud = Check(L);
+  if (!ud->requested) {
+    lua_pushnil(L);
+    lua_pushliteral(L, "no plan requested");
+    return 2;
+  }
+  Settle(L, ud);
+  ud->requested = false;
+  const ExplorationPlan& plan = ud->worker ? ud->worker->plan() : ud->local_request;
+  if (ud->request_is_frontier) ud->plan = plan;
+  return PushPlan(L, plan, ud->request_pose);
+}
+
+// ex:pending() -> true while a plan asked for has not been taken by ex:goal().
+int PendingL(lua_State* L) {
+  lua_pushboolean(L, Check(L)->requested);
+  return 1;
+}
+
 // ex:give_up(point): frontiers near it are no longer aimed at.
 int GiveUpL(lua_State* L) {
-  Check(L)->explorer.GiveUp(PointArg(L, 2));
+  ExplorerUd* ud = Check(L);
+  const Eigen::Vector2d p = PointArg(L, 2);
+  Explorer(L, ud).GiveUp(p);
   return 0;
 }
 
@@ -207,36 +361,41 @@ int GiveUpL(lua_State* L) {
 int BlockL(lua_State* L) {
   ExplorerUd* ud = Check(L);
   const Eigen::Vector2d a = PointArg(L, 2), b = PointArg(L, 3);
+  FrontierExplorer& ex = Explorer(L, ud);
   if (!ud->started) {
-    ud->explorer.Reset(0.5 * (a + b));
+    ex.Reset(0.5 * (a + b));
     ud->started = true;
   }
-  ud->explorer.grid().MarkSegmentOccupied(a, b);
+  ex.grid().MarkSegmentOccupied(a, b);
   return 0;
 }
 
 // ex:reset([centre]): forgets the map; the next update (or centre) centres it.
 int ResetL(lua_State* L) {
   ExplorerUd* ud = Check(L);
+  FrontierExplorer& ex = Explorer(L, ud);
   ud->started = false;
+  ud->requested = false;
   ud->last_ranges.clear();
   if (!lua_isnoneornil(L, 2)) {
-    ud->explorer.Reset(PointArg(L, 2));
+    ex.Reset(PointArg(L, 2));
     ud->started = true;
   }
   return 0;
 }
 
 int ExploredFractionL(lua_State* L) {
-  lua_pushnumber(L, Check(L)->explorer.ExploredFraction());
+  ExplorerUd* ud = Check(L);
+  lua_pushnumber(L, Explorer(L, ud).ExploredFraction());
   return 1;
 }
 
-// ex:stats() -> {flown, free_m2, occupied_m2, reachable_m2, clusters, given_up, explored_fraction, status}
+// ex:stats() -> {flown, free_m2, occupied_m2, reachable_m2, clusters, given_up, explored_fraction, status,
+//                threaded (the explorer has a worker thread)}
 int StatsL(lua_State* L) {
-  const ExplorerUd* ud = Check(L);
-  const FrontierExplorer& e = ud->explorer;
-  lua_createtable(L, 0, 8);
+  ExplorerUd* ud = Check(L);
+  const FrontierExplorer& e = Explorer(L, ud);
+  lua_createtable(L, 0, 9);
   const int t = lua_gettop(L);
   auto set = [&](const char* k, double v) {
     lua_pushnumber(L, v);
@@ -253,13 +412,16 @@ int StatsL(lua_State* L) {
   set("explored_fraction", e.ExploredFraction());
   lua_pushstring(L, ToString(ud->plan.status));
   lua_setfield(L, t, "status");
+  lua_pushboolean(L, ud->worker != nullptr);
+  lua_setfield(L, t, "threaded");
   return 1;
 }
 
 // ex:map() -> {resolution, x0, y0, width, height, rows = {"..#  ", ...}} over the cells
 // touched: '.' free, '#' occupied, ' ' unknown; rows[1] is the southmost.
 int MapL(lua_State* L) {
-  const OccupancyGrid& g = Check(L)->explorer.grid();
+  ExplorerUd* ud = Check(L);
+  const OccupancyGrid& g = Explorer(L, ud).grid();
   lua_createtable(L, 0, 6);
   const int t = lua_gettop(L);
   lua_pushnumber(L, g.resolution());
@@ -294,15 +456,26 @@ int MapL(lua_State* L) {
   return 1;
 }
 
+// __gc (also at lua_close): joins the worker (a job under way ends first), gives back the
+// charge and the worker's place. Once only: the metatable goes with the object.
 int GcL(lua_State* L) {
-  Check(L)->~ExplorerUd();
+  void* mem = lua_touserdata(L, 1);
+  if (!mem || !lua_getmetatable(L, 1)) return 0;
+  lua_pop(L, 1);
+  auto* ud = static_cast<ExplorerUd*>(mem);
+  if (ud->worker) SetWorkerCount(L, WorkerCount(L) - 1);
+  if (Sandbox* sb = Sandbox::Of(L)) sb->Release(ud->charged);
+  ud->~ExplorerUd();
+  lua_pushnil(L);
+  lua_setmetatable(L, 1);
   return 0;
 }
 
 int ToStringL(lua_State* L) {
-  const ExplorerUd* ud = Check(L);
-  lua_pushfstring(L, "uavm.Explorer(%f m2 free, %d frontier clusters, %f m flown)", ud->explorer.grid().FreeArea(),
-                  static_cast<int>(ud->explorer.clusters().size()), ud->explorer.flown());
+  ExplorerUd* ud = Check(L);
+  const FrontierExplorer& e = Explorer(L, ud);
+  lua_pushfstring(L, "uavm.Explorer(%f m2 free, %d frontier clusters, %f m flown)", e.grid().FreeArea(),
+                  static_cast<int>(e.clusters().size()), e.flown());
   return 1;
 }
 
@@ -312,6 +485,10 @@ void RegisterExploration(lua_State* L) {
   static const luaL_Reg methods[] = {{"update", UpdateL},
                                      {"next_goal", NextGoalL},
                                      {"path_to", PathToL},
+                                     {"plan", PlanL},
+                                     {"plan_to", PlanToL},
+                                     {"goal", GoalL},
+                                     {"pending", PendingL},
                                      {"give_up", GiveUpL},
                                      {"block", BlockL},
                                      {"reset", ResetL},

@@ -415,6 +415,7 @@ void Sandbox::Watchdog() {
   long seen = -1;          // the call that was running at the previous wake
   double cpu_at_seen = 0;  // the calling thread's CPU time then
   long long excused_at_seen = 0;  // its engine work then
+  long long worker_at_seen = 0;   // the worker time it had waited for then
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     wake_.wait_for(lock, period);
@@ -427,12 +428,14 @@ void Sandbox::Watchdog() {
       seen = call_id_;
       cpu_at_seen = CpuSeconds(cpu_clock_);
       excused_at_seen = excused_ns_.load(std::memory_order_relaxed);
+      worker_at_seen = worker_ns_.load(std::memory_order_relaxed);
       continue;
     }
     // CPU time since it was first seen (the watchdog reads the clock, the tick never does),
     // less the engine work done for the script meanwhile.
     const double excused = 1e-9 * double(excused_ns_.load(std::memory_order_relaxed) - excused_at_seen);
-    if (CpuSeconds(cpu_clock_) - cpu_at_seen - excused < limits_.call_budget_s) continue;  // preempted, not busy
+    const double worker = 1e-9 * double(worker_ns_.load(std::memory_order_relaxed) - worker_at_seen);
+    if (CpuSeconds(cpu_clock_) - cpu_at_seen + worker - excused < limits_.call_budget_s) continue;  // preempted, not busy
     // The same call, its CPU budget spent: stop it at the next instruction.
     fired_ = true;
     spent_.store(true, std::memory_order_relaxed);
@@ -509,6 +512,7 @@ bool Sandbox::Arm() {
   fired_ = false;
   spent_.store(false, std::memory_order_relaxed);
   excused_ns_.store(0, std::memory_order_relaxed);
+  worker_ns_.store(0, std::memory_order_relaxed);
   ++call_id_;
   return true;
 }
@@ -519,10 +523,24 @@ Sandbox::EngineWork::EngineWork(lua_State* L) : sandbox_(Of(L)) {
 
 Sandbox::EngineWork::~EngineWork() {
   if (!sandbox_ || sandbox_->depth_ == 0) return;
-  const long long spent = static_cast<long long>(1e9 * (CpuSeconds(sandbox_->cpu_clock_) - cpu_at_start_));
-  const long long cap = static_cast<long long>(1e9 * sandbox_->limits_.call_budget_s);
-  const long long before = sandbox_->excused_ns_.load(std::memory_order_relaxed);
-  sandbox_->excused_ns_.store(std::min(cap, before + std::max(0LL, spent)), std::memory_order_relaxed);
+  sandbox_->Excuse(static_cast<long long>(1e9 * (CpuSeconds(sandbox_->cpu_clock_) - cpu_at_start_)));
+}
+
+// Engine work is excused up to one budget per outermost call.
+void Sandbox::Excuse(long long ns) {
+  const long long cap = static_cast<long long>(1e9 * limits_.call_budget_s);
+  const long long before = excused_ns_.load(std::memory_order_relaxed);
+  excused_ns_.store(std::min(cap, before + std::max(0LL, ns)), std::memory_order_relaxed);
+}
+
+void Sandbox::ChargeWorkerCpu(lua_State* L, double cpu_s) {
+  Sandbox* sb = Of(L);
+  if (!sb || sb->depth_ == 0 || !(cpu_s > 0)) return;
+  const long long ns = static_cast<long long>(1e9 * cpu_s);
+  // Counted first, then excused: the watchdog may read between the two, and must never
+  // see more excused than counted.
+  sb->worker_ns_.fetch_add(ns, std::memory_order_relaxed);
+  sb->Excuse(ns);
 }
 
 void Sandbox::Disarm() {

@@ -100,6 +100,13 @@ class Sandbox {
     Sandbox* sandbox_;
     double cpu_at_start_ = 0.0;
   };
+  // The same for engine work done on a worker thread that the running call waited for
+  // (the frontier explorer's worker, bindings/explorer_worker.h): its `cpu_s` counts
+  // towards the call's budget as if the calling thread had spent it, and is excused within
+  // the same allowance as EngineWork. A script that waits on the worker in a loop (the
+  // waiting thread spends no CPU itself) is stopped like one computing in a loop. No-op
+  // outside a call or without a sandbox.
+  static void ChargeWorkerCpu(lua_State* L, double cpu_s);
 
   std::size_t memory_used() const { return used_ + external_; }
   bool memory_exhausted() const { return exhausted_; }
@@ -111,6 +118,7 @@ class Sandbox {
 
   void Watchdog();
   bool Arm();      // true when this call is the outermost one (and now armed)
+  void Excuse(long long ns);  // engine work left out of the running call's budget
   void Disarm();
 
   lua_State* L_ = nullptr;
@@ -126,6 +134,7 @@ class Sandbox {
   int depth_ = 0;                  // calls under way (nested ones run under the outer budget)
   std::atomic<bool> spent_{false};  // the outermost call's budget is spent
   std::atomic<long long> excused_ns_{0};  // engine work (EngineWork) in the outermost call
+  std::atomic<long long> worker_ns_{0};   // worker CPU time it waited for (ChargeWorkerCpu)
   clockid_t cpu_clock_{};   // CPU clock of the thread making the calls
   std::thread watchdog_;
 };

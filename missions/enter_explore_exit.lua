@@ -353,19 +353,24 @@ states.back_to_window = {
   enter = function(m, ctx, cmd)
     local x, y = uavm.approach_goal(window, ctx.pose, P.d_back)
     m.data.target = { x = x, y = y, z = window.z }
-    m.data.leg, m.data.planned = nil, nil
+    m.data.leg, m.data.planned, m.data.requested = nil, nil, false
   end,
   tick = function(m, ctx, cmd)
     local target = m.data.target
     local how = "room explored (" .. m.data.explored .. ")"
     if uavm.distance(ctx.pose, target, "xy") < 0.6 then return leave(cmd, how) end
     if m:age(ctx) > 120 then return leave(cmd, how .. "; the way back to the window took over 120 s") end
-    if not m.data.planned or ctx.t - m.data.planned > 1.0 or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 then
-      local leg, why = explore.way_to(ctx, target, 0.5)
-      m.data.planned = ctx.t
+    -- The way is asked for in one tick and taken in the next (planned off the tick).
+    if m.data.requested then
+      m.data.requested = false
+      local leg, why = explore.way()
       if not leg then return leave(cmd, how .. "; no way back through the map (" .. why .. "), flying straight") end
       m.data.leg = leg
+    elseif not m.data.planned or ctx.t - m.data.planned > 1.0 or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 then
+      explore.request_way(ctx, target, 0.5)
+      m.data.planned, m.data.requested = ctx.t, true
     end
+    if not m.data.leg then cmd:hover(); return end
     cmd:line({ x = m.data.leg.x, y = m.data.leg.y, z = target.z }, { speed = P.v_wall, heading = m.data.leg.yaw })
   end,
 }

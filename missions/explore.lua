@@ -5,6 +5,8 @@
 -- go:      to the nearest reachable frontier (free cells next to unknown ones), along a
 --          path that keeps `clearance` from the walls (and the middle of doorways),
 --          replanned every `replan_period` seconds as the map grows, a line at a time.
+--          Mapping and plans run off the tick (the explorer's worker): a plan asked for
+--          in one tick (explorer:plan) is taken and flown in the next (explorer:goal).
 --          A frontier the UAV cannot get nearer to in `stuck_time` (the bumper holds it)
 --          is given up.
 -- done:    no reachable frontier left ("explored"), or the budget spent (flight distance
@@ -12,7 +14,8 @@
 --          written into the mission log at the end (`log_map`).
 --
 -- Standalone it finishes then; as a library (enter_explore_exit) a parent calls M.tick
--- until M.done(), and may ask for the way back: M.way_to(ctx, target) -> goal or nil, why.
+-- until M.done(), and may ask for the way back: M.request_way(ctx, target) in one tick,
+-- M.way() -> goal or nil, why in a later one (M.way_to(ctx, target): the same at once).
 local fsm = require "lib.fsm"
 local params = require "lib.params"
 
@@ -54,9 +57,10 @@ local function map_scan(ctx)
   return explorer:update(ctx.scan, scan_pose)
 end
 
-local function plan(m, ctx)
-  local goal, why = explorer:next_goal(ctx.pose)
-  m.data.goal, m.data.why, m.data.planned = goal, why, ctx.t
+-- The plan asked for on the previous tick (explorer:plan, made off the tick meanwhile).
+local function take_plan(m, ctx)
+  local goal, why = explorer:goal()
+  m.data.goal, m.data.why = goal, why
   if P.verbose then
     local st = explorer:stats()
     cmd_log(string.format("plan from (%.2f, %.2f): %s; free %.1f m2, occupied %.1f m2, %d clusters", ctx.pose.x,
@@ -88,19 +92,28 @@ states.explore = {
       return "done"
     end
     local goal = m.data.goal
-    local due = not m.data.planned or ctx.t - m.data.planned >= P.replan_period
-    if goal and uavm.distance(ctx.pose, goal, "xy") < P.reach then due = true end
-    -- Mapping and planning on different ticks (each takes a millisecond or two of the
-    -- tick's CPU budget); a scan not mapped now is mapped on the next tick.
-    if not m.data.mapped then due = false end  -- the first scan before the first plan
-    if not due then m.data.mapped = map_scan(ctx) or m.data.mapped end
-    if due then
+    if m.data.requested then
+      -- The plan asked for on the previous tick: take it (the map as of the request).
+      m.data.requested = false
       local why
-      goal, why = plan(m, ctx)
+      goal, why = take_plan(m, ctx)
       if not goal then
         if why == "no scan mapped yet" then cmd:hover(); return end
         m.data.end_why = why
         return "done"
+      end
+      m.data.mapped = map_scan(ctx) or m.data.mapped
+    else
+      local due = not m.data.planned or ctx.t - m.data.planned >= P.replan_period
+      if goal and uavm.distance(ctx.pose, goal, "xy") < P.reach then due = true end
+      if not m.data.mapped then due = false end  -- the first scan before the first plan
+      if due then
+        -- Asked now, made off the tick, flown from the next tick on; this tick's scan is
+        -- mapped on the next (the plan sees the map as of now).
+        explorer:plan(ctx.pose)
+        m.data.requested, m.data.planned = true, ctx.t
+      else
+        m.data.mapped = map_scan(ctx) or m.data.mapped
       end
     end
     if not goal then cmd:hover(); return end
@@ -110,6 +123,7 @@ states.explore = {
       explorer:give_up(goal.frontier)
       explorer:give_up(goal)
       m.data.goal, m.data.planned, m.data.target = nil, nil, nil
+      if m.data.requested then explorer:goal(); m.data.requested = false end  -- made before the give-up
       cmd:hover()
       return
     end
@@ -170,11 +184,20 @@ function M.state() return machine.state end
 function M.result() return result end
 function M.explorer() return explorer end
 
--- The next waypoint back to `target` ({x, y}) through the mapped free space, or nil, why.
+-- The next waypoint back to `target` ({x, y}) through the mapped free space, or nil, why
+-- (at once, on the tick).
 function M.way_to(ctx, target, radius)
   map_scan(ctx)
   return explorer:path_to(ctx.pose, target, radius)
 end
+
+-- The same off the tick: M.request_way(ctx, target, radius) maps this tick's scan and asks
+-- for the path; M.way() on a later tick takes it -> goal or nil, why.
+function M.request_way(ctx, target, radius)
+  map_scan(ctx)
+  return explorer:plan_to(ctx.pose, target, radius)
+end
+function M.way() return explorer:goal() end
 
 function M.request(what)
   if what == "cancel" then

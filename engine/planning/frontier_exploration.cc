@@ -39,6 +39,13 @@ FrontierExplorer::FrontierExplorer(const OccupancyGridParams& grid, const Fronti
   queue_.reserve(n);
 }
 
+std::size_t FrontierExplorer::MemoryBytes(const OccupancyGridParams& grid) {
+  const std::size_t side = static_cast<std::size_t>(OccupancyGrid::Side(grid));
+  // Log-odds, clearance, cluster, viewpoint, cost, parent and the BFS queue's reserve.
+  const std::size_t per_cell = 3 * sizeof(float) + 3 * sizeof(int) + sizeof(int);
+  return side * side * per_cell;
+}
+
 void FrontierExplorer::Reset(const Eigen::Vector2d& center) {
   grid_.Reset(center);
   clusters_.clear();

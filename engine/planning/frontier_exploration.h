@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -64,6 +65,9 @@ struct ExplorationPlan {
 class FrontierExplorer {
  public:
   FrontierExplorer(const OccupancyGridParams& grid = {}, const FrontierParams& params = {});
+  // The memory [bytes] an explorer of this grid allocates when made: the grid and its
+  // per-cell scratch (what a script is charged for one).
+  static std::size_t MemoryBytes(const OccupancyGridParams& grid);
 
   // Forgets the map and the budget; the map is centred on `center`.
   void Reset(const Eigen::Vector2d& center);

@@ -11,8 +11,12 @@ namespace {
 constexpr float kPinned = 1e6f;
 }  // namespace
 
+int OccupancyGrid::Side(const OccupancyGridParams& params) {
+  return std::max(1, static_cast<int>(std::ceil(params.size / params.resolution)));
+}
+
 OccupancyGrid::OccupancyGrid(const OccupancyGridParams& params) : params_(params) {
-  n_ = std::max(1, static_cast<int>(std::ceil(params_.size / params_.resolution)));
+  n_ = Side(params_);
   logodds_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0f);
   origin_ = -Eigen::Vector2d::Constant(0.5 * n_ * params_.resolution);
 }

@@ -49,6 +49,8 @@ struct Cell {
 class OccupancyGrid {
  public:
   explicit OccupancyGrid(const OccupancyGridParams& params = {});
+  // The side [cells] of the square `params` allocate: ceil(size / resolution).
+  static int Side(const OccupancyGridParams& params);
 
   // Forgets everything and centres the square on `center` (world frame).
   void Reset(const Eigen::Vector2d& center);
