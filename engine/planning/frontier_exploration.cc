@@ -15,6 +15,13 @@ constexpr int kNone = -1;
 constexpr int kIgnored = -2;  // cluster_of_: a frontier cell of a too small or given-up cluster
 constexpr int kDx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+// std::lround of a non-negative float below 2^23, without the library call (it was a
+// tenth of a plan): v - floor(v) is exact there, so the halfway cases round up as lround's.
+int RoundNonNegative(float v) {
+  const int r = static_cast<int>(v);
+  return v - static_cast<float>(r) >= 0.5f ? r + 1 : r;
+}
 }  // namespace
 
 const char* ToString(ExplorationStatus s) {
@@ -62,10 +69,6 @@ void FrontierExplorer::Update(const PreparedScan& scan, const Pose& pose) {
   if (last_pose_) flown_ += (p - *last_pose_).norm();
   last_pose_ = p;
   grid_.Integrate(scan, pose);
-}
-
-bool FrontierExplorer::Traversable(int i) const {
-  return grid_.State(i) == CellState::kFree && clearance_[static_cast<std::size_t>(i)] >= params_.clearance;
 }
 
 // A free cell with an unknown 4-neighbour and no occupied cell within two: beams grazing a
@@ -319,7 +322,7 @@ FrontierExplorer::SearchResult FrontierExplorer::Search(const Cell& start, const
         if (!Traversable(j) && (trav || cj + 1e-4f < ci)) continue;
         const float step = (k < 4 ? res : res * 1.41421356f);
         const float penalty = 1.0f + static_cast<float>(params_.clearance_cost) * std::clamp((c_pref - cj) / span, 0.0f, 1.0f);
-        const int nd = d_cm + std::max(1, static_cast<int>(std::lround(100.0f * step * penalty)));
+        const int nd = d_cm + std::max(1, RoundNonNegative(100.0f * step * penalty));
         if (static_cast<float>(nd) < cost_[static_cast<std::size_t>(j)]) {
           cost_[static_cast<std::size_t>(j)] = static_cast<float>(nd);
           parent_[static_cast<std::size_t>(j)] = i;

@@ -99,7 +99,9 @@ class FrontierExplorer {
   // Distance [m] from each cell to the nearest occupied one, as of the last Plan
   // (clamped at preferred_clearance + one cell).
   float ClearanceAt(int index) const { return clearance_[static_cast<std::size_t>(index)]; }
-  bool Traversable(int index) const;
+  bool Traversable(int index) const {
+    return grid_.State(index) == CellState::kFree && clearance_[static_cast<std::size_t>(index)] >= params_.clearance;
+  }
 
  private:
   struct SearchResult {

@@ -17,6 +17,8 @@ int OccupancyGrid::Side(const OccupancyGridParams& params) {
 
 OccupancyGrid::OccupancyGrid(const OccupancyGridParams& params) : params_(params) {
   n_ = Side(params_);
+  occupied_above_ = params_.occupied_above;
+  free_below_ = params_.free_below;
   logodds_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0f);
   origin_ = -Eigen::Vector2d::Constant(0.5 * n_ * params_.resolution);
 }
@@ -37,13 +39,6 @@ Eigen::Vector2d OccupancyGrid::Center(const Cell& c) const {
   return origin_ + params_.resolution * Eigen::Vector2d(c.x + 0.5, c.y + 0.5);
 }
 
-CellState OccupancyGrid::State(int index) const {
-  const float l = logodds_[static_cast<std::size_t>(index)];
-  if (l > params_.occupied_above) return CellState::kOccupied;
-  if (l < params_.free_below) return CellState::kFree;
-  return CellState::kUnknown;
-}
-
 void OccupancyGrid::Touch(const Cell& c) {
   if (empty()) {
     min_ = max_ = c;
@@ -52,8 +47,6 @@ void OccupancyGrid::Touch(const Cell& c) {
   min_ = {std::min(min_.x, c.x), std::min(min_.y, c.y)};
   max_ = {std::max(max_.x, c.x), std::max(max_.y, c.y)};
 }
-
-bool OccupancyGrid::Pinned(const Cell& c) const { return logodds_[static_cast<std::size_t>(Index(c))] >= kPinned; }
 
 void OccupancyGrid::Add(const Cell& c, float delta) {
   float& l = logodds_[static_cast<std::size_t>(Index(c))];
@@ -105,6 +98,7 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
   if (!Contains(from)) return;
   const BodyToWorld2DTransform to_world(pose);
   const float l_free = static_cast<float>(params_.l_free), l_occ = static_cast<float>(params_.l_occ);
+  const float l_min = static_cast<float>(params_.l_min), l_max = static_cast<float>(params_.l_max);
   // How fast each beam leaves the UAV's height as the UAV tilts: the beam at bearing b
   // rises by range * (-sin(pitch) cos(b) + cos(pitch) sin(roll) sin(b)).
   const double sp = std::sin(pose.pitch), cp = std::cos(pose.pitch), sr = std::sin(pose.roll);
@@ -134,14 +128,27 @@ void OccupancyGrid::Integrate(const PreparedScan& scan, const Pose& pose) {
     const double clear_to = hit ? std::max(0.0, r - 1.5 * params_.resolution) : std::min(r, params_.max_range);
     const Cell to = CellOf(to_world(dir * clear_to));
     bool stopped = false;  // at a virtual wall or the square's edge: nothing beyond is seen
+    Cell last{-1, -1};     // the last cell cleared: the beam's cells lie in the box of from and it
     TraceLine(from, to, [&](const Cell& c) {
-      if (!Contains(c) || Pinned(c)) {
+      if (!Contains(c)) {
         stopped = true;
         return false;
       }
-      Add(c, l_free);
+      float& l = logodds_[static_cast<std::size_t>(Index(c))];
+      if (l >= kPinned) {
+        stopped = true;
+        return false;
+      }
+      l = std::clamp(l + l_free, l_min, l_max);
+      last = c;
       return true;
     });
+    // The touched box grown by the line's two ends, not cell by cell (that was half the
+    // cost of mapping a scan): a Bresenham line stays in the box of its ends.
+    if (last.x >= 0) {
+      Touch(from);
+      Touch(last);
+    }
     if (hit && !stopped) {
       const Cell end = CellOf(to_world(dir * r));
       if (Contains(end)) Add(end, l_occ);

@@ -72,7 +72,12 @@ class OccupancyGrid {
   Cell CellAt(int index) const { return {index % n_, index / n_}; }
   Cell CellOf(const Eigen::Vector2d& p) const;
   Eigen::Vector2d Center(const Cell& c) const;
-  CellState State(int index) const;
+  CellState State(int index) const {  // inline: the planner asks ~10^6 times a plan
+    const float l = logodds_[static_cast<std::size_t>(index)];
+    if (l > occupied_above_) return CellState::kOccupied;
+    if (l < free_below_) return CellState::kFree;
+    return CellState::kUnknown;
+  }
   CellState State(const Cell& c) const { return Contains(c) ? State(Index(c)) : CellState::kUnknown; }
   float LogOdds(int index) const { return logodds_[static_cast<std::size_t>(index)]; }
 
@@ -88,10 +93,10 @@ class OccupancyGrid {
  private:
   void Add(const Cell& c, float delta);
   void Touch(const Cell& c);
-  bool Pinned(const Cell& c) const;
   double BridgeRange(const PreparedScan& scan, int i) const;
 
   OccupancyGridParams params_;
+  double occupied_above_ = 0.0, free_below_ = 0.0;  // params_' thresholds, kept beside the cells
   int n_ = 0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   std::vector<float> logodds_;

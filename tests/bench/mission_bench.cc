@@ -7,9 +7,22 @@
 // simulator's rendering and physics) is timed; its median, p99, p99.9 and maximum are
 // reported with the whole run's real-time factor. Targets (../shared/DESIGN.md): whole
 // mission >= 500x real time LiDAR only, >= 100x with the depth camera rendered.
+//
+// Two ways of running the same flights:
+//   BM_WholeMission       as fast as possible: the real-time factor. The next tick comes
+//                         after the simulator's ~40 µs of physics, so engine work handed to a
+//                         worker (the frontier explorer's plan, the depth detector) is
+//                         mostly still being done and waited for: its tick figures are an
+//                         upper bound, not the drone's.
+//   BM_WholeMissionPaced  one tick every 20 ms of wall time, as the engine runs on the
+//                         drone (EngineRunner's 50 Hz): the tick latency against the 50 Hz
+//                         deadline, workers given the rest of the period. Takes the
+//                         missions' own time (~85 s each, 6 min in all).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "programs/sim_mission.h"
@@ -34,7 +47,7 @@ const Flight kFlights[] = {
     {"runaway loop every tick (lidar+apriori)", "tests/missions/endless_loop.lua", EstimationMode::kLidarApriori, 60.0},
 };
 
-void BM_WholeMission(benchmark::State& state) {
+void RunFlight(benchmark::State& state, bool paced) {
   const Flight& f = kFlights[state.range(0)];
   std::vector<double> ticks;
   ticks.reserve(1 << 16);
@@ -53,12 +66,21 @@ void BM_WholeMission(benchmark::State& state) {
       return;
     }
     ticks.clear();
-    while (sim.Tick()) ticks.push_back(sim.last_engine_seconds() * 1e6);
+    constexpr std::chrono::milliseconds kPeriod(20);
+    auto next = std::chrono::steady_clock::now();
+    for (;;) {
+      if (paced) {
+        next += kPeriod;
+        std::this_thread::sleep_until(next);
+      }
+      if (!sim.Tick()) break;
+      ticks.push_back(sim.last_engine_seconds() * 1e6);
+    }
     summary = sim.Summary();
   }
   std::sort(ticks.begin(), ticks.end());
   auto pct = [&](double p) { return ticks[std::min(ticks.size() - 1, static_cast<std::size_t>(p * ticks.size()))]; };
-  state.counters["real_time_factor"] = summary.real_time_factor;
+  if (!paced) state.counters["real_time_factor"] = summary.real_time_factor;
   state.counters["sim_s"] = summary.sim_time_s;
   state.counters["tick_p50_us"] = pct(0.5);
   state.counters["tick_p99_us"] = pct(0.99);
@@ -67,7 +89,10 @@ void BM_WholeMission(benchmark::State& state) {
   state.counters["success"] = summary.success ? 1 : 0;
   state.SetLabel(f.label);
 }
+void BM_WholeMission(benchmark::State& state) { RunFlight(state, false); }
+void BM_WholeMissionPaced(benchmark::State& state) { RunFlight(state, true); }
 BENCHMARK(BM_WholeMission)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_WholeMissionPaced)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace uavm::programs
