@@ -680,3 +680,14 @@ if(UAVM_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION "lidar detector flight ok")
   endif()
 endif()
+
+# explorer-worker (issue 10): the frontier explorer's mapping and plans on a worker thread
+# (bindings/explorer_worker.h): the jobs equal the synchronous calls, in Lua too; threads
+# bounded, memory charged, the budget still stops a planning loop; the mission flies
+# identically twice.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_explorer_worker_tests bindings/explorer_worker_test.cc)
+  target_link_libraries(uavm_explorer_worker_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_explorer_worker_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(uavm_explorer_worker_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endif()
