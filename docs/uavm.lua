@@ -189,6 +189,22 @@ function Explorer:next_goal(pose) end
 ---@param radius? number
 ---@return uavm.ExplorerGoal? goal, string? reason
 function Explorer:path_to(pose, target, radius) end
+---Asks for next_goal(pose), planned off the tick; taken by goal() (on a later tick).
+---@param pose uavm.Point
+---@return boolean? asked, string? reason
+function Explorer:plan(pose) end
+---Asks for path_to(pose, target, radius), planned off the tick; taken by goal().
+---@param pose uavm.Point
+---@param target {x: number, y: number}
+---@param radius? number
+---@return boolean? asked, string? reason
+function Explorer:plan_to(pose, target, radius) end
+---The result of the last plan / plan_to (waiting for it if need be), once.
+---@return uavm.ExplorerGoal? goal, string? reason
+function Explorer:goal() end
+---True while a plan asked for has not been taken by goal().
+---@return boolean
+function Explorer:pending() end
 ---@param a {x: number, y: number}
 ---@param b {x: number, y: number}
 function Explorer:block(a, b) end
