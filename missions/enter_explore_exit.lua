@@ -360,13 +360,16 @@ states.back_to_window = {
     local how = "room explored (" .. m.data.explored .. ")"
     if uavm.distance(ctx.pose, target, "xy") < 0.6 then return leave(cmd, how) end
     if m:age(ctx) > 120 then return leave(cmd, how .. "; the way back to the window took over 120 s") end
-    -- The way is asked for in one tick and taken in the next (planned off the tick).
+    -- The way is asked for in one tick and taken in the next (planned off the tick): asked
+    -- a tick early (a tick's flight short of the leg's end, a tick before the period), so
+    -- that it is flown when it is due.
+    local tick, early = 0.02, P.v_wall * 0.02
     if m.data.requested then
       m.data.requested = false
       local leg, why = explore.way()
       if not leg then return leave(cmd, how .. "; no way back through the map (" .. why .. "), flying straight") end
       m.data.leg = leg
-    elseif not m.data.planned or ctx.t - m.data.planned > 1.0 or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 then
+    elseif not m.data.planned or ctx.t - m.data.planned > 1.0 - tick or uavm.distance(ctx.pose, m.data.leg, "xy") < 0.3 + early then
       explore.request_way(ctx, target, 0.5)
       m.data.planned, m.data.requested = ctx.t, true
     end
