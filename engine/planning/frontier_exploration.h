@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -64,6 +65,9 @@ struct ExplorationPlan {
 class FrontierExplorer {
  public:
   FrontierExplorer(const OccupancyGridParams& grid = {}, const FrontierParams& params = {});
+  // The memory [bytes] an explorer of this grid allocates when made: the grid and its
+  // per-cell scratch (what a script is charged for one).
+  static std::size_t MemoryBytes(const OccupancyGridParams& grid);
 
   // Forgets the map and the budget; the map is centred on `center`.
   void Reset(const Eigen::Vector2d& center);
@@ -95,7 +99,9 @@ class FrontierExplorer {
   // Distance [m] from each cell to the nearest occupied one, as of the last Plan
   // (clamped at preferred_clearance + one cell).
   float ClearanceAt(int index) const { return clearance_[static_cast<std::size_t>(index)]; }
-  bool Traversable(int index) const;
+  bool Traversable(int index) const {
+    return grid_.State(index) == CellState::kFree && clearance_[static_cast<std::size_t>(index)] >= params_.clearance;
+  }
 
  private:
   struct SearchResult {
