@@ -600,29 +600,61 @@ local function other_exit(ctx)
   return best
 end
 
+-- A way out that failed: the same window again, then another SAFE one (through the map),
+-- then the mission fails saying why. Returns the next state (nil: stay in exit).
+local function exit_failed(m, ctx, cmd, why)
+  m.data.exit_tries = (m.data.exit_tries or 0) + 1
+  if m.data.exit_tries < P.tries_per_window then
+    cmd:log("leaving: " .. why .. "; trying again")
+    flythrough.request("fly_through", window)
+    return nil
+  end
+  for _ = 1, P.tries_per_window do doubt(window, why) end
+  local w = other_exit(ctx)
+  if w then
+    cmd:log(string.format("leaving: %s; the window the UAV came in by is given up, out through window %d at "
+                          .. "(%.2f, %.2f, %.2f) instead", why, w.id, w.x, w.y, w.z))
+    window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+    m.data.exit_tries = 0
+    if explore.explorer() then return "back_to_window" end
+    flythrough.request("fly_through", w.id)
+    return nil
+  end
+  cmd:finish(false, "exit: could not leave through the window the UAV came in by (" .. why
+                    .. ") and no other SAFE window is known")
+  return nil
+end
+
 states.exit = {
   tick = function(m, ctx, cmd)
-    return through(ctx, cmd, "home", function(why)
-      m.data.exit_tries = (m.data.exit_tries or 0) + 1
-      if m.data.exit_tries < P.tries_per_window then
-        cmd:log("leaving: " .. why .. "; trying again")
-        flythrough.request("fly_through", window)
-        return
-      end
-      for _ = 1, P.tries_per_window do doubt(window, why) end
-      local w = other_exit(ctx)
-      if w then
-        cmd:log(string.format("leaving: %s; the window the UAV came in by is given up, out through window %d at "
-                              .. "(%.2f, %.2f, %.2f) instead", why, w.id, w.x, w.y, w.z))
-        window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
-        m.data.exit_tries = 0
-        if explore.explorer() then return "back_to_window" end
-        flythrough.request("fly_through", w.id)
-        return
-      end
-      cmd:finish(false, "exit: could not leave through the window the UAV came in by (" .. why
-                        .. ") and no other SAFE window is known")
-    end, "outside; returning")
+    return through(ctx, cmd, "confirm_out", function(why) return exit_failed(m, ctx, cmd, why) end, "outside; returning")
+  end,
+}
+
+-- Out for the flythrough is out for the sky too: outside, the upper rangefinder sees no
+-- ceiling. A flythrough that passed the plane of an estimate away from the opening (a
+-- false SAFE one, a wall 3 m off) leaves the UAV inside under its ceiling: then the way
+-- out failed. Once only (a balcony or an eave over a window would keep a ceiling there).
+states.confirm_out = {
+  enter = function(m, ctx, cmd) m.data.sky_since = nil end,
+  tick = function(m, ctx, cmd)
+    cmd:hover()
+    if ctx.range_up ~= ctx.range_up then
+      m.data.sky_since = m.data.sky_since or ctx.t
+      if ctx.t - m.data.sky_since >= 0.5 then return "home" end
+      return
+    end
+    m.data.sky_since = nil
+    if m:age(ctx) < 3.0 then return end
+    if m.data.ceiling_after_exit then
+      cmd:log("a ceiling still above after the passage out: taken as an overhang; returning")
+      return "home"
+    end
+    m.data.ceiling_after_exit = true
+    cmd:set_inside(true)
+    cmd:lidar_mode("sensitivity")
+    return exit_failed(m, ctx, cmd, "the flythrough passed the window's estimate, but a ceiling is still above the UAV: it is inside")
+      or "exit"
   end,
 }
 
