@@ -333,8 +333,14 @@ local function explore_state(ctx, cmd)
   return choice
 end
 
+-- The way the UAV flew in, from the hover point in front to inside, a point every 0.3 m:
+-- known free, it is the way out of last resort (flown backwards).
+local entry_path = {}
+
 states.enter = {
+  enter = function(m, ctx, cmd) entry_path = {} end,
   tick = function(m, ctx, cmd)
+    if flythrough.state() == "in_progress" then extend_trail(entry_path, ctx.pose, 0.3) end
     local next_state = through(ctx, cmd, "explore", function(why)
       local tries = doubt(window, why)
       cmd:log(string.format("entering: %s (try %d of %d at this window); searching on", why, tries, P.tries_per_window))
@@ -620,10 +626,40 @@ local function exit_failed(m, ctx, cmd, why)
     flythrough.request("fly_through", w.id)
     return nil
   end
+  if #entry_path >= 2 and not m.data.reversed_entry then
+    m.data.reversed_entry = true
+    cmd:log("leaving: " .. why .. "; no other SAFE window: out the way the UAV came in, backwards")
+    return "exit_reversed"
+  end
   cmd:finish(false, "exit: could not leave through the window the UAV came in by (" .. why
                     .. ") and no other SAFE window is known")
   return nil
 end
+
+-- Out along the way in, backwards: to its inside end through the map's free space (a
+-- straight line: the UAV is in front of that window, inside), then point by point.
+states.exit_reversed = {
+  enter = function(m, ctx, cmd)
+    m.data.rev_i = #entry_path
+    cmd:lidar_mode("sensitivity")
+  end,
+  tick = function(m, ctx, cmd)
+    if m.data.rev_i < 1 then
+      cmd:set_inside(false)
+      cmd:lidar_mode("stability")
+      cmd:log("out the way the UAV came in")
+      m.data.reversed_out = true
+      return "confirm_out"
+    end
+    if m:age(ctx) > 90 then
+      cmd:finish(false, "exit: could not leave through the window the UAV came in by, nor the way it came in (90 s)")
+      return
+    end
+    local p = entry_path[m.data.rev_i]
+    cmd:line(p, { speed = P.v_wall, heading = ctx.pose.yaw })
+    if uavm.distance(ctx.pose, p) < 0.25 then m.data.rev_i = m.data.rev_i - 1 end
+  end,
+}
 
 states.exit = {
   tick = function(m, ctx, cmd)
@@ -633,8 +669,8 @@ states.exit = {
 
 -- Out for the flythrough is out for the sky too: outside, the upper rangefinder sees no
 -- ceiling. A flythrough that passed the plane of an estimate away from the opening (a
--- false SAFE one, a wall 3 m off) leaves the UAV inside under its ceiling: then the way
--- out failed. Once only (a balcony or an eave over a window would keep a ceiling there).
+-- false SAFE one, a wall 3 m off; an estimate 0.35 m off) leaves the UAV inside under its
+-- ceiling: then that way out failed, and the next is tried (exit_failed).
 states.confirm_out = {
   enter = function(m, ctx, cmd) m.data.sky_since = nil end,
   tick = function(m, ctx, cmd)
@@ -646,13 +682,16 @@ states.confirm_out = {
     end
     m.data.sky_since = nil
     if m:age(ctx) < 3.0 then return end
-    if m.data.ceiling_after_exit then
-      cmd:log("a ceiling still above after the passage out: taken as an overhang; returning")
+    -- Only the way in flown backwards is known to end outside whatever is above (an
+    -- overhang, a balcony); after a flythrough a ceiling means the UAV is still inside
+    -- (even at the window it came in by: an estimate 0.35 m off was "passed" inside).
+    if m.data.reversed_out then
+      cmd:log("a ceiling still above after the way in flown backwards: taken as an overhang; returning")
       return "home"
     end
-    m.data.ceiling_after_exit = true
     cmd:set_inside(true)
     cmd:lidar_mode("sensitivity")
+    m.data.exit_tries = P.tries_per_window  -- that estimate is not a way out: no second try at it
     return exit_failed(m, ctx, cmd, "the flythrough passed the window's estimate, but a ceiling is still above the UAV: it is inside")
       or "exit"
   end,
@@ -705,7 +744,7 @@ states.home = {
 function M.init(ctx, given)
   P = params.merge(M.params, given, "enter_explore_exit")
   start = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z, yaw = ctx.pose.yaw }
-  doubtful, trail, inside_trail, facade_windows = {}, {}, {}, {}
+  doubtful, trail, inside_trail, facade_windows, entry_path = {}, {}, {}, {}, {}
   flythrough.init(ctx, { autostart = false, finish = false })
   machine = fsm.new(states, "search")
   -- Facade following outside: the wall on the right, facing it (-90 deg to the motion).
