@@ -3,6 +3,8 @@
 
 #include <time.h>
 
+#include <atomic>
+#include <chrono>
 #include <exception>
 #include <new>
 
@@ -14,6 +16,9 @@ double ThreadCpuSeconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
+
+std::atomic<long> blocked_waits{0};
+std::atomic<long long> blocked_ns{0};
 
 std::size_t ScanBytes(const PreparedScan& s) {
   return s.ranges.capacity() * sizeof(double) + s.points.capacity() * sizeof(Eigen::Vector2d);
@@ -81,7 +86,13 @@ void ExplorerWorker::WaitFor(long count) {
   if (collected_ >= count) return;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return finished_ >= count; });
+    if (finished_ < count) {
+      const auto t0 = std::chrono::steady_clock::now();
+      done_.wait(lock, [&] { return finished_ >= count; });
+      blocked_waits.fetch_add(1, std::memory_order_relaxed);
+      blocked_ns.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count(),
+                           std::memory_order_relaxed);
+    }
   }
   for (; collected_ < count; ++collected_) waited_cpu_s_ += jobs_[collected_ % kQueueDepth].cpu_s;
 }
@@ -121,6 +132,10 @@ std::size_t ExplorerWorker::BufferBytes() const {
 std::size_t ExplorerWorker::MaxBufferBytes(int beams) {
   return static_cast<std::size_t>(kQueueDepth) * static_cast<std::size_t>(beams) *
          (sizeof(double) + sizeof(Eigen::Vector2d));
+}
+
+ExplorerWorker::Blocked ExplorerWorker::TotalBlocked() {
+  return {blocked_waits.load(std::memory_order_relaxed), 1e-9 * static_cast<double>(blocked_ns.load(std::memory_order_relaxed))};
 }
 
 void ExplorerWorker::Execute(Job& job) {

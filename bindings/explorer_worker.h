@@ -68,6 +68,15 @@ class ExplorerWorker {
   // Upper bound of BufferBytes for scans of at most `beams` beams.
   static std::size_t MaxBufferBytes(int beams);
 
+  // Process-wide, for the benchmarks only (never for missions: their results must not
+  // depend on timing): how often a wait found a job still under way, and for how long
+  // [s] the waiting thread was blocked in all.
+  struct Blocked {
+    long waits = 0;
+    double seconds = 0.0;
+  };
+  static Blocked TotalBlocked();
+
  private:
   enum class Kind { kUpdate, kPlan, kPlanTo };
   struct Job {

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "bindings/explorer_worker.h"
 #include "programs/sim_mission.h"
 
 namespace uavm::programs {
@@ -66,6 +67,7 @@ void RunFlight(benchmark::State& state, bool paced) {
       return;
     }
     ticks.clear();
+    const lua::ExplorerWorker::Blocked blocked0 = lua::ExplorerWorker::TotalBlocked();
     constexpr std::chrono::milliseconds kPeriod(20);
     auto next = std::chrono::steady_clock::now();
     for (;;) {
@@ -77,6 +79,10 @@ void RunFlight(benchmark::State& state, bool paced) {
       ticks.push_back(sim.last_engine_seconds() * 1e6);
     }
     summary = sim.Summary();
+    // How often a tick found the explorer's job still under way, and how long it waited.
+    const lua::ExplorerWorker::Blocked blocked = lua::ExplorerWorker::TotalBlocked();
+    state.counters["explorer_waits"] = static_cast<double>(blocked.waits - blocked0.waits);
+    state.counters["explorer_wait_ms"] = 1e3 * (blocked.seconds - blocked0.seconds);
   }
   std::sort(ticks.begin(), ticks.end());
   auto pct = [&](double p) { return ticks[std::min(ticks.size() - 1, static_cast<std::size_t>(p * ticks.size()))]; };
