@@ -149,9 +149,10 @@ int NewExplorerL(lua_State* L) {
     if (PushOptionsError(L, &grid, &frontier)) return luaL_argerror(L, 1, lua_tostring(L, -1));
   }
   // Charged at its largest (scans of ScanLimits' most beams in every buffer), before anything
-  // is made: a refused charge leaves nothing behind.
+  // is made: a refused charge leaves nothing behind. (The userdata itself is on the Lua heap,
+  // counted by the allocator.)
   const int beams = ScanLimits{}.max_beams;
-  const std::size_t bytes = sizeof(ExplorerUd) + FrontierExplorer::MemoryBytes(grid) + ExplorerWorker::MaxBufferBytes(beams) +
+  const std::size_t bytes = sizeof(ExplorerWorker) + FrontierExplorer::MemoryBytes(grid) + ExplorerWorker::MaxBufferBytes(beams) +
                             static_cast<std::size_t>(beams) * (2 * sizeof(double) + sizeof(Eigen::Vector2d));
   Sandbox::ChargeOrRaise(L, bytes, "a uavm.Explorer");
   const int workers = WorkerCount(L);
