@@ -160,15 +160,21 @@ int NewExplorerL(lua_State* L) {
   ExplorerUd* ud = new (mem) ExplorerUd();
   ud->charged = bytes;
   luaL_setmetatable(L, kExplorerMeta);  // from here on __gc releases the charge
-  if (workers < kWorkersPerState) {
-    try {
-      ud->worker = std::make_unique<ExplorerWorker>(grid, frontier);
-      SetWorkerCount(L, workers + 1);
-    } catch (const std::system_error&) {  // no thread to be had: synchronous
-      ud->worker.reset();
+  bool no_memory = false;
+  try {
+    if (workers < kWorkersPerState) {
+      try {
+        ud->worker = std::make_unique<ExplorerWorker>(grid, frontier);
+        SetWorkerCount(L, workers + 1);
+      } catch (const std::system_error&) {  // no thread to be had: synchronous
+        ud->worker.reset();
+      }
     }
+    if (!ud->worker) ud->local = std::make_unique<FrontierExplorer>(grid, frontier);
+  } catch (const std::bad_alloc&) {  // no C++ exception may cross the Lua C call
+    no_memory = true;
   }
-  if (!ud->worker) ud->local = std::make_unique<FrontierExplorer>(grid, frontier);
+  if (no_memory) return luaL_error(L, "uavm.Explorer: out of memory for its grid");  // __gc releases the charge
   return 1;
 }
 
