@@ -14,9 +14,15 @@
 --          through the map to the front of the window; or (param explore = "walls") wall
 --          following once round the room. In a room too narrow for either (narrower than
 --          2 d_des + 0.2 m, e.g. a hut) "auto" turns in place at the room's centre.
+--          Exploring at least explore_height above the floor (furniture is below the
+--          LiDAR's plane); an opening the map did not know is noticed by the lost ceiling
+--          (ctx.range_up), flown back in through and walled off in the map.
 -- exit:    the flythrough out through the same window (the live estimate if it is still
---          there, else the remembered geometry).
--- home:    back to the start pose outside (and down, with land_at_home).
+--          there, else the remembered geometry), confirmed by the sky above (a ceiling
+--          after the passage: still inside); when that window is blocked from inside,
+--          another SAFE one, and last the way in flown backwards.
+-- home:    back to the start pose outside along the way flown (its loops erased), and
+--          down (land_at_home) onto what the lower rangefinder sees.
 --
 -- Nothing waits for ever: a flythrough that gives up (estimate lost, passage blocked) sends
 -- the search on with that window marked doubtful; the mission has its own time budget
