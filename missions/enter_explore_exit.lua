@@ -709,57 +709,6 @@ local function explored_how(m)
   return (m.data.partly and "explored partly (" or "explored (") .. m.data.explored .. ")"
 end
 
--- Corners of the building's box as the exploration mapped it (its occupied cells), 4 m
--- out, from here to `goal` the shorter way round; nil without a map.
-local function round_the_building(ctx, goal)
-  local ex = explore.explorer()
-  if not ex then return nil end
-  local map = ex:map()
-  if (map.width or 0) == 0 then return nil end
-  local x0, y0, x1, y1 = math.huge, math.huge, -math.huge, -math.huge
-  for r, row in ipairs(map.rows) do
-    local first, last = row:find("#"), nil
-    if first then
-      last = #row - row:reverse():find("#") + 1
-      local y = map.y0 + (r - 0.5) * map.resolution
-      x0, x1 = math.min(x0, map.x0 + (first - 1) * map.resolution), math.max(x1, map.x0 + last * map.resolution)
-      y0, y1 = math.min(y0, y), math.max(y1, y)
-    end
-  end
-  if x0 > x1 then return nil end
-  local out = 4.0
-  x0, y0, x1, y1 = x0 - out, y0 - out, x1 + out, y1 + out
-  local cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
-  local corners = { { x = x1, y = y1 }, { x = x0, y = y1 }, { x = x0, y = y0 }, { x = x1, y = y0 } }  -- counter-clockwise
-  for _, c in ipairs(corners) do c.a = math.atan(c.y - cy, c.x - cx) end
-  local a_from, a_to = math.atan(ctx.pose.y - cy, ctx.pose.x - cx), math.atan(goal.y - cy, goal.x - cx)
-  local ccw = (a_to - a_from) % (2 * math.pi)  -- the counter-clockwise angle from here to the goal
-  local dir = ccw <= math.pi and 1 or -1
-  local span = dir == 1 and ccw or (2 * math.pi - ccw)
-  local way = {}
-  for _, c in ipairs(corners) do
-    local along = dir == 1 and (c.a - a_from) % (2 * math.pi) or (a_from - c.a) % (2 * math.pi)
-    if along < span then way[#way + 1] = { x = c.x, y = c.y, z = ctx.pose.z, along = along } end
-  end
-  table.sort(way, function(a, b) return a.along < b.along end)
-  return way
-end
-
--- The trail point to fly to from here: the one nearest the start whose straight way from
--- here the latest scan sees clear (within 15 m: the outdoor mode sees 20 m), else `back`
--- when its way is clear (or it is near); else (nil, true): a detour is needed.
-local function clear_trail_point(ctx, back)
-  if not ctx.scan then return back, false end
-  local p = trail[back]
-  if uavm.distance(ctx.pose, p, "xy") < 1.0 then return back, false end
-  for i = 1, #trail do
-    local q = trail[i]
-    if uavm.distance(ctx.pose, q, "xy") <= 15.0 and uavm.corridor_clear(ctx.pose, q, 0.6) then return i, false end
-  end
-  if uavm.distance(ctx.pose, p, "xy") > 15.0 then return back, false end  -- beyond what the scan tells
-  return back, true
-end
-
 states.home = {
   enter = function(m, ctx, cmd)
     cmd:lidar_mode("stability")
@@ -773,26 +722,6 @@ states.home = {
   end,
   tick = function(m, ctx, cmd)
     if m.data.back and m.data.back >= 1 then
-      if not m.data.checked or ctx.t - m.data.checked >= 0.5 then
-        m.data.checked = ctx.t
-        local back, detour = clear_trail_point(ctx, m.data.back)
-        m.data.back = back
-        if detour and not m.data.detour then m.data.round_way = nil end
-        m.data.detour = detour or (m.data.round_way ~= nil and #m.data.round_way > 0)
-      end
-      if m.data.detour then
-        -- The way to the trail crosses the building (out by another window than the one
-        -- the trail leads to): round the building by the corners of its mapped box.
-        m.data.round_way = m.data.round_way or round_the_building(ctx, trail[m.data.back])
-        local w = m.data.round_way
-        if not w or #w == 0 then
-          m.data.detour, m.data.round_way = false, nil
-        else
-          cmd:line({ x = w[1].x, y = w[1].y, z = ctx.pose.z }, { speed = P.v_home, face = w[1] })
-          if uavm.distance(ctx.pose, w[1], "xy") < 0.7 then table.remove(w, 1) end
-          return
-        end
-      end
       local p = trail[m.data.back]
       cmd:line(p, { speed = P.v_home, face = start })
       if uavm.distance(ctx.pose, p) < 0.5 then m.data.back = m.data.back - 1 end
