@@ -701,7 +701,7 @@ if(UAVM_BUILD_TESTS)
   # ceiling, flies back in the way it came, walls the opening off and leaves by its own.
   uavm_mission_test(generated_l_shape_10_back_in_through_an_unknown_opening
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/l_shape-10.lua --seed 1 --quiet
-    CHECKS -DEXPECT_SUCCESS=true)
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out,in,out -DUNPLANNED_PASSAGES=w2_f0_1 -DMAX_FALSE_SAFE=0)
   set_tests_properties(mission_generated_l_shape_10_back_in_through_an_unknown_opening PROPERTIES
                        FIXTURES_REQUIRED gen_l_shape_10)
   # simple 24: the localisation's height is 0.2 m below the truth at home; the landing was

@@ -10,6 +10,8 @@
 #                                  tick's command was a hover, the UAV stayed within MAX_DRIFT_M of
 #                                  where it was and was still (< 0.1 m/s) from 1 s after
 #   -DEXPECT_COLLISION=true -DMIN_TRAJECTORIES_CUT=1
+#   -DUNPLANNED_PASSAGES=w2_f0_1   windows the UAV may pass that it did not fly at (an excursion
+#                                  through an opening the map did not know, flown back)
 #   -DMAX_FALSE_SAFE=0             SAFE estimates not within 0.5 m of an open window (checked
 #                                  when given; 0 for the shipped worlds since issue 11)
 # Or, for input that must be refused: -DEXPECT_EXIT=2 -DEXPECT_STDERR=regex (nothing else checked).
@@ -113,7 +115,7 @@ if(n_passages GREATER 0)
     string(JSON dir GET "${summary}" passages ${i} direction)
     list(APPEND passages "${dir}")
     string(APPEND seen " ${dir} through '${name}';")
-    if(used_windows AND NOT name IN_LIST used_windows)
+    if(used_windows AND NOT name IN_LIST used_windows AND NOT name IN_LIST UNPLANNED_PASSAGES)
       message(FATAL_ERROR "passed through '${name}', not a window the mission flew at (${used_windows})")
     endif()
   endforeach()
