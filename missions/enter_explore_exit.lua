@@ -60,6 +60,8 @@ M.params = {
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
+  dark_look_max = 4.0,     -- [s] a look that keeps seeing an unconfirmed window goes on to this
+  dark_always = false,
 }
 
 local P = {}
@@ -68,19 +70,36 @@ local start, window
 
 local states = {}
 
+-- Detections of the estimates that are not the best yet: a look that adds to them is
+-- seeing a window the outdoor mode does not (behind a smoke plume outside).
+local function unconfirmed_detections(ctx)
+  local n = 0
+  for _, w in ipairs(ctx.windows) do
+    if not (ctx.best and ctx.best.id == w.id) then n = n + w.detections end
+  end
+  return n
+end
+
 -- A look at the dark gaps in the indoor mode; true while it lasts (the last reference
--- keeps flying: the indoor mode's scans are no good for following a sunlit facade).
+-- keeps flying: the indoor mode's scans are no good for following a sunlit facade). A
+-- look that keeps adding detections to an estimate not yet the best goes on, up to
+-- dark_look_max: behind a smoke plume only the indoor mode sees the window, and a few
+-- scans every dark_period never make an estimate the best (n_min detections).
 local function looking(m, ctx, cmd)
   if not P.dark_check then return false end
   local d = m.data
   if d.look_until then
+    if ctx.t >= d.look_until and ctx.t < d.look_started + P.dark_look_max then
+      local seen = unconfirmed_detections(ctx)
+      if seen > d.look_seen then d.look_until, d.look_seen = ctx.t + P.dark_look, seen end
+    end
     if ctx.t < d.look_until then return true end
     d.look_until, d.last_look = nil, ctx.t
     cmd:lidar_mode("stability")
     return true  -- this tick's scan is still an indoor one
   end
-  if ctx.dark_gaps > 0 and ctx.t - (d.last_look or -math.huge) > P.dark_period then
-    d.look_until = ctx.t + P.dark_look
+  if (ctx.dark_gaps > 0 or P.dark_always) and ctx.t - (d.last_look or -math.huge) > P.dark_period then
+    d.look_started, d.look_until, d.look_seen = ctx.t, ctx.t + P.dark_look, unconfirmed_detections(ctx)
     cmd:lidar_mode("sensitivity")
     cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
     return true

@@ -34,6 +34,9 @@ M.params = {
   -- passage starts, nor while it lasts (a mullion, bars, an obstacle close behind).
   corridor_half_width = 0.5,
   blocked_time = 1.0,  -- [s] a corridor blocked this long in front of the window: given up
+  -- [s] outside, before the passage: a target without a detection for this long in the
+  -- LiDAR's current mode is looked for in the other (see keep_seeing).
+  mode_switch = 1.0,
 }
 
 local P = {}
@@ -113,20 +116,44 @@ states.idle = {
     cmd:hover()
     if m.data.request then
       m.data.target, m.data.request = m.data.request, nil
+      m.data.mode_since, m.data.mode_logged = nil, nil
       return "approaching"
     end
     if P.autostart and ctx.best and not m.data.done then
       m.data.target = ctx.best.id
+      m.data.mode_since, m.data.mode_logged = nil, nil
       return "approaching"
     end
   end,
 }
+
+-- Outside, before the passage, the LiDAR mode that keeps seeing the window. Behind a
+-- smoke plume only the indoor (sensitivity) mode sees it — the outdoor mode loses the
+-- walls in smoke (thesis 6.4) — while in the sun the indoor mode is blind to the facade:
+-- neither mode is right everywhere, so when the target has had no detection for
+-- mode_switch seconds in the current mode, the other one is tried. A window the outdoor
+-- mode sees keeps its detections and its mode; one seen only through smoke settles in the
+-- indoor mode, which the passage uses anyway.
+local function keep_seeing(m, ctx, cmd, w)
+  if ctx.inside or not w.updated then return end  -- a remembered window has no detections
+  local since = math.max(w.updated, m.data.mode_since or -math.huge)
+  if ctx.t - since > P.mode_switch then
+    local other = ctx.lidar_mode == "stability" and "sensitivity" or "stability"
+    cmd:lidar_mode(other)
+    m.data.mode_since = ctx.t
+    if not m.data.mode_logged then
+      cmd:log(string.format("no detection of the window for %.1f s: LiDAR to the %s mode", ctx.t - w.updated, other))
+      m.data.mode_logged = true
+    end
+  end
+end
 
 -- To the point in front of the window, facing its centre, at `speed`; the goal, or nil
 -- when the estimate is lost.
 local function to_front(m, ctx, cmd, speed, state)
   local w = find(ctx, m.data.target)
   if not w then cmd:log(state .. ": estimate lost"); return nil end
+  keep_seeing(m, ctx, cmd, w)
   local x, y, z, h = uavm.approach_goal(w, ctx.pose, P.d_front)
   cmd:line({ x = x, y = y, z = z }, { speed = speed, face = w })
   return w, reached(ctx, x, y, z, h)
@@ -157,6 +184,7 @@ states.fly_through = {
     local w = find(ctx, m.data.target)
     if not w then return give_up(m, cmd, "estimate lost before the passage") end
     if m:age(ctx) > P.max_hover then return give_up(m, cmd, "no fresh detection of the window in front of it") end
+    keep_seeing(m, ctx, cmd, w)
     local x, y, z = uavm.approach_goal(w, ctx.pose, P.d_front)
     cmd:line({ x = x, y = y, z = z }, { speed = P.v_hover, face = w })
     -- A remembered window (no id) has no detections to wait for.
