@@ -61,7 +61,10 @@ M.params = {
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
   dark_look_max = 4.0,     -- [s] a look that keeps seeing an unconfirmed window goes on to this
-  dark_always = false,
+  -- Look every dark_period while searching, dark gaps or not: a smoke plume before the
+  -- facade hides the walls beside the window as well as the window, so the outdoor mode
+  -- sees no gap of a window's width to ask for a look (false: only while ctx.dark_gaps > 0).
+  dark_look_always = true,
 }
 
 local P = {}
@@ -98,10 +101,12 @@ local function looking(m, ctx, cmd)
     cmd:lidar_mode("stability")
     return true  -- this tick's scan is still an indoor one
   end
-  if (ctx.dark_gaps > 0 or P.dark_always) and ctx.t - (d.last_look or -math.huge) > P.dark_period then
+  if (ctx.dark_gaps > 0 or P.dark_look_always) and ctx.t - (d.last_look or -math.huge) > P.dark_period then
     d.look_started, d.look_until, d.look_seen = ctx.t, ctx.t + P.dark_look, unconfirmed_detections(ctx)
     cmd:lidar_mode("sensitivity")
-    cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
+    if ctx.dark_gaps > 0 then
+      cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
+    end
     return true
   end
   return ctx.lidar_mode ~= "stability"
