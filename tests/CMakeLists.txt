@@ -680,3 +680,17 @@ if(UAVM_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION "lidar detector flight ok")
   endif()
 endif()
+
+# smoke-outside (issue 12): the only open window behind a smoke plume outside, a black
+# cover beside it; flown to the end with default parameters, no collision, the cover never
+# SAFE (tests/worlds/smoke_outside.lua). Before the search looked in the indoor mode long
+# enough (enter_explore_exit's dark_look_max) and the flythrough switched modes when the
+# target went unseen (flythrough's mode_switch), it ended "no open window found".
+if(UAVM_BUILD_TESTS)
+  foreach(seed 1 2 3)
+    uavm_mission_test(smoke_outside_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/smoke_outside.lua
+           --seed ${seed} --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
+  endforeach()
+endif()
