@@ -73,27 +73,41 @@ local start, window
 
 local states = {}
 
--- Detections of the estimates that are not the best yet: a look that adds to them is
--- seeing a window the outdoor mode does not (behind a smoke plume outside).
-local function unconfirmed_detections(ctx)
+-- Estimates the outdoor mode sees: their detections grew between looks (a quarter of a
+-- second after one, when the scans are the outdoor mode's again). Kept in m.data.outdoor.
+local function note_outdoor(m, ctx)
+  local d = m.data
+  d.outdoor, d.counted = d.outdoor or {}, d.counted or {}
+  local between_looks = not d.look_until and ctx.t - (d.last_look or -math.huge) > 0.25
+  for _, w in ipairs(ctx.windows) do
+    if between_looks and w.detections > (d.counted[w.id] or 0) then d.outdoor[w.id] = true end
+    d.counted[w.id] = w.detections
+  end
+end
+
+-- Detections of the estimates only the indoor mode sees, not the best yet: a look that
+-- adds to them is seeing a window the outdoor mode does not (behind a smoke plume).
+local function indoor_only_detections(m, ctx)
   local n = 0
   for _, w in ipairs(ctx.windows) do
-    if not (ctx.best and ctx.best.id == w.id) then n = n + w.detections end
+    if not m.data.outdoor[w.id] and not (ctx.best and ctx.best.id == w.id) then n = n + w.detections end
   end
   return n
 end
 
 -- A look at the dark gaps in the indoor mode; true while it lasts (the last reference
 -- keeps flying: the indoor mode's scans are no good for following a sunlit facade). A
--- look that keeps adding detections to an estimate not yet the best goes on, up to
--- dark_look_max: behind a smoke plume only the indoor mode sees the window, and a few
--- scans every dark_period never make an estimate the best (n_min detections).
+-- look that keeps adding detections to an estimate only the indoor mode sees goes on, up
+-- to dark_look_max: behind a smoke plume the outdoor mode never sees the window, and a
+-- few scans every dark_period never make its estimate the best (n_min detections, the
+-- variance falling below sigma2_max_best) before the search has flown past.
 local function looking(m, ctx, cmd)
   if not P.dark_check then return false end
   local d = m.data
+  note_outdoor(m, ctx)
   if d.look_until then
     if ctx.t >= d.look_until and ctx.t < d.look_started + P.dark_look_max then
-      local seen = unconfirmed_detections(ctx)
+      local seen = indoor_only_detections(m, ctx)
       if seen > d.look_seen then d.look_until, d.look_seen = ctx.t + P.dark_look, seen end
     end
     if ctx.t < d.look_until then return true end
@@ -102,7 +116,7 @@ local function looking(m, ctx, cmd)
     return true  -- this tick's scan is still an indoor one
   end
   if (ctx.dark_gaps > 0 or P.dark_look_always) and ctx.t - (d.last_look or -math.huge) > P.dark_period then
-    d.look_started, d.look_until, d.look_seen = ctx.t, ctx.t + P.dark_look, unconfirmed_detections(ctx)
+    d.look_started, d.look_until, d.look_seen = ctx.t, ctx.t + P.dark_look, indoor_only_detections(m, ctx)
     cmd:lidar_mode("sensitivity")
     if ctx.dark_gaps > 0 then
       cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
