@@ -116,12 +116,12 @@ states.idle = {
     cmd:hover()
     if m.data.request then
       m.data.target, m.data.request = m.data.request, nil
-      m.data.mode_since, m.data.mode_logged = nil, nil
+      m.data.mode_since, m.data.mode_logged, m.data.fruitless, m.data.seen_in_mode = nil, nil, nil, nil
       return "approaching"
     end
     if P.autostart and ctx.best and not m.data.done then
       m.data.target = ctx.best.id
-      m.data.mode_since, m.data.mode_logged = nil, nil
+      m.data.mode_since, m.data.mode_logged, m.data.fruitless, m.data.seen_in_mode = nil, nil, nil, nil
       return "approaching"
     end
   end,
@@ -130,20 +130,30 @@ states.idle = {
 -- Outside, before the passage, the LiDAR mode that keeps seeing the window. Behind a
 -- smoke plume only the indoor (sensitivity) mode sees it — the outdoor mode loses the
 -- walls in smoke (thesis 6.4) — while in the sun the indoor mode is blind to the facade:
--- neither mode is right everywhere, so when the target has had no detection for
--- mode_switch seconds in the current mode, the other one is tried. A window the outdoor
--- mode sees keeps its detections and its mode; one seen only through smoke settles in the
--- indoor mode, which the passage uses anyway.
+-- neither mode is right everywhere, so when the target has had no detection for a while
+-- in the current mode, the other one is tried. The while is mode_switch seconds, times one
+-- more for every time the other mode was tried for this target and gave nothing: in the
+-- sun the indoor mode is tried less and less, and the outdoor mode, which sees the window
+-- there, keeps the scans. A window the outdoor mode keeps seeing never switches; one seen
+-- only through smoke settles in the indoor mode, which the passage uses anyway.
 local function keep_seeing(m, ctx, cmd, w)
   if ctx.inside or not w.updated then return end  -- a remembered window has no detections
-  local since = math.max(w.updated, m.data.mode_since or -math.huge)
-  if ctx.t - since > P.mode_switch then
-    local other = ctx.lidar_mode == "stability" and "sensitivity" or "stability"
+  local d = m.data
+  d.fruitless = d.fruitless or { stability = 0, sensitivity = 0 }
+  d.mode_since = d.mode_since or ctx.t
+  if w.updated > d.mode_since then
+    d.fruitless[ctx.lidar_mode] = 0  -- this mode sees it
+    d.seen_in_mode = true
+  end
+  local other = ctx.lidar_mode == "stability" and "sensitivity" or "stability"
+  local wait = P.mode_switch * (1 + math.min(d.fruitless[other], 4))
+  if ctx.t - math.max(w.updated, d.mode_since) > wait then
+    if not d.seen_in_mode then d.fruitless[ctx.lidar_mode] = d.fruitless[ctx.lidar_mode] + 1 end
     cmd:lidar_mode(other)
-    m.data.mode_since = ctx.t
-    if not m.data.mode_logged then
+    d.mode_since, d.seen_in_mode = ctx.t, false
+    if not d.mode_logged then
       cmd:log(string.format("no detection of the window for %.1f s: LiDAR to the %s mode", ctx.t - w.updated, other))
-      m.data.mode_logged = true
+      d.mode_logged = true
     end
   end
 end
