@@ -73,14 +73,22 @@ local start, window
 
 local states = {}
 
--- Estimates the outdoor mode sees: their detections grew between looks (a quarter of a
--- second after one, when the scans are the outdoor mode's again). Kept in m.data.outdoor.
+-- Which estimates only the indoor mode sees. Between two looks (from a quarter of a
+-- second after one, when the scans are the outdoor mode's again) an estimate that gets a
+-- detection, or is born, is one the outdoor mode sees (m.data.outdoor); one that lived
+-- through such a spell without a detection (m.data.unseen_outdoors) is not.
 local function note_outdoor(m, ctx)
   local d = m.data
-  d.outdoor, d.counted = d.outdoor or {}, d.counted or {}
+  d.outdoor, d.counted, d.unseen_outdoors = d.outdoor or {}, d.counted or {}, d.unseen_outdoors or {}
   local between_looks = not d.look_until and ctx.t - (d.last_look or -math.huge) > 0.25
   for _, w in ipairs(ctx.windows) do
-    if between_looks and w.detections > (d.counted[w.id] or 0) then d.outdoor[w.id] = true end
+    if between_looks then
+      if d.counted[w.id] == nil or w.detections > d.counted[w.id] then
+        d.outdoor[w.id] = true
+      else
+        d.unseen_outdoors[w.id] = true
+      end
+    end
     d.counted[w.id] = w.detections
   end
 end
@@ -88,9 +96,11 @@ end
 -- Detections of the estimates only the indoor mode sees, not the best yet: a look that
 -- adds to them is seeing a window the outdoor mode does not (behind a smoke plume).
 local function indoor_only_detections(m, ctx)
-  local n = 0
+  local d, n = m.data, 0
   for _, w in ipairs(ctx.windows) do
-    if not m.data.outdoor[w.id] and not (ctx.best and ctx.best.id == w.id) then n = n + w.detections end
+    if d.unseen_outdoors[w.id] and not d.outdoor[w.id] and not (ctx.best and ctx.best.id == w.id) then
+      n = n + w.detections
+    end
   end
   return n
 end
