@@ -60,7 +60,7 @@ M.params = {
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
-  dark_look_max = 4.0,     -- [s] a look that keeps seeing an unconfirmed window goes on to this
+  dark_look_max = 4.0,     -- [s] a look that keeps seeing a window only the indoor mode sees goes on to this
   -- Look every dark_period while searching, dark gaps or not: a smoke plume before the
   -- facade hides the walls beside the window as well as the window, so the outdoor mode
   -- sees no gap of a window's width to ask for a look (false: only while ctx.dark_gaps > 0).
