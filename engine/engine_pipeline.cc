@@ -40,8 +40,18 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
       if ((c - v.head<2>()).norm() < lp.d_verified && std::abs(v.z() - d.z) < 0.5) return true;
     return false;
   };
+  // Outside, the sensitivity mode sees black only to black_range: beyond it a black cover
+  // returns nothing, and the white reveals of its recess, seen at a slant, read as depth
+  // behind the window line (the looks of the search made covers SAFE so). Its detections
+  // there are no evidence of an opening; the stability scans' are, and a look from nearer.
+  const bool sensitivity_outside = !inside && sees_black;
+  auto beyond_black_range = [&](const LidarWindowDetection& d) {
+    const Eigen::Vector2d o = pose.position.head<2>();
+    return std::max((d.e1 - o).norm(), (d.e2 - o).norm()) > lp.black_range;
+  };
   scratch->clear();
   for (const LidarWindowDetection& d : *dets) {
+    if (sensitivity_outside && beyond_black_range(d)) continue;
     space.black_reach = sees_black_here ? lp.black_range
                         : (standalone || verified(d)) ? std::numeric_limits<double>::infinity()
                                                       : 0.0;
