@@ -74,6 +74,11 @@ M.params = {
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
+  dark_look_max = 4.0,     -- [s] a look that keeps seeing a window only the indoor mode sees goes on to this
+  -- Look every dark_period while searching, dark gaps or not: a smoke plume before the
+  -- facade hides the walls beside the window as well as the window, so the outdoor mode
+  -- sees no gap of a window's width to ask for a look (false: only while ctx.dark_gaps > 0).
+  dark_look_always = true,
 }
 
 local P = {}
@@ -82,21 +87,64 @@ local start, window
 
 local states = {}
 
+-- Which estimates only the indoor mode sees. Between two looks (from a quarter of a
+-- second after one, when the scans are the outdoor mode's again) an estimate that gets a
+-- detection, or is born, is one the outdoor mode sees (m.data.outdoor); one that lived
+-- through such a spell without a detection (m.data.unseen_outdoors) is not.
+local function note_outdoor(m, ctx)
+  local d = m.data
+  d.outdoor, d.counted, d.unseen_outdoors = d.outdoor or {}, d.counted or {}, d.unseen_outdoors or {}
+  local between_looks = not d.look_until and ctx.t - (d.last_look or -math.huge) > 0.25
+  for _, w in ipairs(ctx.windows) do
+    if between_looks then
+      if d.counted[w.id] == nil or w.detections > d.counted[w.id] then
+        d.outdoor[w.id] = true
+      else
+        d.unseen_outdoors[w.id] = true
+      end
+    end
+    d.counted[w.id] = w.detections
+  end
+end
+
+-- Detections of the estimates only the indoor mode sees, not the best yet: a look that
+-- adds to them is seeing a window the outdoor mode does not (behind a smoke plume).
+local function indoor_only_detections(m, ctx)
+  local d, n = m.data, 0
+  for _, w in ipairs(ctx.windows) do
+    if d.unseen_outdoors[w.id] and not d.outdoor[w.id] and not (ctx.best and ctx.best.id == w.id) then
+      n = n + w.detections
+    end
+  end
+  return n
+end
+
 -- A look at the dark gaps in the indoor mode; true while it lasts (the last reference
--- keeps flying: the indoor mode's scans are no good for following a sunlit facade).
+-- keeps flying: the indoor mode's scans are no good for following a sunlit facade). A
+-- look that keeps adding detections to an estimate only the indoor mode sees goes on, up
+-- to dark_look_max: behind a smoke plume the outdoor mode never sees the window, and a
+-- few scans every dark_period never make its estimate the best (n_min detections, the
+-- variance falling below sigma2_max_best) before the search has flown past.
 local function looking(m, ctx, cmd)
   if not P.dark_check then return false end
   local d = m.data
+  note_outdoor(m, ctx)
   if d.look_until then
+    if ctx.t >= d.look_until and ctx.t < d.look_started + P.dark_look_max then
+      local seen = indoor_only_detections(m, ctx)
+      if seen > d.look_seen then d.look_until, d.look_seen = ctx.t + P.dark_look, seen end
+    end
     if ctx.t < d.look_until then return true end
     d.look_until, d.last_look = nil, ctx.t
     cmd:lidar_mode("stability")
     return true  -- this tick's scan is still an indoor one
   end
-  if ctx.dark_gaps > 0 and ctx.t - (d.last_look or -math.huge) > P.dark_period then
-    d.look_until = ctx.t + P.dark_look
+  if (ctx.dark_gaps > 0 or P.dark_look_always) and ctx.t - (d.last_look or -math.huge) > P.dark_period then
+    d.look_started, d.look_until, d.look_seen = ctx.t, ctx.t + P.dark_look, indoor_only_detections(m, ctx)
     cmd:lidar_mode("sensitivity")
-    cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
+    if ctx.dark_gaps > 0 then
+      cmd:log(string.format("looking at %d dark gap(s) in the indoor LiDAR mode", ctx.dark_gaps))
+    end
     return true
   end
   return ctx.lidar_mode ~= "stability"
