@@ -30,9 +30,11 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
   const LidarDetectorParams& lp = lidar.params();
   SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
   // How far this scan vouches for "no return = nothing there": to black_range in the
-  // sensitivity mode inside; nowhere in a scan blind to black or sunlit surfaces — Alg. 4
-  // refused those gaps already (or they were verified open), but Alg. 3 has no line 10
-  // and linked a black cover's empty gap to an estimate the depth camera had started.
+  // sensitivity mode inside; nowhere in a scan blind to black or sunlit surfaces, unless
+  // the gap was verified open (a window onto smoke). Alg. 4's line 10 refuses only gaps
+  // with few returns in all; Alg. 3 has none and linked a black cover's empty gap to an
+  // estimate the depth camera had started; and a part of an opening (between returns
+  // inside it) must be seen open on its own (CheckOpening).
   const bool sees_black_here = inside && sees_black;
   auto verified = [&](const LidarWindowDetection& d) {
     const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
@@ -43,8 +45,8 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
   scratch->clear();
   for (const LidarWindowDetection& d : *dets) {
     space.black_reach = sees_black_here ? lp.black_range
-                        : (standalone || verified(d)) ? std::numeric_limits<double>::infinity()
-                                                      : 0.0;
+                        : verified(d)     ? std::numeric_limits<double>::infinity()
+                                          : 0.0;
     CheckOpening(lidar.scan(), pose, inside, d, opening, space, scratch, opening_stats);
   }
   gaps->clear();

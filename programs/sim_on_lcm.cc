@@ -256,6 +256,11 @@ int RunSimOnLcm(const SimLcmOptions& o, Json* json, std::string* error) {
           e.id = m.id;
           for (int k = 0; k < 6; ++k) e.x[k] = m.x[k];
           e.safe = m.safe;
+          e.detections = m.detections;
+          e.last_correction_time = m.updated;
+          // Not on the wire: which detections were depth ones. In the depth modes the
+          // altitude may come from them (TruthScorer::FrameError).
+          e.depth_detections = o.sim.mode == EstimationMode::kLidarApriori ? 0 : m.detections;
           external_estimates.push_back(e);
         }
         inbox.estimates.reset();

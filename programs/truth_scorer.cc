@@ -15,13 +15,14 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
   // would carry the localisation error (GPS-like outside) as well.
   const Eigen::Vector3d shift = s.EstimatedPose().position - s.truth().position;
   for (const WindowEstimate& e : estimates) {
+    const Eigen::Vector3d frame = FrameError(e, shift);
     if (e.id == used_window) {
       Used u{e.id, e};
-      u.estimate.x.head<3>() -= shift;
+      u.estimate.x.head<3>() -= frame;
       used_.push_back(u);
     }
     if (!e.safe) continue;
-    const Eigen::Vector3d c = e.x.head<3>() - shift;
+    const Eigen::Vector3d c = e.x.head<3>() - frame;
     double nearest = std::numeric_limits<double>::infinity(), open = nearest;
     const sim::WorldWindow* at = nullptr;
     for (const sim::WorldWindow& w : s.windows()) {
@@ -44,6 +45,8 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
       k.distance_m = nearest;
       k.open_distance_m = open;
       k.false_safe = !(open <= kFalseSafeDistance);
+      k.t_worst_s = s.time();
+      k.shift = frame;
     }
   }
   if (mission_errors > 0 && !after_error_) {
@@ -59,6 +62,27 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
     a.drift_m = std::max(a.drift_m, (s.truth().position - error_position_).norm());
     if (s.time() >= a.t_s + 1.0) a.max_speed_after_1s_mps = std::max(a.max_speed_after_1s_mps, s.truth().velocity.norm());
   }
+}
+
+Eigen::Vector3d TruthScorer::FrameError(const WindowEstimate& e, const Eigen::Vector3d& shift) {
+  // An estimate is made of detections placed with the pose of their scan: it carries the
+  // localisation's error of the moments it was corrected, not of now. Under a drifting
+  // localisation (the windy worlds: sigma 0.36 m over ~40 s) the two differ by tens of
+  // centimetres, and an estimate last seen seconds ago would be scored by a drift that
+  // happened after it was made. So the error is the one at its last correction.
+  auto [it, first] = frames_.try_emplace(e.id);
+  Frame& f = it->second;
+  if (first || e.last_correction_time != f.corrected_at) {
+    f.corrected_at = e.last_correction_time;
+    f.error = shift;
+  }
+  Eigen::Vector3d error = f.error;
+  // Its altitude comes from the localisation only through depth detections (the camera's
+  // pose). LiDAR detections do not measure it and an estimate started from one takes the
+  // a-priori window's altitude, which is given in the true frame: an altitude estimate off
+  // by a sill's height (or a storey's) says nothing about such an estimate.
+  if (e.depth_detections == 0) error.z() = 0.0;
+  return error;
 }
 
 std::vector<WindowScore> TruthScorer::WindowScores(const sim::Simulator& s) const {
@@ -114,7 +138,9 @@ Json ToJson(const std::vector<SafeEstimateScore>& estimates) {
     a.push_back({{"id", k.id}, {"x", Rounded(k.x.x())}, {"y", Rounded(k.x.y())}, {"z", Rounded(k.x.z())},
                  {"nearest", k.nearest.empty() ? Json(nullptr) : Json(k.nearest)},
                  {"state", k.state.empty() ? Json(nullptr) : Json(k.state)}, {"distance_m", Rounded(k.distance_m)},
-                 {"false_safe", k.false_safe}, {"t_first_s", Rounded(k.t_first_s)}});
+                 {"false_safe", k.false_safe}, {"t_first_s", Rounded(k.t_first_s)},
+                 {"t_worst_s", Rounded(k.t_worst_s)},
+                 {"shift", Json::array({Rounded(k.shift.x()), Rounded(k.shift.y()), Rounded(k.shift.z())})}});
   return a;
 }
 

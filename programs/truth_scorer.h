@@ -10,7 +10,9 @@
 //   - what the UAV did after the mission's first error: how many ticks were hovers, how
 //     far it drifted and how fast it still moved: `after_first_error`.
 // Estimates live in the frame of the UAV's localisation; each is shifted by the
-// localisation's error at that moment, so that the estimator itself is scored. Shared by
+// localisation's error at its last correction (the error its latest detections carried;
+// in altitude only when depth detections made it: a-priori altitudes are true), so that
+// the estimator itself is scored. Shared by
 // SimMission (uavm sim / repl / test, uavm.Sim) and the simulator on LCM, so both
 // summaries come from the same code.
 #pragma once
@@ -42,6 +44,11 @@ struct SafeEstimateScore {
   double distance_m = 0;            // [m] from that opening's aperture
   double open_distance_m = 0;       // [m] from the nearest open window's aperture (inf: none)
   bool false_safe = false;          // open_distance_m > kFalseSafeDistance
+  double t_worst_s = 0;             // [s] the moment x, nearest and distance_m were taken
+  // [m] the shift taken off the estimate at t_worst_s to put it in the true frame: the
+  // localisation's error (estimated minus true UAV position) at its last correction, in
+  // z only if depth detections made it (TruthScorer::FrameError).
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
 };
 
 // What the UAV did after the mission's first error (from the truth).
@@ -72,6 +79,14 @@ class TruthScorer {
     int id;
     WindowEstimate estimate;  // as it was when the mission committed to it, true frame
   };
+  // The localisation error `e` carries (at its last correction), given the current one.
+  Eigen::Vector3d FrameError(const WindowEstimate& e, const Eigen::Vector3d& shift);
+
+  struct Frame {
+    double corrected_at = 0;  // [s] the estimate's last_correction_time when error was taken
+    Eigen::Vector3d error = Eigen::Vector3d::Zero();
+  };
+  std::map<int, Frame> frames_;  // by estimate id
   std::vector<Used> used_;
   std::map<int, SafeEstimateScore> safe_;  // by estimate id
   std::optional<AfterFirstError> after_error_;

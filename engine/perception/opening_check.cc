@@ -46,12 +46,11 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
   std::array<double, kMaxCuts + 2> cuts;
   int n_cuts = 0;
   cuts[n_cuts++] = 0.0;
-  int beams = 0, short_of = 0, finite = 0;
+  int beams = 0, short_of = 0;
   bool grille = false;
   for (int k = scan.Next(from); k >= 0 && k != to; k = scan.Next(k)) {
     ++beams;
     if (!scan.HasReturn(k)) continue;
-    ++finite;
     const Eigen::Vector2d rel = scan.points[k] - a;
     const double depth = normal.dot(rel);  // perpendicular to the window, not along the beam
     if (depth <= beyond) ++short_of;
@@ -65,35 +64,57 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
     ++stats->refused_recess;
     return 0;
   }
-  // Nothing came back from between the edges: open sky, or a black cover beyond what
-  // the scan sees black to. The cover is behind the line, so the margin.
-  const double far_edge = std::max(a.norm(), b.norm());
-  if (double(finite) / beams < space.f_min_finite && far_edge + params.black_margin > space.black_reach) {
-    ++stats->refused_unseen;
-    return 0;
-  }
   if (grille) {
     ++stats->refused_blocked;
     return 0;
   }
   cuts[n_cuts++] = width;
   std::sort(cuts.begin(), cuts.begin() + n_cuts);
-  if (n_cuts == 2) {  // nothing inside the opening
-    out->push_back(det);
-    return 1;
+  // What each free part was seen to be: of the beams crossing the window line in it, how
+  // many showed it open — a return from well behind the line (the room), or no return
+  // where the scan would have seen a black cover (black_reach, less the margin: the cover
+  // is behind the line). A part whose beams all return nothing beyond that reach is not
+  // seen at all: seen obliquely from ~10 m in the sensitivity mode, a cover's far half
+  // returned nothing and was reported as a 1.2 m window beside its near half's returns.
+  std::array<int, kMaxCuts + 1> part_beams{}, part_seen{};
+  for (int k = scan.Next(from); k >= 0 && k != to; k = scan.Next(k)) {
+    const double bearing = scan.Bearing(k);
+    const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
+    const double along = normal.dot(dir);
+    if (!(along > 1e-9)) continue;
+    const double crossing = normal.dot(a) / along;  // range at which the beam meets the line
+    const double u = t.dot(crossing * dir - a);
+    const int part = static_cast<int>(std::upper_bound(cuts.begin(), cuts.begin() + n_cuts, u) - cuts.begin()) - 1;
+    if (part < 0 || part >= n_cuts - 1) continue;
+    ++part_beams[part];
+    const bool seen = scan.HasReturn(k) ? normal.dot(scan.points[k] - a) > params.depth_behind
+                                        : crossing + params.black_margin <= space.black_reach;
+    if (seen) ++part_seen[part];
   }
-  int parts = 0;
+  int parts = 0, unseen = 0;
   for (int i = 0; i + 1 < n_cuts; ++i) {
     const double u0 = cuts[i], u1 = cuts[i + 1];
     if (u1 - u0 < params.min_width) continue;
+    if (part_beams[i] == 0 || double(part_seen[i]) / part_beams[i] < space.f_min_finite) {
+      ++unseen;
+      continue;
+    }
+    if (n_cuts == 2) {  // nothing inside the opening: the detection as it is
+      out->push_back(det);
+      return 1;
+    }
     LidarWindowDetection part = det;
     part.e1 = BodyToWorld2D(pose, a + u0 * t);
     part.e2 = BodyToWorld2D(pose, a + u1 * t);
     out->push_back(part);
     ++parts;
   }
-  if (parts == 0) ++stats->refused_blocked;
-  else ++stats->divided;
+  if (parts == 0) {
+    if (unseen > 0) ++stats->refused_unseen;
+    else ++stats->refused_blocked;
+  } else {
+    ++stats->divided;
+  }
   return parts;
 }
 

@@ -141,6 +141,53 @@ TEST(OpeningCheck, AnObliqueShutterInAThickWallIsNoOpening) {
   EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, -1.0, 1.0, 5), {}, {}, &out, &stats), 1);
 }
 
+TEST(OpeningCheck, ACoversPartBeyondBlackRangeIsNotSeenOpen) {
+  // Branch false-safe-2 (multi_floor 43 of the campaign): a black cover 2.6 m wide in the
+  // middle plane of a 0.46 m wall (0.23 m behind the face), seen from 9.6-11 m in the
+  // sensitivity mode outside with no sun. Its near part returns (black to 10 m), its far
+  // part does not: the near returns cut the opening, and the far part, 1.8 m of beams
+  // with no return, was reported as a passable window.
+  const Eigen::Vector2d o(-9.0, 0.0);
+  const double x0 = -1.3, x1 = 1.3, face = 5.0, cover = 5.23, inner = 5.46;
+  std::vector<Segment> scene = {{{-12, face}, {x0, face}}, {{x1, face}, {12, face}},  // the facade
+                                {{x0, face}, {x0, inner}}, {{x1, face}, {x1, inner}},  // the reveals
+                                {{x0, cover}, {x1, cover}}};
+  PreparedScan s = Cast(o, scene);
+  int on_cover = 0, blanked = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    if (!s.HasReturn(i) || std::abs(s.points[i].y() + o.y() - cover) > 1e-6) continue;
+    ++on_cover;
+    if (s.ranges[i] > 10.0) {  // black_range: the sensitivity mode sees black only so far
+      s.ranges[i] = kInf;
+      ++blanked;
+    }
+  }
+  ASSERT_GT(on_cover - blanked, 3);  // the near part returns
+  ASSERT_GT(blanked, 3);             // the far part does not
+  const LidarWindowDetection det = Detection(s, o, x0, x1, face);
+  SpaceIsEmptyThresholds outside;
+  outside.black_reach = 0.0;  // outside, no scan vouches for "no return = open"
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, det, {}, outside, &out, &stats), 0);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(stats.refused_unseen, 1u);
+  // The stability mode sees none of the cover: the beams between the far reveal's returns
+  // and the near jamb return nothing, and are no evidence either.
+  PreparedScan blind = Cast(o, scene);
+  for (int i = 0; i < blind.size(); ++i)
+    if (blind.HasReturn(i) && std::abs(blind.points[i].y() + o.y() - cover) < 1e-6) blind.ranges[i] = kInf;
+  EXPECT_EQ(CheckOpening(blind, At(o), false, Detection(blind, o, x0, x1, face), {}, outside, &out, &stats), 0);
+  // The same opening open onto a room: its beams return from the back wall, and it passes
+  // (with or without a reach for black).
+  scene.back() = {{-12, 9}, {12, 9}};
+  const PreparedScan open = Cast(o, scene);
+  EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, x0, x1, face), {}, outside, &out, &stats), 1);
+  // A window onto smoke verified open (reach infinite): no return is open space.
+  SpaceIsEmptyThresholds verified;
+  EXPECT_EQ(CheckOpening(blind, At(o), false, Detection(blind, o, x0, x1, face), {}, verified, &out, &stats), 1);
+}
+
 TEST(SeenThrough, AFarWallsWindowSeenThroughANearOpening) {
   LidarWindowDetection near, far;
   near.e1 = {-1.5, -6.0};
