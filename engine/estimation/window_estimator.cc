@@ -278,7 +278,9 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   WindowState x0;
   // The detected width, not the a-priori one, starts the estimate (thesis 3.3.2).
   x0 << m.cx, m.cy, a.altitude, m.phi, m.w, a.height;
-  return CreateTrack(x0, false, t);
+  if (!CreateTrack(x0, false, t)) return false;
+  tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
+  return true;
 }
 
 // One estimator step (3.3): predict every filter (eq. 3.18-3.19), link the queued
@@ -365,6 +367,7 @@ void WindowEstimator::LinkLidarDetections(double t) {
     Pending p;
     p.track = k;
     p.depth = false;
+    p.outside = !d.inside;
     const double phi = AlignYaw(m.phi, tracks_[k].filter.x()[kPhi]);
     // R_lidar (eq. 3.42) plus the edges' quantisation, propagated through eq. 3.37-3.40:
     // a window seen at grazing incidence or from far away counts for less.
@@ -388,12 +391,13 @@ void WindowEstimator::UpdateTracks() {
       if (pending_[i].depth && first_depth < 0) first_depth = i;
       if (!pending_[i].depth && first_lidar < 0) first_lidar = i;
     }
-    auto apply = [&](const PartialMeasurement& z, int depth_count, int lidar_count) {
+    auto apply = [&](const PartialMeasurement& z, int depth_count, int lidar_count, bool outside) {
       if (tr.filter.Update(z)) {
         tr.corrected_this_step = true;
         tr.estimate.detections += depth_count + lidar_count;
         tr.estimate.depth_detections += depth_count;
         tr.estimate.lidar_detections += lidar_count;
+        if (outside) tr.estimate.lidar_detections_outside += lidar_count;
       } else {
         ++stats_.updates_failed;
       }
@@ -401,15 +405,15 @@ void WindowEstimator::UpdateTracks() {
     if (first_depth >= 0 && first_lidar >= 0) {
       PartialMeasurement both = pending_[first_depth].z;
       both.Append(pending_[first_lidar].z);
-      apply(both, 1, 1);
+      apply(both, 1, 1, pending_[first_lidar].outside);
     } else if (first_depth >= 0) {
-      apply(pending_[first_depth].z, 1, 0);
+      apply(pending_[first_depth].z, 1, 0, false);
     } else if (first_lidar >= 0) {
-      apply(pending_[first_lidar].z, 0, 1);
+      apply(pending_[first_lidar].z, 0, 1, pending_[first_lidar].outside);
     }
     for (int i = 0; i < static_cast<int>(pending_.size()); ++i) {
       if (pending_[i].track != k || i == first_depth || i == first_lidar) continue;
-      apply(pending_[i].z, pending_[i].depth ? 1 : 0, pending_[i].depth ? 0 : 1);
+      apply(pending_[i].z, pending_[i].depth ? 1 : 0, pending_[i].depth ? 0 : 1, pending_[i].outside);
     }
   }
 }
@@ -429,7 +433,10 @@ void WindowEstimator::FilterTracks(int existing, double t) {
       ++e.steps_without_detection;
     }
     bool discard = false;
-    if (!e.safe && e.iterations > params_.k_safe) {
+    // Seen only from inside: a window or an interior doorway; not judged until the LiDAR
+    // sees it from outside (min_lidar_detections), lost as any other after n_lost_max.
+    const bool judged = e.lidar_detections_outside > 0 || !(e.lidar_detections > 0);
+    if (!e.safe && e.iterations > params_.k_safe && judged) {
       const WindowCovariance& p = tr.filter.P();
       const bool converged = p(kCx, kCx) < params_.sigma2_max_safe && p(kCy, kCy) < params_.sigma2_max_safe;
       // Alg. 3 links any pair near an estimate's corners; the a-priori modes' pairs match

@@ -72,6 +72,11 @@ struct WindowEstimatorParams {
   double min_safe_width = 1.2;
   // In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by k_safe to be
   // marked safe (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
+  // In every mode one of them must have been taken from outside the building: from
+  // inside, an interior doorway at the window's altitude is a gap of the window's width
+  // with free space behind it, which the LiDAR cannot tell from a window. An estimate
+  // seen only from inside is kept (the exit finds the window it came in by among all
+  // estimates) but not judged until the LiDAR sees it from outside.
   int min_lidar_detections = 5;
 
   int max_estimates = 32;        // live estimates; more are refused and counted
@@ -88,6 +93,7 @@ struct WindowEstimate {
   int detections = 0;              // detections folded in, initialisation included
   int depth_detections = 0;
   int lidar_detections = 0;
+  int lidar_detections_outside = 0;  // of those, taken from outside the building
   int steps_without_detection = 0;
   double last_correction_time = 0.0;  // [s] time of the last step that corrected it
 
@@ -156,6 +162,7 @@ class WindowEstimator {
     int track = -1;
     PartialMeasurement z;
     bool depth = false;
+    bool outside = false;  // a LiDAR detection taken from outside the building
   };
 
   // The steps of Step(), in order.

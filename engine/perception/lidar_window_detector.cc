@@ -110,6 +110,7 @@ LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
   det.beam1 = e1.beam;
   det.beam2 = e2.beam;
   det.scan_z = ctx.uav.position.z();
+  det.inside = ctx.inside;
   return det;
 }
 

@@ -30,6 +30,10 @@ struct LidarWindowDetection {
   // Quantisation variance of each edge along its wall [m^2]: the beams are a spacing
   // apart on the wall, so an edge is known to within that spacing (variance s^2 / 12).
   double edge_var1 = 0.0, edge_var2 = 0.0;
+  // Taken from inside the building (LidarScanContext::inside): such a pair may be an
+  // interior doorway as well as a window (WindowEstimatorParams: an estimate is safe only
+  // once the LiDAR saw it from outside).
+  bool inside = false;
 
   // Eq. 3.37-3.40.
   LidarMeasurement Measurement() const {

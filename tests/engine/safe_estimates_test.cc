@@ -261,6 +261,41 @@ TEST(WindowEstimator, AnEstimateNarrowerThanTheUavIsNeverSafe) {
   }
 }
 
+TEST(WindowEstimator, AnOpeningSeenOnlyFromInsideIsNotSafeUntilSeenFromOutside) {
+  // Branch false-safe-2 (l_shape 84, u_shape 49 of the campaign): from inside, an interior
+  // doorway at the window's altitude matched the a-priori width, with the next room
+  // behind it, and became a SAFE estimate 5 m from any window. The LiDAR cannot tell it
+  // from a window there: the estimate is kept, but safe only once seen from outside.
+  WindowEstimatorParams p;
+  p.k_safe = 10;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, {{1.5, 1.5, 2.0}});
+  auto detect = [&](bool inside) {
+    LidarWindowDetection d;
+    d.e1 = {0.75, 5.0};
+    d.e2 = {-0.75, 5.0};
+    d.z = d.scan_z = 2.0;
+    d.apriori_index = 0;
+    d.inside = inside;
+    est.AddLidarDetection(d);
+  };
+  int k = 0;
+  for (; k <= 3 * p.k_safe; ++k) {
+    detect(true);
+    est.Step({0, 0, 2}, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);  // kept: the exit looks for its window among them
+  EXPECT_FALSE(est.estimates()[0].safe);
+  EXPECT_EQ(est.Best(), nullptr);
+  // Seen from outside (after the flythrough out, say): judged as any other, and safe.
+  for (int j = 0; j < 12; ++j, ++k) {
+    detect(false);
+    est.Step({0, 0, 2}, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_TRUE(est.estimates()[0].safe);
+  EXPECT_GT(est.estimates()[0].lidar_detections_outside, 0);
+}
+
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
   const Eigen::Vector2d o(0, 0);
   std::vector<Segment> scene = Facade();
