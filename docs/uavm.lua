@@ -496,7 +496,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field min_width? number [m] [0, 50], default 1.2. Free parts of an opening narrower than this are not reported as windows.
 ---@field depth_front? number [m] [0, 10], default 0.3. Returns between the jambs up to this far in front of the window line block the opening.
 ---@field depth_behind? number [m] [0, 20], default 1. … and up to this far behind it.
----@field black_margin? number [m] [0, 10], default 0.5. A gap without returns farther than `black_range` minus this is no window to a scan that sees black only to `black_range`.
+---@field black_margin? number [m] [0, 10], default 0.5. A beam without a return that meets the window line farther than `black_range` minus this is no look at empty space to a scan that sees black only to `black_range`; each part of an opening needs `f_min_finite` of its beams seen open.
 
 ---@class uavm.BumperParams
 ---@field enabled? boolean default true. Cut trajectories short before LiDAR returns (uavm sim --no-bumper turns it off).

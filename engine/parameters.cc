@@ -247,7 +247,9 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                    "The thesis asks for one; a stray pair linked once by Alg. 3 to an estimate the depth camera started "
                    "(inside the MBZIRC building, 1.1 m from a covered window) made it SAFE. A window in view gives ~13 "
                    "in the second of `k_safe`. The a-priori modes' pairs match a known width: one is enough there (the desert "
-                   "hut's entrance is seen by Alg. 4 only from within ~3.3 m)."}),
+                   "hut's entrance is seen by Alg. 4 only from within ~3.3 m). In every mode one LiDAR detection must "
+                   "come from outside: from inside an interior doorway looks like a window (kept, judged once seen "
+                   "from outside)."}),
           Integer("max_estimates", &P::max_estimates, "", Closed(1, 1024),
                   {"", "Live estimates; further ones are refused and counted.", ""}),
           Integer("max_queued", &P::max_queued, "", Closed(1, 4096),
@@ -409,8 +411,9 @@ const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>() {
                {"", "… and up to this far behind it.",
                 "The UAV's length into the room: bars, a mullion in the wall's middle, an obstacle close behind."}),
           Real("black_margin", &P::black_margin, "m", Closed(0, 10),
-               {"", "A gap without returns farther than `black_range` minus this is no window to a scan that sees black "
-                    "only to `black_range`.",
+               {"", "A beam without a return that meets the window line farther than `black_range` minus this is no "
+                    "look at empty space to a scan that sees black only to `black_range`; each part of an opening needs "
+                    "`f_min_finite` of its beams seen open.",
                 "A cover sits behind the window line (the wall's middle plane): from inside the MBZIRC rooms the far "
                 "wall's inner face is 9.9 m away, its covers 10.05 m — just out of the sensitivity mode's reach."}),
       },

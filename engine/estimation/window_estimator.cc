@@ -273,6 +273,9 @@ bool WindowEstimator::InitFromDepth(const DepthWindowDetection& d, const Eigen::
 
 bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   if (d.apriori_index < 0 || d.apriori_index >= static_cast<int>(apriori_.size())) return false;
+  // The estimate's altitude is the a-priori window's: not from a pair that fits two of
+  // them at different altitudes (it may still correct an estimate started by another).
+  if (d.altitude_ambiguous) return false;
   const AprioriWindow& a = apriori_[d.apriori_index];
   const LidarMeasurement m = d.Measurement();
   WindowState x0;

@@ -157,17 +157,38 @@ void LidarWindowDetector::LinkToEstimates(const std::vector<EstimateForLinking>&
 }
 
 int LidarWindowDetector::MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z,
-                                      double width, double* match_err) const {
+                                      double width, double* match_err, bool* ambiguous) const {
+  // Of the a-priori windows that fit (eq. 3.12 with h_tol, eq. 3.13 with w_tol), the one
+  // whose opening the scan plane actually crosses, then the best width. Two windows of
+  // nearly the same width (within the edges' noise) at different altitudes both fit; the
+  // plane lies within h_tol of both, but outside one's opening the scan would have seen a
+  // wall: matched by width alone, the estimate took the other's altitude, 0.6 m off.
   int match = -1;
+  double best_out = std::numeric_limits<double>::infinity();
   *match_err = params_.w_tol;
   for (int k = 0; k < static_cast<int>(apriori.size()); ++k) {  // line 6
     const AprioriWindow& w = apriori[k];
-    if (!(std::abs(u_z - w.altitude) < 0.5 * w.height + params_.h_tol)) continue;  // eq. 3.12
-    const double err = std::abs(width - w.width);                                   // eq. 3.13
-    if (err < *match_err) {
+    const double off = std::abs(u_z - w.altitude);
+    if (!(off < 0.5 * w.height + params_.h_tol)) continue;  // eq. 3.12
+    const double err = std::abs(width - w.width);            // eq. 3.13
+    if (!(err < params_.w_tol)) continue;
+    const double out = std::max(0.0, off - 0.5 * w.height);  // how far the plane passes outside it
+    if (out < best_out - 1e-9 || (out < best_out + 1e-9 && err < *match_err)) {
+      best_out = out;
       *match_err = err;
       match = k;
     }
+  }
+  // Another window that fits too (eq. 3.12-3.13) at an altitude more than h_tol away:
+  // the scan cannot tell which one it sees, nor so the window's altitude — h_tol is the
+  // plane's own uncertainty (altitude error, tilt over the distance), so a plane just
+  // outside one's opening may still be seeing it.
+  *ambiguous = false;
+  for (int k = 0; match >= 0 && k < static_cast<int>(apriori.size()); ++k) {
+    const AprioriWindow& w = apriori[k];
+    if (k == match || !(std::abs(w.altitude - apriori[match].altitude) > params_.h_tol)) continue;
+    if (std::abs(u_z - w.altitude) < 0.5 * w.height + params_.h_tol && std::abs(width - w.width) < params_.w_tol)
+      *ambiguous = true;
   }
   return match;
 }
@@ -259,8 +280,9 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       const EdgeCandidate& b = candidates_[j];
       if (!LongEnoughWall(a) && !LongEnoughWall(b)) continue;  // line 5
       double match_err = 0.0;
+      bool ambiguous = false;
       const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
-                                     &match_err);
+                                     &match_err, &ambiguous);
       if (match < 0) continue;
       const Gap gap = MeasureGap(a, b, margin);
       if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
@@ -277,6 +299,7 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       if (det.edge_var1 > var_max || det.edge_var2 > var_max) continue;
       det.apriori_index = match;
       det.z = apriori[match].altitude;
+      det.altitude_ambiguous = ambiguous;
       const double misalignment = WallMisalignment(a, b);
       if (misalignment > std::sin(params_.max_misalignment)) continue;
       if (dark && !VerifiedOpen(det, ctx)) {

@@ -139,10 +139,13 @@ class LidarWindowDetector {
                                      const LidarScanContext& ctx) const;
 
   // The steps of Alg. 4 for one pair of candidates, in the order they are tested.
-  // Line 6: the a-priori window (eq. 3.12 altitude, eq. 3.13 width) the pair fits best,
-  // -1 when none fits within w_tol; its width error in *match_err.
+  // Line 6: the a-priori window (eq. 3.12 altitude, eq. 3.13 width) the pair fits best —
+  // of those that fit, the one whose opening the scan plane crosses (least outside its
+  // height), then the least width error; -1 when none fits within w_tol; its width error
+  // in *match_err, and in *ambiguous whether another fits as well at an altitude more
+  // than h_tol away.
   int MatchApriori(const std::vector<AprioriWindow>& apriori, double u_z, double width,
-                   double* match_err) const;
+                   double* match_err, bool* ambiguous) const;
   // Line 5: the edge ends a wall segment of l_min beams, or of l_min_length metres.
   bool LongEnoughWall(const EdgeCandidate& e) const;
   // Line 12: outside, the pair lies in the half-plane towards the building.

@@ -13,7 +13,12 @@
 //     front of the line to `depth_behind` behind it): the mullion of a divided window,
 //     bars, an obstacle close behind. They cut the opening into free parts; each part at
 //     least `min_width` wide (the UAV's width plus margins) is reported as a window of
-//     its own, the others are dropped. A window without such returns is reported as is.
+//     its own, the others are dropped. A window without such returns is reported as is;
+//   - each such part must have been seen open: at least f_min_finite of its beams return
+//     from behind depth_behind (the room), or return nothing where the scan would have
+//     seen a black cover (`black_reach`). A no-return beam in a scan blind to black, or
+//     beyond the sensitivity mode's black_range, says nothing: a cover seen obliquely
+//     from ~10 m returned on its near half only, and its far half was a "window".
 // So a divided window (two 1 m sashes either side of a mullion) is two openings too
 // narrow for the UAV, and never becomes an estimate.
 #pragma once
@@ -41,10 +46,11 @@ struct OpeningCheckParams {
 
 // SPACE_IS_EMPTY's thresholds, the detector's own (LidarDetectorParams): f_max, and the
 // depth a beam must reach behind the line, d_beyond_outside / d_empty (inside); and what
-// the scan can see: a gap with fewer than f_min_finite of its beams returning is a look
-// at empty space only within `black_reach` [m] (black_range for a scan in the
-// sensitivity mode inside; infinity where no-return gaps were already refused or
-// verified open).
+// the scan can see: a beam without a return is a look at empty space only if it meets
+// the window line within `black_reach` [m] less OpeningCheckParams::black_margin
+// (black_range for a scan in the sensitivity mode inside; 0 for a scan blind to black
+// or to sunlit surfaces; infinity for a gap verified open), and a part of the opening
+// needs f_min_finite of its beams seen open.
 struct SpaceIsEmptyThresholds {
   double f_max = 0.2;
   double d_beyond_outside = 0.2;
@@ -57,7 +63,7 @@ struct OpeningCheckStats {
   std::uint64_t checked = 0;
   std::uint64_t refused_recess = 0;   // SPACE_IS_EMPTY failed on perpendicular depths
   std::uint64_t refused_blocked = 0;  // returns inside left no part wide enough
-  std::uint64_t refused_unseen = 0;   // no returns, farther than black could be seen
+  std::uint64_t refused_unseen = 0;   // no part wide enough was seen open (no return where black is unseen)
   std::uint64_t divided = 0;          // reported as one or more narrower parts
 };
 

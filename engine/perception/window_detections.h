@@ -34,6 +34,9 @@ struct LidarWindowDetection {
   // interior doorway as well as a window (WindowEstimatorParams: an estimate is safe only
   // once the LiDAR saw it from outside).
   bool inside = false;
+  // Alg. 4: another a-priori window at another altitude fits as well (the scan plane
+  // crosses both): `z` may be the wrong one's. Such a pair does not start an estimate.
+  bool altitude_ambiguous = false;
 
   // Eq. 3.37-3.40.
   LidarMeasurement Measurement() const {

@@ -111,7 +111,7 @@ return {
       min_width = 1.2,  -- [m] [0, 50] Free parts of an opening narrower than this are not reported as windows.
       depth_front = 0.3,  -- [m] [0, 10] Returns between the jambs up to this far in front of the window line block the opening.
       depth_behind = 1,  -- [m] [0, 20] … and up to this far behind it.
-      black_margin = 0.5,  -- [m] [0, 10] A gap without returns farther than `black_range` minus this is no window to a scan that sees black only to `black_range`.
+      black_margin = 0.5,  -- [m] [0, 10] A beam without a return that meets the window line farther than `black_range` minus this is no look at empty space to a scan that sees black only to `black_range`; each part of an opening needs `f_min_finite` of its beams seen open.
     },
   },
   bumper = {  -- BumperParams

@@ -12,6 +12,7 @@
 #include "engine/common/angles.h"
 #include "engine/estimation/window_estimator.h"
 #include "engine/perception/dark_gap_verifier.h"
+#include "engine/perception/lidar_window_detector.h"
 #include "engine/perception/opening_check.h"
 #include "engine/planning/bumper.h"
 #include "engine/planning/corridor_check.h"
@@ -294,6 +295,42 @@ TEST(WindowEstimator, AnOpeningSeenOnlyFromInsideIsNotSafeUntilSeenFromOutside) 
   ASSERT_EQ(est.estimates().size(), 1u);
   EXPECT_TRUE(est.estimates()[0].safe);
   EXPECT_GT(est.estimates()[0].lidar_detections_outside, 0);
+}
+
+TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesStartsNoEstimate) {
+  // Branch false-safe-2 (windy 45, corner 63, smoke 7 of the campaign): two a-priori
+  // windows of nearly the same width (2.23 m) at 0.94 m and 1.56 m, their openings
+  // overlapping in height. A scan plane that fits both cannot tell which one it crosses;
+  // matched by width alone, the open window (at 0.94 m) was estimated at 1.56 m and SAFE,
+  // 0.62 m from its centre — flown at that height, into its lintel.
+  const Eigen::Vector2d o(0, 0);
+  const PreparedScan prepared = Cast(o, Facade(-1.115, 1.115));
+  LaserScan scan;
+  scan.angle_min = prepared.angle_min;
+  scan.angle_increment = prepared.angle_increment;
+  scan.ranges = prepared.ranges;
+  LidarWindowDetector detector;
+  ASSERT_TRUE(detector.ProcessScan(scan));
+  LidarScanContext ctx;
+  ctx.uav = At(o, 1.2);
+  const std::vector<AprioriWindow> two = {{2.2332, 1.0475, 0.9394}, {2.2312, 0.8849, 1.5598}};
+  std::vector<LidarWindowDetection> dets;
+  detector.DetectStandalone(two, ctx, &dets);
+  ASSERT_EQ(dets.size(), 1u);
+  EXPECT_TRUE(dets[0].altitude_ambiguous);
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, two);
+  est.AddLidarDetection(dets[0]);
+  est.Step({0, 0, 1.2}, 0.0);
+  EXPECT_TRUE(est.estimates().empty());
+  // With one a-priori window, or from a plane only one of them fits, the pair is sure.
+  for (const auto& [apriori, z] : {std::pair{std::vector<AprioriWindow>{two[0]}, 1.2}, std::pair{two, 0.2}}) {
+    ctx.uav = At(o, z);
+    dets.clear();
+    detector.DetectStandalone(apriori, ctx, &dets);
+    ASSERT_EQ(dets.size(), 1u) << z;
+    EXPECT_FALSE(dets[0].altitude_ambiguous) << z;
+    EXPECT_NEAR(dets[0].z, 0.9394, 1e-9);
+  }
 }
 
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
