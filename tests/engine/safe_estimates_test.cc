@@ -12,6 +12,7 @@
 #include "engine/common/angles.h"
 #include "engine/estimation/window_estimator.h"
 #include "engine/perception/dark_gap_verifier.h"
+#include "engine/perception/lidar_window_detector.h"
 #include "engine/perception/opening_check.h"
 #include "engine/planning/bumper.h"
 #include "engine/planning/corridor_check.h"
@@ -141,6 +142,53 @@ TEST(OpeningCheck, AnObliqueShutterInAThickWallIsNoOpening) {
   EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, -1.0, 1.0, 5), {}, {}, &out, &stats), 1);
 }
 
+TEST(OpeningCheck, ACoversPartBeyondBlackRangeIsNotSeenOpen) {
+  // Branch false-safe-2 (multi_floor 43 of the campaign): a black cover 2.6 m wide in the
+  // middle plane of a 0.46 m wall (0.23 m behind the face), seen from 9.6-11 m in the
+  // sensitivity mode outside with no sun. Its near part returns (black to 10 m), its far
+  // part does not: the near returns cut the opening, and the far part, 1.8 m of beams
+  // with no return, was reported as a passable window.
+  const Eigen::Vector2d o(-9.0, 0.0);
+  const double x0 = -1.3, x1 = 1.3, face = 5.0, cover = 5.23, inner = 5.46;
+  std::vector<Segment> scene = {{{-12, face}, {x0, face}}, {{x1, face}, {12, face}},  // the facade
+                                {{x0, face}, {x0, inner}}, {{x1, face}, {x1, inner}},  // the reveals
+                                {{x0, cover}, {x1, cover}}};
+  PreparedScan s = Cast(o, scene);
+  int on_cover = 0, blanked = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    if (!s.HasReturn(i) || std::abs(s.points[i].y() + o.y() - cover) > 1e-6) continue;
+    ++on_cover;
+    if (s.ranges[i] > 10.0) {  // black_range: the sensitivity mode sees black only so far
+      s.ranges[i] = kInf;
+      ++blanked;
+    }
+  }
+  ASSERT_GT(on_cover - blanked, 3);  // the near part returns
+  ASSERT_GT(blanked, 3);             // the far part does not
+  const LidarWindowDetection det = Detection(s, o, x0, x1, face);
+  SpaceIsEmptyThresholds outside;
+  outside.black_reach = 0.0;  // outside, no scan vouches for "no return = open"
+  std::vector<LidarWindowDetection> out;
+  OpeningCheckStats stats;
+  EXPECT_EQ(CheckOpening(s, At(o), false, det, {}, outside, &out, &stats), 0);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(stats.refused_unseen, 1u);
+  // The stability mode sees none of the cover: the beams between the far reveal's returns
+  // and the near jamb return nothing, and are no evidence either.
+  PreparedScan blind = Cast(o, scene);
+  for (int i = 0; i < blind.size(); ++i)
+    if (blind.HasReturn(i) && std::abs(blind.points[i].y() + o.y() - cover) < 1e-6) blind.ranges[i] = kInf;
+  EXPECT_EQ(CheckOpening(blind, At(o), false, Detection(blind, o, x0, x1, face), {}, outside, &out, &stats), 0);
+  // The same opening open onto a room: its beams return from the back wall, and it passes
+  // (with or without a reach for black).
+  scene.back() = {{-12, 9}, {12, 9}};
+  const PreparedScan open = Cast(o, scene);
+  EXPECT_EQ(CheckOpening(open, At(o), false, Detection(open, o, x0, x1, face), {}, outside, &out, &stats), 1);
+  // A window onto smoke verified open (reach infinite): no return is open space.
+  SpaceIsEmptyThresholds verified;
+  EXPECT_EQ(CheckOpening(blind, At(o), false, Detection(blind, o, x0, x1, face), {}, verified, &out, &stats), 1);
+}
+
 TEST(SeenThrough, AFarWallsWindowSeenThroughANearOpening) {
   LidarWindowDetection near, far;
   near.e1 = {-1.5, -6.0};
@@ -211,6 +259,77 @@ TEST(WindowEstimator, AnEstimateNarrowerThanTheUavIsNeverSafe) {
     const bool any_safe = !est.estimates().empty() && est.estimates()[0].safe;
     EXPECT_EQ(any_safe, width >= p.min_safe_width) << width;
     EXPECT_EQ(est.Best() != nullptr, width >= p.min_safe_width) << width;
+  }
+}
+
+TEST(WindowEstimator, AnOpeningSeenOnlyFromInsideIsNotSafeUntilSeenFromOutside) {
+  // Branch false-safe-2 (l_shape 84, u_shape 49 of the campaign): from inside, an interior
+  // doorway at the window's altitude matched the a-priori width, with the next room
+  // behind it, and became a SAFE estimate 5 m from any window. The LiDAR cannot tell it
+  // from a window there: the estimate is kept, but safe only once seen from outside.
+  WindowEstimatorParams p;
+  p.k_safe = 10;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, {{1.5, 1.5, 2.0}});
+  auto detect = [&](bool inside) {
+    LidarWindowDetection d;
+    d.e1 = {0.75, 5.0};
+    d.e2 = {-0.75, 5.0};
+    d.z = d.scan_z = 2.0;
+    d.apriori_index = 0;
+    d.inside = inside;
+    est.AddLidarDetection(d);
+  };
+  int k = 0;
+  for (; k <= 3 * p.k_safe; ++k) {
+    detect(true);
+    est.Step({0, 0, 2}, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);  // kept: the exit looks for its window among them
+  EXPECT_FALSE(est.estimates()[0].safe);
+  EXPECT_EQ(est.Best(), nullptr);
+  // Seen from outside (after the flythrough out, say): judged as any other, and safe.
+  for (int j = 0; j < 12; ++j, ++k) {
+    detect(false);
+    est.Step({0, 0, 2}, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_TRUE(est.estimates()[0].safe);
+  EXPECT_GT(est.estimates()[0].lidar_detections_outside, 0);
+}
+
+TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesStartsNoEstimate) {
+  // Branch false-safe-2 (windy 45, corner 63, smoke 7 of the campaign): two a-priori
+  // windows of nearly the same width (2.23 m) at 0.94 m and 1.56 m, their openings
+  // overlapping in height. A scan plane that fits both cannot tell which one it crosses;
+  // matched by width alone, the open window (at 0.94 m) was estimated at 1.56 m and SAFE,
+  // 0.62 m from its centre — flown at that height, into its lintel.
+  const Eigen::Vector2d o(0, 0);
+  const PreparedScan prepared = Cast(o, Facade(-1.115, 1.115));
+  LaserScan scan;
+  scan.angle_min = prepared.angle_min;
+  scan.angle_increment = prepared.angle_increment;
+  scan.ranges = prepared.ranges;
+  LidarWindowDetector detector;
+  ASSERT_TRUE(detector.ProcessScan(scan));
+  LidarScanContext ctx;
+  ctx.uav = At(o, 1.2);
+  const std::vector<AprioriWindow> two = {{2.2332, 1.0475, 0.9394}, {2.2312, 0.8849, 1.5598}};
+  std::vector<LidarWindowDetection> dets;
+  detector.DetectStandalone(two, ctx, &dets);
+  ASSERT_EQ(dets.size(), 1u);
+  EXPECT_TRUE(dets[0].altitude_ambiguous);
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, two);
+  est.AddLidarDetection(dets[0]);
+  est.Step({0, 0, 1.2}, 0.0);
+  EXPECT_TRUE(est.estimates().empty());
+  // With one a-priori window, or from a plane only one of them fits, the pair is sure.
+  for (const auto& [apriori, z] : {std::pair{std::vector<AprioriWindow>{two[0]}, 1.2}, std::pair{two, 0.2}}) {
+    ctx.uav = At(o, z);
+    dets.clear();
+    detector.DetectStandalone(apriori, ctx, &dets);
+    ASSERT_EQ(dets.size(), 1u) << z;
+    EXPECT_FALSE(dets[0].altitude_ambiguous) << z;
+    EXPECT_NEAR(dets[0].z, 0.9394, 1e-9);
   }
 }
 
