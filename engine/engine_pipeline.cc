@@ -26,7 +26,8 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
                             bool standalone, const std::vector<Eigen::Vector3d>& verified_open,
                             const OpeningCheckParams& opening, std::vector<LidarWindowDetection>* dets,
                             std::vector<LidarWindowDetection>* gaps, std::vector<LidarWindowDetection>* scratch,
-                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through) {
+                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through,
+                            const std::vector<EstimateForLinking>* estimates) {
   const LidarDetectorParams& lp = lidar.params();
   SpaceIsEmptyThresholds space{lp.f_max, lp.d_beyond_outside, lp.d_empty, lp.f_min_finite};
   // How far this scan vouches for "no return = nothing there": to black_range in the
@@ -58,6 +59,19 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
         if (SeenThrough(far, near, pose)) return true;
       for (const LidarWindowDetection& near : lidar.dark_gaps())
         if (standalone && SeenThrough(far, near, pose)) return true;
+      // Right after the flythrough out the open window is too close (or too wide in view)
+      // to be detected, and the room's doorway behind it was seen from "outside": an
+      // interior doorway made a SAFE estimate. The estimates stand in for the facade.
+      if (estimates) {
+        for (const EstimateForLinking& e : *estimates) {
+          const WindowGeometry& g = e.geometry;
+          if (!(std::abs(pose.position.z() - g.center.z()) < 0.5 * g.height + lp.h_tol)) continue;
+          LidarWindowDetection near;
+          near.e1 = g.LeftEdge2D();
+          near.e2 = g.RightEdge2D();
+          if (SeenThrough(far, near, pose)) return true;
+        }
+      }
       return false;
     };
     auto drop = [&](std::vector<LidarWindowDetection>* v) {
@@ -93,14 +107,14 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
   if (!lidar_.ProcessScan(scan)) return;
   const LidarScanContext ctx =
       FlightScanContext(pose, inside, building_direction, sees_black, &dark_gaps_.verified_open());
+  linkable_.clear();
+  for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
   if (UsesApriori(estimator_.mode())) {
     if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
     FilterDetections(pose, inside, sees_black, true);
     dark_gaps_.AddCandidates(gaps_);
   } else {
-    linkable_.clear();
-    for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
     lidar_.LinkToEstimates(linkable_, ctx, &lidar_dets_);
     FilterDetections(pose, inside, sees_black, false);
   }
@@ -109,7 +123,7 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
 
 void EnginePipeline::FilterDetections(const Pose& pose, bool inside, bool sees_black, bool standalone) {
   FilterFlightDetections(lidar_, pose, inside, sees_black, standalone, dark_gaps_.verified_open(), opening_,
-                         &lidar_dets_, &gaps_, &checked_, &opening_stats_, &seen_through_);
+                         &lidar_dets_, &gaps_, &checked_, &opening_stats_, &seen_through_, &linkable_);
 }
 
 void EnginePipeline::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {

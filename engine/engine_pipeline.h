@@ -42,13 +42,16 @@ LidarScanContext FlightScanContext(const Pose& pose, bool inside, std::optional<
 // What the estimator and the dark-gap verifier get of one detector run's output (*dets,
 // from Alg. 4 when `standalone`, else Alg. 3, on lidar's last scan): every detection
 // through CheckOpening (perpendicular SPACE_IS_EMPTY, passable parts only); from outside,
-// neither a detection nor a dark gap seen through a nearer one. *dets is replaced by the
-// result, *gaps by the dark gaps to verify (standalone only); *scratch is working space.
+// neither a detection nor a dark gap seen through a nearer one, nor through a window
+// already estimated (`estimates`, at the scan's altitude: the window just flown out of,
+// too close to be a detection itself). *dets is replaced by the result, *gaps by the
+// dark gaps to verify (standalone only); *scratch is working space.
 void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, bool inside, bool sees_black,
                             bool standalone, const std::vector<Eigen::Vector3d>& verified_open,
                             const OpeningCheckParams& opening, std::vector<LidarWindowDetection>* dets,
                             std::vector<LidarWindowDetection>* gaps, std::vector<LidarWindowDetection>* scratch,
-                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through);
+                            OpeningCheckStats* opening_stats, std::uint64_t* seen_through,
+                            const std::vector<EstimateForLinking>* estimates = nullptr);
 
 class EnginePipeline {
  public:

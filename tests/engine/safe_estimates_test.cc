@@ -11,6 +11,7 @@
 
 #include "engine/common/angles.h"
 #include "engine/estimation/window_estimator.h"
+#include "engine/engine_pipeline.h"
 #include "engine/perception/dark_gap_verifier.h"
 #include "engine/perception/lidar_window_detector.h"
 #include "engine/perception/opening_check.h"
@@ -331,6 +332,47 @@ TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesStart
     EXPECT_FALSE(dets[0].altitude_ambiguous) << z;
     EXPECT_NEAR(dets[0].z, 0.9394, 1e-9);
   }
+}
+
+TEST(FilterFlightDetections, ADoorwaySeenThroughTheWindowJustFlownOutOfIsDropped) {
+  // Branch false-safe-2 (u_shape 49 of the campaign): just out of the open window (1 m in
+  // front of it, too close for the window itself to be a detection), the scans saw the
+  // room's doorway 3 m behind it, from outside, and made it a SAFE estimate. The window's
+  // estimate stands in for the facade: what lies behind it on the ray is seen through it.
+  const Eigen::Vector2d o(0, 4.0);
+  const std::vector<Segment> scene = {{{-10, 5}, {-1, 5}}, {{1, 5}, {10, 5}},      // the facade
+                                      {{-10, 8}, {-0.7, 8}}, {{0.7, 8}, {10, 8}},  // the doorway's wall
+                                      {{-10, 12}, {10, 12}}};                      // the next room
+  const PreparedScan prepared = Cast(o, scene);
+  LaserScan scan;
+  scan.angle_min = prepared.angle_min;
+  scan.angle_increment = prepared.angle_increment;
+  scan.ranges = prepared.ranges;
+  LidarWindowDetector lidar;
+  ASSERT_TRUE(lidar.ProcessScan(scan));
+  const LidarWindowDetection doorway = Detection(lidar.scan(), o, -0.7, 0.7, 8);
+  EstimateForLinking window;
+  window.id = 0;
+  window.geometry.center = {0, 5, 2};
+  window.geometry.yaw = kPi / 2;
+  window.geometry.width = 2.0;
+  window.geometry.height = 1.5;
+  const std::vector<EstimateForLinking> estimates = {window};
+  std::vector<LidarWindowDetection> dets, gaps, scratch;
+  OpeningCheckStats stats;
+  std::uint64_t seen_through = 0;
+  for (const bool with_estimates : {false, true}) {
+    dets = {doorway};
+    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           with_estimates ? &estimates : nullptr);
+    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
+  }
+  EXPECT_EQ(seen_through, 1u);
+  // The window itself, detected again, is not behind its own estimate.
+  dets = {Detection(lidar.scan(), o, -1.0, 1.0, 5)};
+  FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                         &estimates);
+  EXPECT_EQ(dets.size(), 1u);
 }
 
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
