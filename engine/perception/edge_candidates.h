@@ -49,26 +49,42 @@ void SuccessiveEdgeFollowing(const PreparedScan& scan, double d_thr, bool sub_be
                              std::vector<EdgeCandidate>* edges,
                              std::vector<ScanSegment>* segments);
 
+// The final segments that end at each beam, looked up in constant time. A noisy scan has
+// about as many edges and segments as beams; searching every segment for each edge made
+// one scan of 16 384 beams alternating between two ranges take 1.6 s (docs/fuzzing.md,
+// "Found by the long runs"). Build() reuses the storage of the last scan of this size.
+struct LeafIndex {
+  std::vector<int> ends;      // how many segment ends lie on the beam (a one-beam segment counts twice)
+  std::vector<int> longest;   // the longest segment starting or ending there (the first of equals), or -1
+  std::vector<int> starting;  // the last segment whose first beam it is, or -1
+  std::vector<int> ending;    // the last segment whose last beam it is, or -1
+  void Build(const std::vector<ScanSegment>& leaves, int n);
+};
+
 // Algorithm 2, Iterative End-Point Fit with corner detection. Splits every segment at
 // its point farthest from the chord while that distance exceeds d_thr; split points on
 // the UAV's side of the chord are appended to `edges` as corners. Then the optional merge
 // step of split-and-merge joins neighbouring final segments that are one line within
 // d_thr (and drops their corner). The final segments go to `leaves` (cleared first);
-// `stack` is scratch space. Beams without return inside a segment are ignored.
+// `stack` and `index` are scratch space (index: built on the leaves when it returns).
+// Beams without return inside a segment are ignored.
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
-                          std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack);
+                          std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack,
+                          LeafIndex* index = nullptr);
 
 // Sets segment_beams and wall_direction of every candidate from the final segments.
+// `index`: built on `leaves` (as IterativeEndPointFit leaves it), or null to build one.
 void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
-                          std::vector<EdgeCandidate>* edges);
+                          std::vector<EdgeCandidate>* edges, const LeafIndex* index = nullptr);
 
 // Moves every corner candidate to the intersection of the lines fitted to the two final
 // segments that meet at it: a corner lies between beams, and the beam that split the
 // segment can be up to a beam spacing away from it. Corners whose lines are nearly
 // parallel, or whose intersection lies more than one beam away in bearing (the line of a
 // short, noisy segment), stay where they are.
+// `index` as for AssignSegmentLengths.
 void RefineCorners(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
-                   std::vector<EdgeCandidate>* edges);
+                   std::vector<EdgeCandidate>* edges, const LeafIndex* index = nullptr);
 
 }  // namespace uavm

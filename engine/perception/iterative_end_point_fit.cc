@@ -27,9 +27,36 @@ double ChordDeviation(const PreparedScan& scan, const ScanSegment& s) {
 
 }  // namespace
 
+void LeafIndex::Build(const std::vector<ScanSegment>& leaves, int n) {
+  ends.assign(static_cast<std::size_t>(n), 0);
+  longest.assign(static_cast<std::size_t>(n), -1);
+  starting.assign(static_cast<std::size_t>(n), -1);
+  ending.assign(static_cast<std::size_t>(n), -1);
+  auto valid = [n](int b) { return b >= 0 && b < n; };
+  for (int i = 0; i < static_cast<int>(leaves.size()); ++i) {
+    const ScanSegment& s = leaves[i];
+    const int first = s.first, last = s.last(n);
+    if (valid(first)) {
+      ++ends[first];
+      starting[first] = i;
+    }
+    if (valid(last)) {
+      ++ends[last];
+      ending[last] = i;
+    }
+    // In leaf order, strictly longer only: the first of equally long segments stays.
+    for (const int b : {first, last}) {
+      if (!valid(b)) continue;
+      const int best = longest[b];
+      if (s.count > (best < 0 ? 0 : leaves[best].count)) longest[b] = i;
+    }
+  }
+}
+
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
-                          std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack) {
+                          std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack,
+                          LeafIndex* index) {
   leaves->clear();
   const int n = scan.size();
   const std::size_t first_corner = edges->size();
@@ -116,11 +143,10 @@ void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegmen
     leaves->resize(out);
   }
   // Corners that are no longer where two final segments meet were such spurious splits.
-  auto is_joint = [&](int beam) {
-    int ends = 0;
-    for (const ScanSegment& s : *leaves) ends += (s.first == beam) + (s.last(n) == beam);
-    return ends >= 2;
-  };
+  LeafIndex local;
+  LeafIndex& ix = index ? *index : local;
+  ix.Build(*leaves, n);
+  auto is_joint = [&](int beam) { return beam >= 0 && beam < n && ix.ends[beam] >= 2; };
   std::size_t kept = first_corner;
   for (std::size_t i = first_corner; i < edges->size(); ++i)
     if ((*edges)[i].kind != EdgeKind::kCorner || is_joint((*edges)[i].beam)) (*edges)[kept++] = (*edges)[i];
@@ -162,18 +188,17 @@ bool FitLine(const PreparedScan& scan, const ScanSegment& s, int skip, Eigen::Ve
 }  // namespace
 
 void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
-                          std::vector<EdgeCandidate>* edges) {
+                          std::vector<EdgeCandidate>* edges, const LeafIndex* index) {
   const int n = scan.size();
+  LeafIndex local;
+  if (!index) {
+    local.Build(leaves, n);
+    index = &local;
+  }
   for (EdgeCandidate& e : *edges) {
-    int longest = 0;
-    const ScanSegment* wall = nullptr;
-    for (const ScanSegment& s : leaves) {
-      if ((s.first == e.beam || s.last(n) == e.beam) && s.count > longest) {
-        longest = s.count;
-        wall = &s;
-      }
-    }
-    e.segment_beams = longest;
+    const int at = e.beam >= 0 && e.beam < n ? index->longest[e.beam] : -1;
+    const ScanSegment* wall = at >= 0 ? &leaves[at] : nullptr;
+    e.segment_beams = wall ? wall->count : 0;
     e.segment_length = 0.0;
     e.wall_direction.setZero();
     if (wall && wall->count >= 2) {
@@ -187,19 +212,22 @@ void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegmen
 }
 
 void RefineCorners(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
-                   std::vector<EdgeCandidate>* edges) {
+                   std::vector<EdgeCandidate>* edges, const LeafIndex* index) {
   const int n = scan.size();
   constexpr int kReach = 6;  // beams on each side of the corner looked at
   auto at = [&](int b, int k) { return ((b + k) % n + n) % n; };
+  LeafIndex local;
+  if (!index) {
+    local.Build(leaves, n);
+    index = &local;
+  }
   for (EdgeCandidate& e : *edges) {
     if (e.kind != EdgeKind::kCorner) continue;
-    const ScanSegment* before = nullptr;
-    const ScanSegment* after = nullptr;
-    for (const ScanSegment& s : leaves) {
-      if (s.last(n) == e.beam) before = &s;
-      if (s.first == e.beam) after = &s;
-    }
-    if (!before || !after) continue;
+    if (e.beam < 0 || e.beam >= n) continue;
+    const int i_before = index->ending[e.beam], i_after = index->starting[e.beam];
+    if (i_before < 0 || i_after < 0) continue;
+    const ScanSegment* before = &leaves[i_before];
+    const ScanSegment* after = &leaves[i_after];
     const int lo = -std::min(kReach, before->count - 1), hi = std::min(kReach, after->count - 1);
     if (lo > -2 || hi < 2) continue;
     // 1. The split beam of a long chord can sit a few beams off the bend, where noise

@@ -27,9 +27,9 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
     return false;
   }
   SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
-  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_);
-  AssignSegmentLengths(scan_, leaves_, &candidates_);
-  RefineCorners(scan_, leaves_, &candidates_);
+  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_, &leaf_index_);
+  AssignSegmentLengths(scan_, leaves_, &candidates_, &leaf_index_);
+  RefineCorners(scan_, leaves_, &candidates_, &leaf_index_);
   return true;
 }
 
@@ -59,6 +59,9 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
     normal = -normal;
     c = -c;
   }
+  // How many beams the walk below visits: the fraction of eq. 3.11 is known to fail as
+  // soon as the beams stopped at the line reach f_max of them.
+  const int total = scan_.circular ? ((to - from - 1) % n + n) % n : (from < to ? to - from - 1 : n - 1 - from);
   for (int k = scan_.Next(from); k >= 0 && k != to; k = scan_.Next(k)) {
     ++gap.beams;
     if (!scan_.HasReturn(k)) {
@@ -72,13 +75,18 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
     const double r = scan_.ranges[k];
     const double along = normal.dot(scan_.points[k]) / r;  // cos of the beam to the normal
     const double r_line = along > 1e-9 ? c / along : std::numeric_limits<double>::infinity();
-    if (r > r_line + margin) ++gap.beams_through;
+    if (r > r_line + margin) {
+      ++gap.beams_through;
+    } else if (double(gap.beams - gap.beams_through) / total >= params_.f_max) {
+      gap.cut_short = true;  // SpaceIsEmpty's fraction can only grow from here
+      return gap;
+    }
   }
   return gap;
 }
 
 bool LidarWindowDetector::SpaceIsEmpty(const Gap& gap) const {
-  if (gap.beams == 0) return false;
+  if (gap.beams == 0 || gap.cut_short) return false;
   const double f = double(gap.beams - gap.beams_through) / gap.beams;  // eq. 3.11
   return f < params_.f_max;
 }
@@ -252,11 +260,21 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
   const int m = static_cast<int>(candidates_.size());
   standalone_.clear();
   dark_gaps_.clear();
+  // Line 5 needs one edge of the pair to end a long enough wall: a candidate that does not
+  // is paired with those that do only (a noisy scan has thousands of candidates and few
+  // walls; trying every pair took 0.4 s). The pairs come in the same order as all of them.
+  long_walls_.clear();
+  for (int j = 0; j < m; ++j)
+    if (LongEnoughWall(candidates_[j])) long_walls_.push_back(j);
+  std::size_t next_long = 0;  // the first of long_walls_ after i
   for (int i = 0; i < m; ++i) {
     const EdgeCandidate& a = candidates_[i];
-    for (int j = i + 1; j < m; ++j) {
+    while (next_long < long_walls_.size() && long_walls_[next_long] <= i) ++next_long;
+    const bool a_long = LongEnoughWall(a);
+    const int pairs = a_long ? m - i - 1 : static_cast<int>(long_walls_.size() - next_long);
+    for (int p = 0; p < pairs; ++p) {
+      const int j = a_long ? i + 1 + p : long_walls_[next_long + static_cast<std::size_t>(p)];
       const EdgeCandidate& b = candidates_[j];
-      if (!LongEnoughWall(a) && !LongEnoughWall(b)) continue;  // line 5
       double match_err = 0.0;
       const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
                                      &match_err);

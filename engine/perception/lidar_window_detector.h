@@ -131,8 +131,13 @@ class LidarWindowDetector {
     int beams = 0;          // beams strictly between the two edges
     int beams_through = 0;  // of those, beams reaching beyond the window line (+ margin)
     int beams_finite = 0;   // of those, beams with a return
+    // The walk stopped once too many beams stopped at the window line for the space to be
+    // empty whatever the rest do: the counts cover part of the gap, SpaceIsEmpty is false.
+    bool cut_short = false;
   };
-  // SPACE_IS_EMPTY's counts for the beams between candidates a and b.
+  // SPACE_IS_EMPTY's counts for the beams between candidates a and b. Stops early when
+  // the space cannot be empty (a noisy scan has thousands of candidate pairs, and walking
+  // every gap to its end made one scan take a quarter of a second).
   Gap MeasureGap(const EdgeCandidate& a, const EdgeCandidate& b, double margin) const;
   bool SpaceIsEmpty(const Gap& gap) const;
   LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
@@ -164,11 +169,13 @@ class LidarWindowDetector {
   std::vector<ScanSegment> sef_segments_;
   std::vector<ScanSegment> leaves_;
   std::vector<ScanSegment> stack_;
+  LeafIndex leaf_index_;  // which of leaves_ end at each beam
   struct Scored {
     LidarWindowDetection detection;
     double score;
   };
   std::vector<Scored> standalone_;
+  std::vector<int> long_walls_;  // candidates ending a long enough wall (Alg. 4 line 5), in order
   std::vector<LidarWindowDetection> dark_gaps_;
   LidarDetectorStats stats_;
 };

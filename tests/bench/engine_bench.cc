@@ -59,6 +59,32 @@ void BM_LidarDetection1067(benchmark::State& state) {
 }
 BENCHMARK(BM_LidarDetection1067);
 
+// A hostile scan (issue 10, docs/fuzzing.md): 16 384 beams (ScanLimits::max_beams)
+// alternating between 5 m and 6 m every `run` beams, every jump an edge, through the
+// detector as the pipeline runs it with an a-priori window. Before the per-beam segment
+// lookups and Alg. 4's shortcuts, run 1 took 1.6–1.8 s a scan.
+void BM_LidarDetectionNoisyScan(benchmark::State& state) {
+  const int run = static_cast<int>(state.range(0));
+  LaserScan scan;
+  scan.angle_min = -kPi;
+  scan.angle_increment = kTwoPi / 16384;
+  scan.ranges.resize(16384);
+  for (int i = 0; i < 16384; ++i) scan.ranges[i] = (i / run) % 2 ? 5.0 : 6.0;
+  LidarWindowDetector det;
+  const std::vector<AprioriWindow> apriori = {{1.2, 1.0, 1.5}};
+  LidarScanContext ctx;
+  ctx.uav.position = {0.0, 0.0, 1.5};
+  std::vector<LidarWindowDetection> out;
+  for (auto _ : state) {
+    det.ProcessScan(scan);
+    out.clear();
+    det.DetectStandalone(apriori, ctx, &out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["candidates"] = static_cast<double>(det.candidates().size());
+}
+BENCHMARK(BM_LidarDetectionNoisyScan)->Arg(1)->Arg(3)->Arg(8)->Unit(benchmark::kMillisecond);
+
 void BM_LidarDetectionRealScans(benchmark::State& state) {
   const std::string dir = testing::RealScansDir();
   std::vector<testing::CarmenScan> scans;
