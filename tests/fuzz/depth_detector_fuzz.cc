@@ -1,5 +1,6 @@
-// depth_detector_fuzz.cc — libFuzzer: depth images into DepthWindowDetector::Detect, then
-// through EnginePipeline::OnDepthFrame. Size (up to 160 x 120: the working resolution;
+// depth_detector_fuzz.cc — libFuzzer: depth images into the depth detector and the
+// estimator, through EnginePipeline::DetectDepth and AddDepthDetections (OnDepthFrame's
+// halves). Size (up to 160 x 120: the working resolution;
 // sometimes a depth vector of the wrong length), intrinsics (sometimes zero, negative or
 // not finite) and the camera pose (sometimes not finite) come from the input; the pixels
 // are a wall (depth and tilt from the input) with up to four rectangles cut in or stuck
@@ -95,17 +96,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   CameraPose camera = CameraPose::FromUav(uav);
   if (in.ConsumeIntegral<std::uint8_t>() == 0) camera.position.x() = Number(in, -1, 1);
 
-  DepthWindowDetector detector(params);
-  std::vector<DepthWindowDetection> out;
-  if (detector.Detect(image, k, camera, &out)) {
-    CheckDetections(out, params.max_detections);
-  } else {
-    Check(out.empty());
-  }
+  // The detector runs once, inside the pipeline, in the two halves OnDepthFrame is made of
+  // (the runtime's depth worker calls them apart): running a DepthWindowDetector of the
+  // same parameters on the same frame beside it, as this target first did, computed the
+  // same detections twice and halved the executions per second.
   EnginePipelineParams pp;
   pp.depth = params;
   EnginePipeline pipeline(EstimationMode::kRealsenseLidar, {}, pp);
-  pipeline.OnDepthFrame(image, k, camera);
+  std::vector<DepthWindowDetection> out;
+  if (pipeline.DetectDepth(image, k, camera, &out)) {
+    CheckDetections(out, params.max_detections);
+    pipeline.AddDepthDetections(out);
+  } else {
+    Check(out.empty());
+  }
   CheckDetections(pipeline.last_depth_detections(), params.max_detections);
   pipeline.Tick(0.1, uav.position);
   for (const WindowEstimate& e : pipeline.estimator().estimates()) Check(e.x.allFinite());

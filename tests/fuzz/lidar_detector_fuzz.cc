@@ -6,6 +6,7 @@
 // a-priori windows are finite and bounded (the engine validates them before they get
 // here); the scan is anything a driver could hand in. Invariants: a refused scan leaves no
 // candidates; every detection is finite; the estimates the pipeline keeps are finite.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +25,14 @@ using uavm::fuzz::Number;
 
 uavm::LaserScan ReadScan(FuzzedDataProvider& in) {
   uavm::LaserScan scan;
-  const int beams = in.ConsumeIntegralInRange<int>(0, in.ConsumeBool() ? 1200 : 17000);
+  // Most scans have at most as many beams as the input has bytes left for (two a beam, up
+  // to 2000); one in eight asks for up to 17 000 (past ScanLimits::max_beams, 16 384) and
+  // gets the beams the bytes do not fill as 0 m (no return). Long and refused scans stay
+  // reachable without every other input paying for thousands of beams of zeros (half of
+  // the inputs did: 54 executions/s).
+  const bool long_scan = (in.ConsumeIntegral<std::uint8_t>() & 7u) == 0;
+  const int filled = static_cast<int>(std::min<std::size_t>(in.remaining_bytes() / 2, 2000));
+  const int beams = in.ConsumeIntegralInRange<int>(0, long_scan ? 17000 : filled);
   scan.angle_min = Number(in, -7.0, 7.0);
   scan.angle_increment = Number(in, -0.01, 0.05);
   if (in.ConsumeBool()) {

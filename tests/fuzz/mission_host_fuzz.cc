@@ -4,10 +4,11 @@
 // chunks, spent budgets and the memory cap are all fine outcomes; an abort, a sanitizer
 // report, a hang past -timeout or a command that is not a hover after a failed tick is a
 // bug. The file is written to a scratch path of this process (MissionHost loads missions
-// from files, as the engine does).
+// from files, as the engine does), in memory where possible.
 #include <unistd.h>
 
 #include <cstddef>
+#include <cstdlib>
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -18,8 +19,16 @@
 
 namespace {
 
+// In memory (/dev/shm) when there is one: rewriting a file on ext4 (truncate, write,
+// close) makes the kernel flush it to disk on close, and the target then spent nearly all
+// of its time waiting for the disk (17 executions/s, a few % of one core busy).
 const std::string& ScratchPath() {
-  static const std::string path = "/tmp/uavm_fuzz_mission_" + std::to_string(getpid()) + ".lua";
+  static const std::string path = [] {
+    const char* dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+    return std::string(dir) + "/uavm_fuzz_mission_" + std::to_string(getpid()) + ".lua";
+  }();
+  static const bool removed_at_exit = [] { return std::atexit([] { unlink(path.c_str()); }) == 0; }();
+  (void)removed_at_exit;
   return path;
 }
 
