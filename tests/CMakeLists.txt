@@ -680,3 +680,51 @@ if(UAVM_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION "lidar detector flight ok")
   endif()
 endif()
+
+# fuzz-long (issue 10): a short run of every libFuzzer target (tests/fuzz) in the test suite.
+# The targets need clang-14 and libfuzzer-14-dev (scripts/setup) and a build of their own
+# (every library with ASan, UBSan and coverage): fuzz_build configures and builds it in
+# fuzz/ of this build tree, at -O1 without debug information (what it costs: docs/fuzzing.md,
+# "Fuzzing in the test suite"); each fuzz_TARGET_short then runs its target for a few
+# seconds from the repository's seeds (only read; what the run finds stays in the build
+# tree) and fails on a crash, a leak, a timeout or a failed invariant. Without clang-14 or
+# libFuzzer the runs are skipped saying so, and fail under CI=true.
+if(UAVM_BUILD_TESTS)
+  find_program(UAVM_CLANG14 clang-14)
+  find_program(UAVM_CLANGXX14 clang++-14)
+  file(GLOB UAVM_LIBFUZZER_RT /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
+  set(UAVM_FUZZ_SHORT_TARGETS world_loader lcm_decode lcm_driver lidar_detector depth_detector repl_frame mission_host)
+  if(UAVM_CLANG14 AND UAVM_CLANGXX14 AND UAVM_LIBFUZZER_RT)
+    set(fuzz_dir ${CMAKE_BINARY_DIR}/fuzz)
+    set(fuzz_bins "")
+    foreach(target ${UAVM_FUZZ_SHORT_TARGETS})
+      list(APPEND fuzz_bins uavm_fuzz_${target})
+    endforeach()
+    string(REPLACE ";" " " fuzz_bins "${fuzz_bins}")
+    add_test(NAME fuzz_build
+             COMMAND sh -c "CC='${UAVM_CLANG14}' CXX='${UAVM_CLANGXX14}' cmake -S '${PROJECT_SOURCE_DIR}' -B '${fuzz_dir}' -G Ninja -DCMAKE_BUILD_TYPE= -DCMAKE_C_FLAGS=-O1 -DCMAKE_CXX_FLAGS=-O1 -DUAVM_FUZZ=ON -DUAVM_BUILD_TESTS=OFF -DUAVM_BUILD_BENCHMARKS=OFF >/dev/null && cmake --build '${fuzz_dir}' --target ${fuzz_bins} && echo 'fuzz build ok'")
+    set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP uavm_fuzz_bins PASS_REGULAR_EXPRESSION "fuzz build ok"
+                         TIMEOUT 1500 RUN_SERIAL TRUE)
+    foreach(target ${UAVM_FUZZ_SHORT_TARGETS})
+      set(seeds ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${target})
+      if(target STREQUAL "world_loader")
+        set(seeds ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/world)
+      endif()
+      set(scratch ${fuzz_dir}/short_${target})
+      # libFuzzer exits 1 (or dies) on a crash, a leak, a timeout or an invariant's trap,
+      # and prints "Done N runs" only when it ran out its time: both are checked.
+      add_test(NAME fuzz_${target}_short
+               COMMAND sh -c "mkdir -p '${scratch}/corpus' && '${fuzz_dir}/bin/uavm_fuzz_${target}' -max_total_time=5 -timeout=10 -rss_limit_mb=2048 -artifact_prefix='${scratch}/' '${scratch}/corpus' '${seeds}' && echo 'fuzz run clean'")
+      set_tests_properties(fuzz_${target}_short PROPERTIES FIXTURES_REQUIRED uavm_fuzz_bins TIMEOUT 120
+                           PASS_REGULAR_EXPRESSION "Done [0-9]+ runs.*fuzz run clean")
+    endforeach()
+  else()
+    uavm_missing_tool_test(fuzz_short_runs "clang-14, clang++-14 or libFuzzer (libfuzzer-14-dev) not found: the libFuzzer targets of tests/fuzz are not built or run (scripts/setup installs them)")
+  endif()
+endif()
+# fuzz-long: the LiDAR detector on scans with about as many edges as beams (the per-beam
+# segment lookups and Alg. 4's shortcuts give what the searches gave); the engine crashes
+# the long fuzz runs found.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_engine_tests PRIVATE engine/noisy_scan_test.cc engine/fuzz_regressions_test.cc)
+endif()

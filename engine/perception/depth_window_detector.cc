@@ -62,7 +62,10 @@ void DepthWindowDetector::Downsample(const DepthImage& image, const CameraIntrin
   ray_y_.resize(h_);
   for (int x = 0; x < w_; ++x) ray_x_[x] = (x - cx_) / fx_;
   for (int y = 0; y < h_; ++y) ray_y_[y] = (y - cy_) / fy_;
-  if (static_cast<int>(col_.size()) != w_ * h_ || (w_ > 0 && col_[w_ - 1] != w_ - 1)) {
+  // (An image wider than the working width but fewer rows high than the block size has
+  // no row at working resolution: w_ > 0, h_ = 0. Looking at col_[w_ - 1] then read an
+  // empty vector, a crash on the first such frame: uavm_fuzz_depth_detector.)
+  if (static_cast<int>(col_.size()) != w_ * h_ || (w_ > 0 && h_ > 0 && col_[w_ - 1] != w_ - 1)) {
     col_.resize(static_cast<std::size_t>(w_) * h_);
     row_.resize(col_.size());
     for (int y = 0; y < h_; ++y)

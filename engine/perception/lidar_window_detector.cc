@@ -26,6 +26,12 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
     stats_.last_rejection = r;
     return false;
   }
+  const int n = scan_.size();
+  next_return_.resize(static_cast<std::size_t>(n));
+  for (int i = n - 1, next = n; i >= 0; --i) {
+    if (scan_.HasReturn(i)) next = i;
+    next_return_[static_cast<std::size_t>(i)] = next;
+  }
   SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
   IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_, &leaf_index_);
   AssignSegmentLengths(scan_, leaves_, &candidates_, &leaf_index_);
@@ -63,11 +69,18 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
   // soon as the beams stopped at the line reach f_max of them.
   const int total = scan_.circular ? ((to - from - 1) % n + n) % n : (from < to ? to - from - 1 : n - 1 - from);
   for (int k = scan_.Next(from); k >= 0 && k != to; k = scan_.Next(k)) {
-    ++gap.beams;
     if (!scan_.HasReturn(k)) {
-      ++gap.beams_through;
+      // Beams without return all go through: the run up to the next return (or to the
+      // other edge, or to the array end) counts at once. A scan of mostly no return with
+      // thousands of candidates walked these runs for every pair.
+      int end = next_return_[static_cast<std::size_t>(k)];
+      if (to > k && to < end) end = to;
+      gap.beams += end - k;
+      gap.beams_through += end - k;
+      k = end - 1;  // the loop's Next(k) goes on from the end of the run
       continue;
     }
+    ++gap.beams;
     ++gap.beams_finite;
     // Range at which beam k crosses the window line. Comparing with it, rather than with
     // max(d1, d2) of eq. 3.10, keeps obliquely seen windows: for a window seen face-on

@@ -170,6 +170,9 @@ class LidarWindowDetector {
   std::vector<ScanSegment> leaves_;
   std::vector<ScanSegment> stack_;
   LeafIndex leaf_index_;  // which of leaves_ end at each beam
+  // For each beam, the first beam at or after it (in array order) with a return, or the
+  // scan's size: MeasureGap steps over a run of beams without return at once.
+  std::vector<int> next_return_;
   struct Scored {
     LidarWindowDetection detection;
     double score;

@@ -19,12 +19,18 @@ bin="$(cd "$build" && pwd)/bin/uavm_fuzz_$target"
 cd "$scratch"
 rm -f fuzz-0.log
 runs_wanted="${UAVM_FUZZ_RUNS:-1000000}"
+# The LiDAR target's cost grows with the square of the beams an input fills (candidate
+# pairs times the beams between them); 2400 bytes fill up to about 1150 beams, more than
+# an RPLIDAR A3 revolution (1067): docs/fuzzing.md, "Long runs to 10^6".
+max_len=()
+[ "$target" = lidar_detector ] && max_len=(-max_len=2400)
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 start=$(date +%s)
-nice -n 19 "$bin" -jobs=1 -runs="$runs_wanted" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=3072 -print_final_stats=1 \
+nice -n 19 "$bin" -jobs=1 "${max_len[@]}" -runs="$runs_wanted" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=3072 -print_final_stats=1 \
   -artifact_prefix="$scratch/" corpus >/dev/null 2>&1 || true
 wall=$(( $(date +%s) - start ))
-cpu=$(times | tail -1)  # user and system time of the run (this shell's children)
+times > "$scratch/times.txt"  # not in $(...): a subshell has no children of its own
+cpu=$(tail -1 "$scratch/times.txt")  # user and system time of the run (this shell's children)
 log="$scratch/fuzz-0.log"
 stat() { grep -m1 "stat::$1:" "$log" | awk '{print $2}'; }
 runs=$(stat number_of_executed_units)
