@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <sys/stat.h>
 
@@ -414,9 +415,12 @@ int MissionHost::CmdLine(lua_State* L) {
     lua_pushnil(L);
     while (lua_next(L, 3)) {
       lua_pop(L, 1);
+      // No std::string here: luaL_argerror is a longjmp past this frame's destructors
+      // (a long key leaked its copy on every refused call: uavm_fuzz_mission_host).
       const char* k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "?";
-      const std::string key = k;
-      if (key != "speed" && key != "heading" && key != "face" && key != "altitude" && key != "dt")
+      bool known = false;
+      for (const char* option : {"speed", "heading", "face", "altitude", "dt"}) known = known || std::strcmp(k, option) == 0;
+      if (!known)
         return luaL_argerror(L, 3, lua_pushfstring(L, "unknown option '%s' (speed, heading, face, altitude, dt)", k));
     }
     p.v_des = OptNumberField(L, 3, "speed", p.v_des);

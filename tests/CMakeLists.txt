@@ -684,8 +684,8 @@ endif()
 # fuzz-long (issue 10): a short run of every libFuzzer target (tests/fuzz) in the test suite.
 # The targets need clang-14 and libfuzzer-14-dev (scripts/setup) and a build of their own
 # (every library with ASan, UBSan and coverage): fuzz_build configures and builds it in
-# fuzz/ of this build tree, at -O1 without debug information (what it costs: docs/fuzzing.md,
-# "Fuzzing in the test suite"); each fuzz_TARGET_short then runs its target for a few
+# fuzz/ of this build tree, at -O1 with assertions (Eigen's index checks) and without debug
+# information (build type Fuzz; what it costs: docs/fuzzing.md, "Fuzzing in the test suite"); each fuzz_TARGET_short then runs its target for a few
 # seconds from the repository's seeds (only read; what the run finds stays in the build
 # tree) and fails on a crash, a leak, a timeout or a failed invariant. Without clang-14 or
 # libFuzzer the runs are skipped saying so, and fail under CI=true.
@@ -702,7 +702,7 @@ if(UAVM_BUILD_TESTS)
     endforeach()
     string(REPLACE ";" " " fuzz_bins "${fuzz_bins}")
     add_test(NAME fuzz_build
-             COMMAND sh -c "CC='${UAVM_CLANG14}' CXX='${UAVM_CLANGXX14}' cmake -S '${PROJECT_SOURCE_DIR}' -B '${fuzz_dir}' -G Ninja -DCMAKE_BUILD_TYPE= -DCMAKE_C_FLAGS=-O1 -DCMAKE_CXX_FLAGS=-O1 -DUAVM_FUZZ=ON -DUAVM_BUILD_TESTS=OFF -DUAVM_BUILD_BENCHMARKS=OFF >/dev/null && cmake --build '${fuzz_dir}' --target ${fuzz_bins} && echo 'fuzz build ok'")
+             COMMAND sh -c "CC='${UAVM_CLANG14}' CXX='${UAVM_CLANGXX14}' cmake -S '${PROJECT_SOURCE_DIR}' -B '${fuzz_dir}' -G Ninja -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_C_FLAGS_FUZZ=-O1 -DCMAKE_CXX_FLAGS_FUZZ=-O1 -DUAVM_FUZZ=ON -DUAVM_BUILD_TESTS=OFF -DUAVM_BUILD_BENCHMARKS=OFF >/dev/null && cmake --build '${fuzz_dir}' --target ${fuzz_bins} && echo 'fuzz build ok'")
     set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP uavm_fuzz_bins PASS_REGULAR_EXPRESSION "fuzz build ok"
                          TIMEOUT 1500 RUN_SERIAL TRUE)
     foreach(target ${UAVM_FUZZ_SHORT_TARGETS})
@@ -727,4 +727,10 @@ endif()
 # the long fuzz runs found.
 if(UAVM_BUILD_TESTS)
   target_sources(uavm_engine_tests PRIVATE engine/noisy_scan_test.cc engine/fuzz_regressions_test.cc)
+endif()
+# fuzz-long: the Lua layer's leaks the long fuzz runs found.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_fuzz_regression_lua_tests bindings/fuzz_regressions_lua_test.cc)
+  target_link_libraries(uavm_fuzz_regression_lua_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(uavm_fuzz_regression_lua_tests DISCOVERY_TIMEOUT 60)
 endif()
