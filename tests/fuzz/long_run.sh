@@ -32,12 +32,13 @@ wall=$(( $(date +%s) - start ))
 times > "$scratch/times.txt"  # not in $(...): a subshell has no children of its own
 cpu=$(tail -1 "$scratch/times.txt")  # user and system time of the run (this shell's children)
 log="$scratch/fuzz-0.log"
-stat() { grep -m1 "stat::$1:" "$log" | awk '{print $2}'; }
+# (Every grep may find nothing, a run that stopped at a crash has no "Done" line: no exit.)
+stat() { grep -m1 "stat::$1:" "$log" | awk '{print $2}' || true; }
 runs=$(stat number_of_executed_units)
 rate=$(stat average_exec_per_sec)
 units=$(stat new_units_added)
 rss=$(stat peak_rss_mb)
-time=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}' | tail -1)
+time=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}' | tail -1 || true)
 artifacts=$(ls "$scratch" | grep -E '^(crash|leak|timeout|oom|slow-unit)-' || true)
 echo "load average before: $load_before, after: $(cut -d' ' -f1-3 /proc/loadavg); wall $wall s; CPU (user, system) $cpu"
 echo "| \`uavm_fuzz_$target\` | ${runs:-?} | ${time:-?} s | ${rate:-?} | ${units:-?} | ${rss:-?} MB | ${artifacts:-0} |"
