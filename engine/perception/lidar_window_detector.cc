@@ -26,10 +26,16 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
     stats_.last_rejection = r;
     return false;
   }
+  const int n = scan_.size();
+  next_return_.resize(static_cast<std::size_t>(n));
+  for (int i = n - 1, next = n; i >= 0; --i) {
+    if (scan_.HasReturn(i)) next = i;
+    next_return_[static_cast<std::size_t>(i)] = next;
+  }
   SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
-  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_);
-  AssignSegmentLengths(scan_, leaves_, &candidates_);
-  RefineCorners(scan_, leaves_, &candidates_);
+  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_, &leaf_index_);
+  AssignSegmentLengths(scan_, leaves_, &candidates_, &leaf_index_);
+  RefineCorners(scan_, leaves_, &candidates_, &leaf_index_);
   return true;
 }
 
@@ -59,12 +65,22 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
     normal = -normal;
     c = -c;
   }
+  // How many beams the walk below visits: the fraction of eq. 3.11 is known to fail as
+  // soon as the beams stopped at the line reach f_max of them.
+  const int total = scan_.circular ? ((to - from - 1) % n + n) % n : (from < to ? to - from - 1 : n - 1 - from);
   for (int k = scan_.Next(from); k >= 0 && k != to; k = scan_.Next(k)) {
-    ++gap.beams;
     if (!scan_.HasReturn(k)) {
-      ++gap.beams_through;
+      // Beams without return all go through: the run up to the next return (or to the
+      // other edge, or to the array end) counts at once. A scan of mostly no return with
+      // thousands of candidates walked these runs for every pair.
+      int end = next_return_[static_cast<std::size_t>(k)];
+      if (to > k && to < end) end = to;
+      gap.beams += end - k;
+      gap.beams_through += end - k;
+      k = end - 1;  // the loop's Next(k) goes on from the end of the run
       continue;
     }
+    ++gap.beams;
     ++gap.beams_finite;
     // Range at which beam k crosses the window line. Comparing with it, rather than with
     // max(d1, d2) of eq. 3.10, keeps obliquely seen windows: for a window seen face-on
@@ -72,13 +88,18 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
     const double r = scan_.ranges[k];
     const double along = normal.dot(scan_.points[k]) / r;  // cos of the beam to the normal
     const double r_line = along > 1e-9 ? c / along : std::numeric_limits<double>::infinity();
-    if (r > r_line + margin) ++gap.beams_through;
+    if (r > r_line + margin) {
+      ++gap.beams_through;
+    } else if (double(gap.beams - gap.beams_through) / total >= params_.f_max) {
+      gap.cut_short = true;  // SpaceIsEmpty's fraction can only grow from here
+      return gap;
+    }
   }
   return gap;
 }
 
 bool LidarWindowDetector::SpaceIsEmpty(const Gap& gap) const {
-  if (gap.beams == 0) return false;
+  if (gap.beams == 0 || gap.cut_short) return false;
   const double f = double(gap.beams - gap.beams_through) / gap.beams;  // eq. 3.11
   return f < params_.f_max;
 }
@@ -274,11 +295,21 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
   const int m = static_cast<int>(candidates_.size());
   standalone_.clear();
   dark_gaps_.clear();
+  // Line 5 needs one edge of the pair to end a long enough wall: a candidate that does not
+  // is paired with those that do only (a noisy scan has thousands of candidates and few
+  // walls; trying every pair took 0.4 s). The pairs come in the same order as all of them.
+  long_walls_.clear();
+  for (int j = 0; j < m; ++j)
+    if (LongEnoughWall(candidates_[j])) long_walls_.push_back(j);
+  std::size_t next_long = 0;  // the first of long_walls_ after i
   for (int i = 0; i < m; ++i) {
     const EdgeCandidate& a = candidates_[i];
-    for (int j = i + 1; j < m; ++j) {
+    while (next_long < long_walls_.size() && long_walls_[next_long] <= i) ++next_long;
+    const bool a_long = LongEnoughWall(a);
+    const int pairs = a_long ? m - i - 1 : static_cast<int>(long_walls_.size() - next_long);
+    for (int p = 0; p < pairs; ++p) {
+      const int j = a_long ? i + 1 + p : long_walls_[next_long + static_cast<std::size_t>(p)];
       const EdgeCandidate& b = candidates_[j];
-      if (!LongEnoughWall(a) && !LongEnoughWall(b)) continue;  // line 5
       double match_err = 0.0;
       bool ambiguous = false;
       const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
