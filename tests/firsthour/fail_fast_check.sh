@@ -19,7 +19,7 @@ echo "$out" | grep -q '"sim_time_s": 4\.0[0-9,]' || fail "not 50 ticks (1 s) aft
 set +e
 out=$("$uavm" sim "$mission" --world "$world" --time-limit 20 --quiet 2>/dev/null)
 set -e
-echo "$out" | grep -q '"message": "time limit reached"' || fail "without the option: $out"
+echo "$out" | grep -q '"message": "time limit reached, the mission abandoned: mission abandoned after 250 failed ticks' || fail "without the option: $out"
 set +e
 "$uavm" sim "$mission" --world "$world" --max-mission-errors -1 > /dev/null 2>&1
 rc=$?
