@@ -45,7 +45,11 @@ bool SampleLineTrajectory(const Eigen::Vector3d& start, const Eigen::Vector3d& g
     return tp;
   };
   // A goal within a millimetre of a sample is that sample: no zero-length last step.
-  const int full_steps = s > 1e-3 ? static_cast<int>(std::floor((s - 1e-3) / step)) : 0;
+  // Counted in double and capped at max_points before the cast: a goal 1e114 m away made
+  // the count too large for an int (undefined; UBSan in uavm_fuzz_mission_host), and no
+  // more than max_points are sampled anyway.
+  const double steps = s > 1e-3 ? std::floor((s - 1e-3) / step) : 0.0;
+  const int full_steps = steps < max_points ? static_cast<int>(steps) : max_points;
   for (int i = 1; i <= full_steps && out->size < max_points; ++i) out->Push(make(from + i * delta));  // eq. 4.5-4.7
   if (out->size < max_points) out->Push(make(to));
   return true;

@@ -2,9 +2,11 @@
 // "Long runs to 10^6"), each as the input that reached it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/perception/depth_window_detector.h"
+#include "engine/planning/trajectory.h"
 
 namespace uavm {
 namespace {
@@ -37,6 +39,24 @@ TEST(FuzzRegressions, AFrameWithNoRowAtWorkingResolutionFindsNothing) {
     EXPECT_TRUE(detector.Detect(image, CameraIntrinsics::FromFov(1280, height, 1.5), CameraPose{}, &out));
     EXPECT_TRUE(out.empty()) << "a flat wall has no window";
   }
+}
+
+}  // namespace
+}  // namespace uavm
+
+namespace uavm {
+namespace {
+
+// uavm_fuzz_mission_host, after 486 431 executions (a UBSan report):
+// cmd:line({x = ctx.pose.x + 1.1e114, ...}) made SampleLineTrajectory count 1e114 steps
+// as an int (undefined behaviour; any count in practice). Now the count is capped at
+// max_points first: the line is cut there, as every long line is.
+TEST(FuzzRegressions, ALineToAGoalFarBeyondAnIntOfStepsIsCut) {
+  TrajectoryReference out;
+  LineTrajectoryParams p;
+  ASSERT_TRUE(SampleLineTrajectory({0, 0, 1.5}, {1.1e114, 0, 1.5}, HeadingRule::Fixed(0.0), p, &out));
+  EXPECT_EQ(out.size, std::clamp(p.max_points, 1, TrajectoryReference::kMaxPoints));
+  EXPECT_NEAR(out.points[1].x - out.points[0].x, p.v_des * p.dt, 1e-9);
 }
 
 }  // namespace
