@@ -82,6 +82,13 @@ struct ExplorerUd {
 
 ExplorerUd* Check(lua_State* L) { return static_cast<ExplorerUd*>(luaL_checkudata(L, 1, kExplorerMeta)); }
 
+// nil, "no scan mapped yet": what every query answers before the first update (or block).
+int PushNothingMapped(lua_State* L) {
+  lua_pushnil(L);
+  lua_pushliteral(L, "no scan mapped yet");
+  return 2;
+}
+
 // Charges what the worker's jobs that the call waited for cost, and raises a job's failure.
 void Settle(lua_State* L, ExplorerUd* ud) {
   if (!ud->worker) return;
@@ -250,11 +257,7 @@ int PushPlan(lua_State* L, const ExplorationPlan& plan, const Pose& pose) {
 int NextGoalL(lua_State* L) {
   ExplorerUd* ud = Check(L);
   const Pose pose = PoseArg(L, 2);
-  if (!ud->started) {
-    lua_pushnil(L);
-    lua_pushliteral(L, "no scan mapped yet");
-    return 2;
-  }
+  if (!ud->started) return PushNothingMapped(L);
   FrontierExplorer& ex = Explorer(L, ud);
   {
     const Sandbox::EngineWork work(L);  // bounded by the grid's size, not the script's to pay
@@ -270,11 +273,7 @@ int PathToL(lua_State* L) {
   const Pose pose = PoseArg(L, 2);
   const Eigen::Vector2d target = PointArg(L, 3);
   const double radius = luaL_optnumber(L, 4, 0.5);
-  if (!ud->started) {
-    lua_pushnil(L);
-    lua_pushliteral(L, "no scan mapped yet");
-    return 2;
-  }
+  if (!ud->started) return PushNothingMapped(L);
   FrontierExplorer& ex = Explorer(L, ud);
   ExplorationPlan plan;
   {
@@ -289,11 +288,7 @@ int PathToL(lua_State* L) {
 int PlanL(lua_State* L) {
   ExplorerUd* ud = Check(L);
   const Pose pose = PoseArg(L, 2);
-  if (!ud->started) {
-    lua_pushnil(L);
-    lua_pushliteral(L, "no scan mapped yet");
-    return 2;
-  }
+  if (!ud->started) return PushNothingMapped(L);
   ud->requested = true;
   ud->request_is_frontier = true;
   ud->request_pose = pose;
@@ -315,11 +310,7 @@ int PlanToL(lua_State* L) {
   const Pose pose = PoseArg(L, 2);
   const Eigen::Vector2d target = PointArg(L, 3);
   const double radius = luaL_optnumber(L, 4, 0.5);
-  if (!ud->started) {
-    lua_pushnil(L);
-    lua_pushliteral(L, "no scan mapped yet");
-    return 2;
-  }
+  if (!ud->started) return PushNothingMapped(L);
   ud->requested = true;
   ud->request_is_frontier = false;
   ud->request_pose = pose;

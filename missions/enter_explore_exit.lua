@@ -194,6 +194,15 @@ local function extend_trail(t, pose, step)
   end
   t[#t + 1] = { x = pose.x, y = pose.y, z = pose.z }
 end
+-- The index of the point of `t` nearest `pose` (uavm.distance's `mode`); #t when empty.
+local function nearest_point(t, pose, mode)
+  local nearest, best = #t, math.huge
+  for i, p in ipairs(t) do
+    local d = uavm.distance(p, pose, mode)
+    if d < best then nearest, best = i, d end
+  end
+  return nearest
+end
 local exploring = { explore = true, explore_turn = true, explore_frontier = true, back_to_window = true }
 local function mark_trail(ctx, state)
   if not ctx.inside and (state == "search" or state == "enter") then extend_trail(trail, ctx.pose, P.trail_step) end
@@ -596,12 +605,7 @@ end
 
 states.retrace = {
   enter = function(m, ctx, cmd)
-    local nearest, best = #inside_trail, math.huge
-    for i, p in ipairs(inside_trail) do
-      local d = uavm.distance(p, ctx.pose, "xy")
-      if d < best then nearest, best = i, d end
-    end
-    m.data.back_i = nearest
+    m.data.back_i = nearest_point(inside_trail, ctx.pose, "xy")
   end,
   tick = function(m, ctx, cmd)
     if left_the_building(m, ctx) then return out_unplanned(m, ctx, cmd, "flying back to the window", "back_to_window") end
@@ -761,12 +765,7 @@ states.home = {
   enter = function(m, ctx, cmd)
     cmd:lidar_mode("stability")
     -- Back along the trail from its point nearest to here.
-    local nearest, best = #trail, math.huge
-    for i, p in ipairs(trail) do
-      local d = uavm.distance(p, ctx.pose)
-      if d < best then nearest, best = i, d end
-    end
-    m.data.back = nearest
+    m.data.back = nearest_point(trail, ctx.pose)
   end,
   tick = function(m, ctx, cmd)
     if m.data.back and m.data.back >= 1 then
