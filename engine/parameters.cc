@@ -242,6 +242,12 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                {"", "Narrower estimates are never marked safe, nor chosen as the best.",
                 "A SAFE window is one the UAV can fly through: the 0.8 m body with the bumper's margin (twice "
                 "`bumper.radius`). The sashes of a divided window (1 m each) are not."}),
+          Real("min_safe_height", &P::min_safe_height, "m", Closed(0, 50),
+               {"", "Lower estimates are never marked safe, nor chosen as the best.",
+                "A LiDAR pair knows no altitude: when its width and scan plane fit several a-priori windows, the "
+                "estimate keeps the part of their openings common to all (a corner window's pair measured wide "
+                "matched a window 0.65 m higher than the real one, and the UAV flew into the lintel). That part "
+                "must pass the 0.45 m body with 0.15 m above and below."}),
           Integer("min_lidar_detections", &P::min_lidar_detections, "", Closed(1, 100000),
                   {"3.3.2", "In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe.",
                    "The thesis asks for one; a stray pair linked once by Alg. 3 to an estimate the depth camera started "

@@ -63,6 +63,12 @@ M.params = {
   explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
   explore_height = 1.4,    -- [m] above the floor at least, exploring (tables, beds, sideboards are below it)
   ceiling_margin = 0.6,    -- [m] below the ceiling at least, exploring
+  -- [m] Exploring, the UAV's centre at least this far inside every known window's opening
+  -- (a-priori, entry, seen from outside) or this far above or below it: the 0.45 m body's
+  -- half (0.225 m), the localisation's height error (~0.1 m) and a little. The scan plane
+  -- sees through a window it is inside of; just inside a sill the body is not (a UAV
+  -- exploring 0.21 m above a sill flew into it through an opening the map did not know).
+  opening_z_margin = 0.375,
   log_map = true,          -- the exploration's map into the mission log
   explore_verbose = false, -- every plan of the exploration into the mission log
   -- Inside, the upper rangefinder always sees a ceiling; without one for this long the UAV
@@ -482,12 +488,17 @@ local function walls_of(w, ctx, offsets, out)
   return out
 end
 
--- The entry window (its plane and 0.3 m inside) and every other window seen from outside
--- (its plane: it lies in an outer wall) as walls of the exploration's map.
+-- The entry window and every other window seen from outside (they lie in outer walls) as
+-- walls of the exploration's map: the plane the estimate lies in (the facade) and 0.3 and
+-- 0.6 m inside it, through the thickness of a 0.5 m wall. The scan plane passes through an
+-- open window, but the lintel and the sill do not lie in it: a UAV exploring at another
+-- altitude than the passage's flew into the lintel of a low window 0.66 m inside the inner
+-- face, the plan 0.75 m from the facade line alone.
+local window_depths = { 0.0, 0.3, 0.6 }
 local function window_walls(ctx)
-  local out = walls_of(window, ctx, { 0.0, 0.3 }, {})
+  local out = walls_of(window, ctx, window_depths, {})
   for _, f in ipairs(facade_windows) do
-    if uavm.distance(f, window) > 0.5 then walls_of(f, ctx, { 0.0 }, out) end
+    if uavm.distance(f, window) > 0.5 then walls_of(f, ctx, window_depths, out) end
   end
   return out
 end
@@ -563,11 +574,58 @@ states.reenter = {
 -- The altitude to explore at: at least explore_height above the floor (furniture below
 -- the LiDAR's plane is invisible to it: a window 0.85 m above the floor had the UAV fly
 -- into a 0.72 m table), at most ceiling_margin below the ceiling, never below the window's.
-local function explore_altitude(ctx)
+local function explore_altitude_rule(ctx)
   local z = ctx.pose.z
   if ctx.altitude == ctx.altitude and ctx.altitude < P.explore_height then z = z + P.explore_height - ctx.altitude end
   if ctx.range_up == ctx.range_up then z = math.min(z, ctx.pose.z + ctx.range_up - P.ceiling_margin) end
   return math.max(z, ctx.pose.z)
+end
+
+-- The openings [lo, hi] of every window known: a-priori, the entry window, those seen
+-- from outside.
+local function window_openings(ctx)
+  local r = {}
+  local function add(z, h)
+    if z == z and h == h and h > 0 then r[#r + 1] = { z - h / 2, z + h / 2 } end
+  end
+  for _, a in ipairs(ctx.apriori or {}) do add(a.altitude, a.height) end
+  add(window.z, window.height)
+  for _, f in ipairs(facade_windows) do add(f.z, f.height) end
+  return r
+end
+
+-- At altitude z the body passes each opening cleanly or meets only its wall.
+local function clear_of_sills_and_lintels(z, openings)
+  local m = P.opening_z_margin
+  for _, o in ipairs(openings) do
+    local passes = z >= o[1] + m and z <= o[2] - m
+    local misses = z <= o[1] - m or z >= o[2] + m
+    if not (passes or misses) then return false end
+  end
+  return true
+end
+
+-- The rule's altitude, or the nearest to it clear of every known sill and lintel that
+-- keeps to the rule's bounds (explore_height above the floor or the passage's altitude,
+-- ceiling_margin below the ceiling).
+local function explore_altitude(ctx)
+  local z = explore_altitude_rule(ctx)
+  local openings = window_openings(ctx)
+  if clear_of_sills_and_lintels(z, openings) then return z end
+  local lowest = ctx.pose.z
+  if ctx.altitude == ctx.altitude then lowest = math.min(lowest, ctx.pose.z + P.explore_height - ctx.altitude) end
+  local highest = ctx.range_up == ctx.range_up and ctx.pose.z + ctx.range_up - P.ceiling_margin or math.huge
+  local best
+  local m = P.opening_z_margin
+  for _, o in ipairs(openings) do
+    for _, c in ipairs({ o[1] + m, o[2] - m, o[1] - m, o[2] + m, (o[1] + o[2]) / 2 }) do
+      if c >= lowest - 1e-9 and c <= highest + 1e-9 and clear_of_sills_and_lintels(c, openings)
+          and (not best or math.abs(c - z) < math.abs(best - z)) then
+        best = c
+      end
+    end
+  end
+  return best or z
 end
 
 states.explore_frontier = {
@@ -735,7 +793,10 @@ states.confirm_out = {
     cmd:hover()
     if ctx.range_up ~= ctx.range_up then
       m.data.sky_since = m.data.sky_since or ctx.t
-      if ctx.t - m.data.sky_since >= 0.5 then return "home" end
+      if ctx.t - m.data.sky_since >= 0.5 then
+        cmd:set_inside(false)  -- the flythrough leaves it inside while a ceiling is above
+        return "home"
+      end
       return
     end
     m.data.sky_since = nil

@@ -86,12 +86,15 @@ end
 -- ctx.inside follows where the UAV is, not what was planned: whenever the UAV is on the
 -- other side of the window it started the passage from, it is in where it was out (and
 -- the other way round) — also when it crosses back while escaping, or an estimate is
--- lost half-way.
+-- lost half-way. Out only under the sky: past a false estimate's plane the UAV is still
+-- under the ceiling, and the detections it then took as "from outside" judged a closed
+-- window inside SAFE (the UAV flew into it next).
 local function track_inside(m, ctx, cmd)
   local w = m.data.window
   if not w or not m.data.start_side then return end
   local beyond = side_of(w, ctx.pose) * m.data.start_side < 0
   local want = m.data.start_inside ~= beyond
+  if not want and ctx.range_up == ctx.range_up then want = m.data.inside_cmd end  -- a ceiling above
   if want ~= m.data.inside_cmd then
     cmd:set_inside(want)
     m.data.inside_cmd = want

@@ -243,6 +243,8 @@ bool WindowEstimator::CreateTrack(const WindowState& x0, bool depth, double t) {
   tr.estimate.lidar_detections = depth ? 0 : 1;
   tr.estimate.last_correction_time = t;
   tr.corrected_this_step = true;
+  // A depth detection saw the window's extent (or matched one a-priori window by it).
+  tr.altitude_measured = depth;
   tracks_.push_back(tr);
   ++stats_.estimates_created;
   return true;
@@ -283,7 +285,45 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   x0 << m.cx, m.cy, a.altitude, m.phi, m.w, a.height;
   if (!CreateTrack(x0, false, t)) return false;
   tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
+  tracks_.back().apriori_fits = AprioriFits(d);
+  CommonAprioriOpening(tracks_.back());
   return true;
+}
+
+// Every a-priori window the pair's width and scan plane fit (eq. 3.12-3.13 with the
+// estimator's tolerances), the one the detector matched included. Alg. 4 takes the best
+// fit; a pair seen at a building's corner measures its width a little wide, a plane
+// tilted by the UAV's pitch meets the wall lower than the UAV flies, and the best fit was
+// a window 0.65 m higher than the real one: the UAV flew into its lintel.
+std::uint32_t WindowEstimator::AprioriFits(const LidarWindowDetection& d) const {
+  std::uint32_t fits = 0;
+  const double w = d.Measurement().w;
+  const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
+  for (int k = 0; k < n; ++k) {
+    const AprioriWindow& a = apriori_[k];
+    const bool width_fits = std::abs(w - a.width) < params_.apriori_size_tol;
+    const bool plane_crosses = std::abs(d.scan_z - a.altitude) < 0.5 * a.height + params_.apriori_altitude_tol;
+    if ((width_fits && plane_crosses) || k == d.apriori_index) fits |= 1u << k;
+  }
+  return fits;
+}
+
+// A LiDAR-only estimate's altitude and height: the part of the openings common to every
+// a-priori window its pairs fitted — inside each of them, whichever it is. Below
+// min_safe_height (or none) the estimate is not passable (FilterTracks, SelectBest).
+void WindowEstimator::CommonAprioriOpening(Track& tr) const {
+  if (tr.altitude_measured || tr.apriori_fits == 0) return;
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
+  for (int k = 0; k < n; ++k) {
+    if (!(tr.apriori_fits & (1u << k))) continue;
+    lo = std::max(lo, apriori_[k].altitude - 0.5 * apriori_[k].height);
+    hi = std::min(hi, apriori_[k].altitude + 0.5 * apriori_[k].height);
+  }
+  tr.filter.Assign(kCz, 0.5 * (lo + hi));
+  tr.filter.Assign(kHeight, std::max(0.0, hi - lo));
+  // Marked safe before a pair revealed the other window: no longer known passable.
+  if (!(hi - lo >= params_.min_safe_height)) tr.estimate.safe = false;
 }
 
 // One estimator step (3.3): predict every filter (eq. 3.18-3.19), link the queued
@@ -367,6 +407,14 @@ void WindowEstimator::LinkLidarDetections(double t) {
       if (!created) ++stats_.lidar_unlinked;
       continue;
     }
+    if (UsesApriori(mode_)) {
+      Track& tr = tracks_[k];
+      const std::uint32_t fits = tr.apriori_fits | AprioriFits(d);
+      if (fits != tr.apriori_fits) {
+        tr.apriori_fits = fits;
+        CommonAprioriOpening(tr);
+      }
+    }
     Pending p;
     p.track = k;
     p.depth = false;
@@ -397,6 +445,7 @@ void WindowEstimator::UpdateTracks() {
     auto apply = [&](const PartialMeasurement& z, int depth_count, int lidar_count, bool outside) {
       if (tr.filter.Update(z)) {
         tr.corrected_this_step = true;
+        if (z.Has(kCz)) tr.altitude_measured = true;
         tr.estimate.detections += depth_count + lidar_count;
         tr.estimate.depth_detections += depth_count;
         tr.estimate.lidar_detections += lidar_count;
@@ -447,7 +496,8 @@ void WindowEstimator::FilterTracks(int existing, double t) {
       // seen by Alg. 4 only from within ~3.3 m).
       const int lidar_needed = mode_ == EstimationMode::kRealsenseLidar ? std::max(1, params_.min_lidar_detections) : 1;
       const bool seen_by_lidar = !needs_lidar || e.lidar_detections >= lidar_needed;
-      const bool passable = tr.filter.x()[kWidth] >= params_.min_safe_width;
+      const bool passable =
+          tr.filter.x()[kWidth] >= params_.min_safe_width && tr.filter.x()[kHeight] >= params_.min_safe_height;
       if (converged && seen_by_lidar && passable) {
         e.safe = true;
       } else {
@@ -479,7 +529,8 @@ void WindowEstimator::SelectBest(const Eigen::Vector3d& uav) {
   double best_dist = std::numeric_limits<double>::infinity();
   for (const WindowEstimate& e : estimates_) {
     if (!e.safe || e.detections <= params_.n_min) continue;
-    if (!(e.x[kWidth] >= params_.min_safe_width)) continue;  // shrunk below passable since it was marked
+    // shrunk below passable since it was marked
+    if (!(e.x[kWidth] >= params_.min_safe_width && e.x[kHeight] >= params_.min_safe_height)) continue;
     if (!(e.P(kCx, kCx) < params_.sigma2_max_best && e.P(kCy, kCy) < params_.sigma2_max_best)) continue;
     const double dist = (e.x.head<3>() - uav).norm();
     if (dist < best_dist) {

@@ -70,6 +70,11 @@ struct WindowEstimatorParams {
   // [m] narrower estimates are never safe nor best: a SAFE window is one the UAV can fly
   // through (the 0.8 m body and the bumper's margin, twice BumperParams::radius).
   double min_safe_width = 1.2;
+  // [m] Estimates lower than this are never safe nor best. A LiDAR pair knows no altitude:
+  // when its width and scan plane fit several a-priori windows, the estimate keeps only the
+  // part of the openings common to all of them (CommonAprioriOpening), and that part must
+  // still pass the 0.45 m body with margins.
+  double min_safe_height = 0.75;
   // In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by k_safe to be
   // marked safe (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
   // In every mode one of them must have been taken from outside the building: from
@@ -157,6 +162,10 @@ class WindowEstimator {
     WindowEstimate estimate;
     WindowKalmanFilter filter;
     bool corrected_this_step = false;
+    // The a-priori windows (bits of apriori_, the first 32) that any of its LiDAR pairs
+    // fitted, while no depth measurement has given its altitude.
+    std::uint32_t apriori_fits = 0;
+    bool altitude_measured = false;
   };
   struct Pending {
     int track = -1;
@@ -179,6 +188,8 @@ class WindowEstimator {
   bool InitFromLidar(const LidarWindowDetection& d, double t);
   bool CreateTrack(const WindowState& x0, bool depth, double t);
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
+  std::uint32_t AprioriFits(const LidarWindowDetection& d) const;
+  void CommonAprioriOpening(Track& tr) const;
   void SelectBest(const Eigen::Vector3d& uav);
 
   EstimationMode mode_;

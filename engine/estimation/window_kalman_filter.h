@@ -43,6 +43,9 @@ class WindowKalmanFilter {
   // the filter unchanged if the update is not finite, S is not positive definite, or a
   // variance would not stay positive.
   bool Update(const PartialMeasurement& z);
+  // Sets a state no measurement has observed, its variance untouched: the altitude and
+  // height a LiDAR-only estimate takes from the a-priori windows.
+  void Assign(int state_index, double value) { x_[state_index] = value; }
 
   const WindowState& x() const { return x_; }
   const WindowCovariance& P() const { return p_; }

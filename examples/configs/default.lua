@@ -77,6 +77,7 @@ return {
       sigma2_max_best = 0.002,  -- [m²] (0, 100] Largest var(cx), var(cy) for the best estimate. (3.3.2)
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
       min_safe_width = 1.2,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
+      min_safe_height = 0.75,  -- [m] [0, 50] Lower estimates are never marked safe, nor chosen as the best.
       min_lidar_detections = 5,  -- [1, 100000] In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)
       max_estimates = 32,  -- [1, 1024] Live estimates; further ones are refused and counted.
       max_queued = 64,  -- [1, 4096] Detections of each kind queued between steps; more are dropped and counted.

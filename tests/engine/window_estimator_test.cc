@@ -226,6 +226,63 @@ TEST(WindowEstimator, LidarAprioriStartsFromLidarWithAprioriAltitudeAndHeight) {
   EXPECT_EQ(est.stats().depth_ignored_mode, 1u);
 }
 
+// A generated corner building: a 1.94 x 1.61 m window centred at 1.16 m and others of
+// 2.11 x 1.69 m at 1.81 m. The first pair (scan plane at 2.5 m, the UAV still climbing
+// down: its width fits both, its plane only the higher one by eq. 3.12) took the higher
+// window's altitude and the UAV flew into the real one's lintel at 1.97 m. Later pairs at
+// 1.81 m fit both: the estimate keeps the part common to both openings, 0.96-1.97 m.
+TEST(WindowEstimator, APairFittingTwoAprioriWindowsKeepsTheOpeningCommonToBoth) {
+  const std::vector<AprioriWindow> apriori = {{2.1058, 1.6936, 1.8103}, {1.9375, 1.6148, 1.1596}};
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, apriori);
+  WindowGeometry g = Truth();
+  g.width = 1.925;
+  LidarWindowDetection first = Lidar(g);
+  first.scan_z = 2.5;
+  est.AddLidarDetection(first);
+  est.Step(kUav, 0.0);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_NEAR(est.estimates()[0].x[kCz], 1.8103, 1e-9);  // the plane crossed only this one
+  EXPECT_NEAR(est.estimates()[0].x[kHeight], 1.6936, 1e-9);
+  const int id = est.estimates()[0].id;
+  for (int k = 1; k <= 30; ++k) {
+    LidarWindowDetection d = Lidar(g, nullptr, 0.0, id);
+    d.scan_z = 1.81;
+    d.z = est.estimates()[0].x[kCz];  // linked by Alg. 3: the estimate's altitude
+    d.apriori_index = -1;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_NEAR(e.x[kCz] - 0.5 * e.x[kHeight], 1.8103 - 0.5 * 1.6936, 1e-9);  // the higher one's sill
+  EXPECT_NEAR(e.x[kCz] + 0.5 * e.x[kHeight], 1.1596 + 0.5 * 1.6148, 1e-9);  // the lower one's lintel
+  EXPECT_TRUE(e.safe);  // 1.0 m common: passable
+  EXPECT_EQ(est.best_id(), id);
+}
+
+// Two a-priori windows the scan plane crosses that share too little of their openings to
+// pass the body: the estimate is not passable, whichever window it is.
+TEST(WindowEstimator, TwoFittingAprioriWindowsSharingTooLittleHeightAreNotSafe) {
+  const std::vector<AprioriWindow> apriori = {{2.0, 1.0, 2.6}, {2.0, 1.0, 1.9}};  // 0.3 m in common
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, apriori);
+  WindowGeometry g = Truth();
+  g.center.z() = 2.25;
+  for (int k = 0; k <= p.k_safe + 1; ++k) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = 2.25;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k);
+    for (const WindowEstimate& e : est.estimates()) {
+      EXPECT_FALSE(e.safe) << k;
+      EXPECT_NEAR(e.x[kHeight], 0.3, 1e-9);
+    }
+    EXPECT_EQ(est.best_id(), -1);
+  }
+  EXPECT_TRUE(est.estimates().empty());  // judged at k_safe: not passable
+  EXPECT_EQ(est.stats().discarded_unsafe, 1u);
+}
+
 TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
   WindowEstimatorParams p;
   p.k_safe = 10;
