@@ -244,10 +244,16 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                 "`bumper.radius`). The sashes of a divided window (1 m each) are not."}),
           Real("min_safe_height", &P::min_safe_height, "m", Closed(0, 50),
                {"", "Lower estimates are never marked safe, nor chosen as the best.",
-                "A LiDAR pair knows no altitude: when its width and scan plane fit several a-priori windows, the "
-                "estimate keeps the part of their openings common to all (a corner window's pair measured wide "
-                "matched a window 0.65 m higher than the real one, and the UAV flew into the lintel). That part "
-                "must pass the 0.45 m body with 0.15 m above and below."}),
+                "A LiDAR pair knows no altitude: an estimate from pairs is each a-priori window of its filtered width "
+                "(`apriori_width_tol`) whose opening one of its scan planes crossed; when several, it keeps the part "
+                "of their openings common to all (a corner window's first pair, measured wide, matched a window "
+                "0.65 m higher than the real one, and the UAV flew into the lintel). That part must pass the "
+                "0.45 m body with 0.15 m above and below."}),
+          Real("apriori_width_tol", &P::apriori_width_tol, "m", Closed(0, 5),
+               {"", "An estimate from LiDAR pairs may be each a-priori window whose width is within this of its "
+                    "filtered width (and whose opening one of its scan planes crossed).",
+                "The filtered width is within a few centimetres of the truth (a corner's wide first pair included); "
+                "windows whose widths differ by less cannot be told apart by the LiDAR."}),
           Integer("min_lidar_detections", &P::min_lidar_detections, "", Closed(1, 100000),
                   {"3.3.2", "In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe.",
                    "The thesis asks for one; a stray pair linked once by Alg. 3 to an estimate the depth camera started "

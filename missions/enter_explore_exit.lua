@@ -63,6 +63,9 @@ M.params = {
   explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
   explore_height = 1.4,    -- [m] above the floor at least, exploring (tables, beds, sideboards are below it)
   ceiling_margin = 0.6,    -- [m] below the ceiling at least, exploring
+  -- [m] The search's scan plane at least this far inside each a-priori window's opening it
+  -- is to see (the altitude's error and the plane's tilt at range: WindowDetectorParams::h_tol).
+  search_z_margin = 0.3,
   -- [m] Exploring, the UAV's centre at least this far inside every known window's opening
   -- (a-priori, entry, seen from outside) or this far above or below it: the 0.45 m body's
   -- half (0.225 m), the localisation's height error (~0.1 m) and a little. The scan plane
@@ -77,6 +80,7 @@ M.params = {
   no_ceiling_time = 1.0,   -- [s]
   max_reentries = 8,       -- flights back in through such openings before flying home from outside
   land_time = 30.0,        -- [s] a landing not down in this long fails (saying so)
+  home_stuck = 30.0,       -- [s] flying home no nearer the next point of the way for this long fails (saying where)
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -279,19 +283,44 @@ local function fail_home(m, cmd, why)
   return "home"
 end
 
--- The altitudes to search at: the given one, else those of the a-priori windows (the 2D
--- LiDAR sees a window only at its height), nearest to the start's first; else the start's.
+-- The altitudes to search at: the given one, else those that cross the a-priori windows'
+-- openings (the 2D LiDAR sees a window only at its height), nearest to the start's first;
+-- else the start's. Windows whose openings share a band (search_z_margin inside each) are
+-- searched in one round at its middle: the estimate then keeps the part common to the
+-- windows its pairs fit, passable whichever it is (WindowEstimatorParams::min_safe_height).
 local function search_altitudes(ctx)
   if P.search_z then return { P.search_z } end
-  local out = {}
+  local bands = {}
   for _, a in ipairs(ctx.apriori or {}) do
-    local known = false
-    for _, z in ipairs(out) do known = known or math.abs(z - a.altitude) < 0.3 end
-    if not known then out[#out + 1] = a.altitude end
+    local m = math.min(P.search_z_margin, a.height / 2)
+    bands[#bands + 1] = { a.altitude - a.height / 2 + m, a.altitude + a.height / 2 - m }
   end
+  table.sort(bands, function(a, b) return a[1] < b[1] end)
+  local out, lo, hi = {}, nil, nil
+  for _, b in ipairs(bands) do
+    if lo and b[1] <= hi then
+      lo, hi = math.max(lo, b[1]), math.min(hi, b[2])
+    else
+      if lo then out[#out + 1] = (lo + hi) / 2 end
+      lo, hi = b[1], b[2]
+    end
+  end
+  if lo then out[#out + 1] = (lo + hi) / 2 end
   table.sort(out, function(a, b) return math.abs(a - start.z) < math.abs(b - start.z) end)
   if #out == 0 then out[1] = start.z end
   return out
+end
+
+-- How long flying home from here takes at most: back along the trail at v_home (a quarter
+-- more for the turns and the climbs), then the landing.
+local function time_home(ctx)
+  local length, prev = 0.0, ctx.pose
+  for i = nearest_point(trail, ctx.pose), 1, -1 do
+    length = length + uavm.distance(prev, trail[i])
+    prev = trail[i]
+  end
+  length = length + uavm.distance(prev, start)
+  return 1.25 * length / P.v_home + P.land_time
 end
 
 states.search = {
@@ -301,6 +330,10 @@ states.search = {
     if not m.data.altitudes then m.data.altitudes, m.data.level = search_altitudes(ctx), 1 end
   end,
   tick = function(m, ctx, cmd)
+    if ctx.t > P.max_time - time_home(ctx) then
+      return fail_home(m, cmd, string.format("search: no open window found by %.0f s, when the rest of the budget "
+                                             .. "(%.0f s) is the way home", ctx.t, P.max_time))
+    end
     if looking(m, ctx, cmd) then return end
     local b = candidate(ctx)
     if b then
@@ -331,14 +364,22 @@ states.search = {
         m.data.following = true
         if not m.data.round_started then
           m.data.facade:start_round(ctx)
-          m.data.round_started, m.data.rounds = true, 0
+          m.data.round_started, m.data.rounds, m.data.round_t0 = true, 0, ctx.t
         end
       end
     end
     if m.data.round_started and m.data.facade:round_done(ctx) then
       m.data.rounds = m.data.rounds + 1
       if m.data.rounds >= P.search_rounds then
-        if m.data.level < #m.data.altitudes and not m.data.retried then
+        local round_time = ctx.t - (m.data.round_t0 or m.since)
+        if m.data.level < #m.data.altitudes and not m.data.retried
+            and ctx.t + round_time > P.max_time - time_home(ctx) then
+          local levels = {}
+          for i = 1, m.data.level do levels[#levels + 1] = string.format("%.2f", m.data.altitudes[i]) end
+          return fail_home(m, cmd, string.format("search: no open window found after going round the building at %s m; "
+                                                 .. "no time left for another round (%.0f s) and the way home",
+                                                 table.concat(levels, ", "), round_time))
+        elseif m.data.level < #m.data.altitudes and not m.data.retried then
           m.data.level, m.data.rounds = m.data.level + 1, 0
           cmd:log(string.format("no open window at %.2f m after going round the building; searching at %.2f m",
                                 m.data.altitudes[m.data.level - 1], m.data.altitudes[m.data.level]))
@@ -354,6 +395,7 @@ states.search = {
         end
       end
       m.data.facade:start_round(ctx)
+      m.data.round_t0 = ctx.t
     end
     if not x then cmd:hover(); return end
     cmd:line({ x = x, y = y, z = m.data.altitudes[m.data.level] }, { speed = P.v_search, heading = heading })
@@ -829,6 +871,20 @@ states.home = {
     m.data.back = nearest_point(trail, ctx.pose)
   end,
   tick = function(m, ctx, cmd)
+    -- Every point of the way home is a step nearer; held short of one (the bumper cutting
+    -- every line: back inside through an opening as an excursion was given up) for
+    -- home_stuck seconds, the mission ends saying where, hovering.
+    local goal = (m.data.back and m.data.back >= 1) and trail[m.data.back] or start
+    if goal ~= m.data.goal then m.data.goal, m.data.nearest, m.data.nearer_at = goal, math.huge, ctx.t end
+    local d = uavm.distance(ctx.pose, goal)
+    if d < m.data.nearest - 0.3 then m.data.nearest, m.data.nearer_at = d, ctx.t end
+    if not m.data.landing and ctx.t - m.data.nearer_at > P.home_stuck then
+      local why = string.format("home: held %.1f m short of the way home at (%.1f, %.1f, %.1f) for %.0f s", d,
+                                ctx.pose.x, ctx.pose.y, ctx.pose.z, P.home_stuck)
+      cmd:hover()
+      cmd:finish(false, m.data.failure and (m.data.failure .. "; " .. why) or why)
+      return
+    end
     if m.data.back and m.data.back >= 1 then
       local p = trail[m.data.back]
       cmd:line(p, { speed = P.v_home, face = start })

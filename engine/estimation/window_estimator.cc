@@ -275,9 +275,9 @@ bool WindowEstimator::InitFromDepth(const DepthWindowDetection& d, const Eigen::
 
 bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   if (d.apriori_index < 0 || d.apriori_index >= static_cast<int>(apriori_.size())) return false;
-  // The estimate's altitude is the a-priori window's: not from a pair that fits two of
-  // them at different altitudes (it may still correct an estimate started by another).
-  if (d.altitude_ambiguous) return false;
+  // A pair that fits several a-priori windows at different altitudes (altitude_ambiguous)
+  // starts an estimate too: CommonAprioriOpening keeps the part of the openings common to
+  // all of them, passable whichever it is, or not safe when too little is common.
   const AprioriWindow& a = apriori_[d.apriori_index];
   const LidarMeasurement m = d.Measurement();
   WindowState x0;
@@ -285,38 +285,45 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   x0 << m.cx, m.cy, a.altitude, m.phi, m.w, a.height;
   if (!CreateTrack(x0, false, t)) return false;
   tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
-  tracks_.back().apriori_fits = AprioriFits(d);
+  tracks_.back().planes_crossed = PlanesCrossed(d);
+  tracks_.back().first_match = d.apriori_index;
   CommonAprioriOpening(tracks_.back());
   return true;
 }
 
-// Every a-priori window the pair's width and scan plane fit (eq. 3.12-3.13 with the
-// estimator's tolerances), the one the detector matched included. Alg. 4 takes the best
-// fit; a pair seen at a building's corner measures its width a little wide, a plane
-// tilted by the UAV's pitch meets the wall lower than the UAV flies, and the best fit was
-// a window 0.65 m higher than the real one: the UAV flew into its lintel.
-std::uint32_t WindowEstimator::AprioriFits(const LidarWindowDetection& d) const {
-  std::uint32_t fits = 0;
-  const double w = d.Measurement().w;
+// The a-priori windows whose openings the pair's scan plane crosses (eq. 3.12 with the
+// estimator's apriori_altitude_tol).
+std::uint32_t WindowEstimator::PlanesCrossed(const LidarWindowDetection& d) const {
+  std::uint32_t crossed = 0;
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
   for (int k = 0; k < n; ++k) {
     const AprioriWindow& a = apriori_[k];
-    const bool width_fits = std::abs(w - a.width) < params_.apriori_size_tol;
-    const bool plane_crosses = std::abs(d.scan_z - a.altitude) < 0.5 * a.height + params_.apriori_altitude_tol;
-    if ((width_fits && plane_crosses) || k == d.apriori_index) fits |= 1u << k;
+    if (std::abs(d.scan_z - a.altitude) < 0.5 * a.height + params_.apriori_altitude_tol) crossed |= 1u << k;
   }
-  return fits;
+  return crossed;
 }
 
-// A LiDAR-only estimate's altitude and height: the part of the openings common to every
-// a-priori window its pairs fitted — inside each of them, whichever it is. Below
-// min_safe_height (or none) the estimate is not passable (FilterTracks, SelectBest).
+// A LiDAR-only estimate's altitude and height, after every step: the a-priori windows of
+// its filtered width (within apriori_width_tol) whose openings its planes crossed — else
+// the one its first pair matched — and of those the part of the openings common to all,
+// passable whichever it is. Alg. 4 matches one pair at a time: a corner window's first
+// pair, measured wide from a plane tilted by the UAV's pitch, matched a window 0.65 m
+// higher than the real one, and the UAV flew into the lintel; the filtered width soon
+// told them apart. Below min_safe_height the estimate is not passable (FilterTracks,
+// SelectBest).
 void WindowEstimator::CommonAprioriOpening(Track& tr) const {
-  if (tr.altitude_measured || tr.apriori_fits == 0) return;
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  if (tr.altitude_measured) return;
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
+  const double w = tr.filter.x()[kWidth];
+  std::uint32_t candidates = 0;
+  for (int k = 0; k < n; ++k)
+    if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < params_.apriori_width_tol)
+      candidates |= 1u << k;
+  if (candidates == 0 && tr.first_match >= 0 && tr.first_match < n) candidates = 1u << tr.first_match;
+  if (candidates == 0) return;
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
-    if (!(tr.apriori_fits & (1u << k))) continue;
+    if (!(candidates & (1u << k))) continue;
     lo = std::max(lo, apriori_[k].altitude - 0.5 * apriori_[k].height);
     hi = std::min(hi, apriori_[k].altitude + 0.5 * apriori_[k].height);
   }
@@ -340,6 +347,7 @@ void WindowEstimator::Step(const Eigen::Vector3d& uav, double t) {
   depth_queue_.clear();
   lidar_queue_.clear();
   UpdateTracks();
+  for (Track& tr : tracks_) CommonAprioriOpening(tr);
   FilterTracks(existing, t);
   Publish();
   SelectBest(uav);
@@ -407,14 +415,7 @@ void WindowEstimator::LinkLidarDetections(double t) {
       if (!created) ++stats_.lidar_unlinked;
       continue;
     }
-    if (UsesApriori(mode_)) {
-      Track& tr = tracks_[k];
-      const std::uint32_t fits = tr.apriori_fits | AprioriFits(d);
-      if (fits != tr.apriori_fits) {
-        tr.apriori_fits = fits;
-        CommonAprioriOpening(tr);
-      }
-    }
+    if (UsesApriori(mode_)) tracks_[k].planes_crossed |= PlanesCrossed(d);
     Pending p;
     p.track = k;
     p.depth = false;

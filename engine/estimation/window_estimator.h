@@ -71,10 +71,12 @@ struct WindowEstimatorParams {
   // through (the 0.8 m body and the bumper's margin, twice BumperParams::radius).
   double min_safe_width = 1.2;
   // [m] Estimates lower than this are never safe nor best. A LiDAR pair knows no altitude:
-  // when its width and scan plane fit several a-priori windows, the estimate keeps only the
-  // part of the openings common to all of them (CommonAprioriOpening), and that part must
+  // an estimate from pairs is each a-priori window of its (filtered) width, within
+  // apriori_width_tol, whose opening one of its scan planes crossed; when that is several,
+  // it keeps the part of their openings common to all (CommonAprioriOpening), which must
   // still pass the 0.45 m body with margins.
   double min_safe_height = 0.75;
+  double apriori_width_tol = 0.1;  // [m]
   // In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by k_safe to be
   // marked safe (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
   // In every mode one of them must have been taken from outside the building: from
@@ -162,9 +164,11 @@ class WindowEstimator {
     WindowEstimate estimate;
     WindowKalmanFilter filter;
     bool corrected_this_step = false;
-    // The a-priori windows (bits of apriori_, the first 32) that any of its LiDAR pairs
-    // fitted, while no depth measurement has given its altitude.
-    std::uint32_t apriori_fits = 0;
+    // While no depth measurement has given its altitude: the a-priori windows (bits of
+    // apriori_, the first 32) whose openings the scan planes of its LiDAR pairs crossed,
+    // and the one the first pair matched.
+    std::uint32_t planes_crossed = 0;
+    int first_match = -1;
     bool altitude_measured = false;
   };
   struct Pending {
@@ -188,7 +192,7 @@ class WindowEstimator {
   bool InitFromLidar(const LidarWindowDetection& d, double t);
   bool CreateTrack(const WindowState& x0, bool depth, double t);
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
-  std::uint32_t AprioriFits(const LidarWindowDetection& d) const;
+  std::uint32_t PlanesCrossed(const LidarWindowDetection& d) const;
   void CommonAprioriOpening(Track& tr) const;
   void SelectBest(const Eigen::Vector3d& uav);
 

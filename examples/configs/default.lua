@@ -78,6 +78,7 @@ return {
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
       min_safe_width = 1.2,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
       min_safe_height = 0.75,  -- [m] [0, 50] Lower estimates are never marked safe, nor chosen as the best.
+      apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
       min_lidar_detections = 5,  -- [1, 100000] In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)
       max_estimates = 32,  -- [1, 1024] Live estimates; further ones are refused and counted.
       max_queued = 64,  -- [1, 4096] Detections of each kind queued between steps; more are dropped and counted.

@@ -298,12 +298,13 @@ TEST(WindowEstimator, AnOpeningSeenOnlyFromInsideIsNotSafeUntilSeenFromOutside) 
   EXPECT_GT(est.estimates()[0].lidar_detections_outside, 0);
 }
 
-TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesStartsNoEstimate) {
+TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesIsNeverSafeAtEither) {
   // Branch false-safe-2 (windy 45, corner 63, smoke 7 of the campaign): two a-priori
   // windows of nearly the same width (2.23 m) at 0.94 m and 1.56 m, their openings
   // overlapping in height. A scan plane that fits both cannot tell which one it crosses;
   // matched by width alone, the open window (at 0.94 m) was estimated at 1.56 m and SAFE,
-  // 0.62 m from its centre — flown at that height, into its lintel.
+  // 0.62 m from its centre — flown at that height, into its lintel. The estimate keeps
+  // the 0.35 m common to both openings: too little to pass, never safe.
   const Eigen::Vector2d o(0, 0);
   const PreparedScan prepared = Cast(o, Facade(-1.115, 1.115));
   LaserScan scan;
@@ -320,9 +321,17 @@ TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesStart
   ASSERT_EQ(dets.size(), 1u);
   EXPECT_TRUE(dets[0].altitude_ambiguous);
   WindowEstimator est(EstimationMode::kLidarApriori, {}, two);
-  est.AddLidarDetection(dets[0]);
-  est.Step({0, 0, 1.2}, 0.0);
-  EXPECT_TRUE(est.estimates().empty());
+  for (int k = 0; k <= est.params().k_safe + 1; ++k) {
+    est.AddLidarDetection(dets[0]);
+    est.Step({0, 0, 1.2}, 0.05 * k);
+    for (const WindowEstimate& e : est.estimates()) {
+      EXPECT_FALSE(e.safe) << k;
+      EXPECT_NEAR(e.x[kCz] - 0.5 * e.x[kHeight], 1.5598 - 0.5 * 0.8849, 1e-9);  // the higher one's sill
+      EXPECT_NEAR(e.x[kCz] + 0.5 * e.x[kHeight], 0.9394 + 0.5 * 1.0475, 1e-9);  // the lower one's lintel
+    }
+    EXPECT_EQ(est.Best(), nullptr);
+  }
+  EXPECT_TRUE(est.estimates().empty());  // judged at k_safe: not passable
   // With one a-priori window, or from a plane only one of them fits, the pair is sure.
   for (const auto& [apriori, z] : {std::pair{std::vector<AprioriWindow>{two[0]}, 1.2}, std::pair{two, 0.2}}) {
     ctx.uav = At(o, z);

@@ -229,9 +229,9 @@ TEST(WindowEstimator, LidarAprioriStartsFromLidarWithAprioriAltitudeAndHeight) {
 // A generated corner building: a 1.94 x 1.61 m window centred at 1.16 m and others of
 // 2.11 x 1.69 m at 1.81 m. The first pair (scan plane at 2.5 m, the UAV still climbing
 // down: its width fits both, its plane only the higher one by eq. 3.12) took the higher
-// window's altitude and the UAV flew into the real one's lintel at 1.97 m. Later pairs at
-// 1.81 m fit both: the estimate keeps the part common to both openings, 0.96-1.97 m.
-TEST(WindowEstimator, APairFittingTwoAprioriWindowsKeepsTheOpeningCommonToBoth) {
+// window's altitude and the UAV flew into the real one's lintel at 1.97 m. Later planes at
+// 1.81 m cross both openings; the filtered width (1.925 m) is the lower one's only.
+TEST(WindowEstimator, AnEstimateIsTheAprioriWindowOfItsFilteredWidthWhoseOpeningItsPlanesCrossed) {
   const std::vector<AprioriWindow> apriori = {{2.1058, 1.6936, 1.8103}, {1.9375, 1.6148, 1.1596}};
   WindowEstimator est(EstimationMode::kLidarApriori, {}, apriori);
   WindowGeometry g = Truth();
@@ -254,10 +254,31 @@ TEST(WindowEstimator, APairFittingTwoAprioriWindowsKeepsTheOpeningCommonToBoth) 
   }
   ASSERT_EQ(est.estimates().size(), 1u);
   const WindowEstimate& e = est.estimates()[0];
-  EXPECT_NEAR(e.x[kCz] - 0.5 * e.x[kHeight], 1.8103 - 0.5 * 1.6936, 1e-9);  // the higher one's sill
-  EXPECT_NEAR(e.x[kCz] + 0.5 * e.x[kHeight], 1.1596 + 0.5 * 1.6148, 1e-9);  // the lower one's lintel
-  EXPECT_TRUE(e.safe);  // 1.0 m common: passable
+  EXPECT_NEAR(e.x[kCz], 1.1596, 1e-9);
+  EXPECT_NEAR(e.x[kHeight], 1.6148, 1e-9);
+  EXPECT_TRUE(e.safe);
   EXPECT_EQ(est.best_id(), id);
+}
+
+// Two a-priori windows of widths the LiDAR cannot tell apart (2.0 and 2.05 m), both
+// crossed by the scan plane: the estimate keeps the part of the openings common to both,
+// passable whichever it is.
+TEST(WindowEstimator, TwoAprioriWindowsOfOneWidthCrossedByThePlaneGiveTheOpeningCommonToBoth) {
+  const std::vector<AprioriWindow> apriori = {{2.0, 1.6, 2.6}, {2.05, 1.6, 1.9}};  // 1.8-3.4 and 1.1-2.7
+  WindowEstimator est(EstimationMode::kLidarApriori, {}, apriori);
+  WindowGeometry g = Truth();
+  g.center.z() = 2.25;
+  for (int k = 0; k <= 30; ++k) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = 2.25;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_NEAR(e.x[kCz] - 0.5 * e.x[kHeight], 1.8, 1e-9);  // the higher one's sill
+  EXPECT_NEAR(e.x[kCz] + 0.5 * e.x[kHeight], 2.7, 1e-9);  // the lower one's lintel
+  EXPECT_TRUE(e.safe);
 }
 
 // Two a-priori windows the scan plane crosses that share too little of their openings to
