@@ -4,8 +4,11 @@
 -- search:  LiDAR in outdoor mode, along the facade nearest the start at d_search (facing
 --          it) and round the building's corners, or towards a given search point, until
 --          the estimator offers a safe window not already given up; the window is
---          remembered. Once round the whole building with none: "no open window found",
---          home, land.
+--          remembered. At each altitude that crosses a band of the a-priori windows'
+--          openings (types whose openings share a band in one round). Once round the
+--          whole building at all of them with none, or when the rest of the budget is the
+--          way home (or too little for one more round and the way home): "no open window
+--          found", home, land.
 -- enter:   the flythrough state machine through it (LiDAR switched to indoor mode as the
 --          flythrough starts, the altitude filter told at the passage).
 -- explore: frontier exploration (explore.lua: an occupancy grid from the scans, the
@@ -15,14 +18,16 @@
 --          following once round the room. In a room too narrow for either (narrower than
 --          2 d_des + 0.2 m, e.g. a hut) "auto" turns in place at the room's centre.
 --          Exploring at least explore_height above the floor (furniture is below the
---          LiDAR's plane); an opening the map did not know is noticed by the lost ceiling
---          (ctx.range_up), flown back in through and walled off in the map.
+--          LiDAR's plane) and clear of the known windows' sills and lintels, the windows
+--          walled in the map through the wall's depth; an opening the map did not know is
+--          noticed by the lost ceiling (ctx.range_up), flown back in through and walled off.
 -- exit:    the flythrough out through the same window (the live estimate if it is still
 --          there, else the remembered geometry), confirmed by the sky above (a ceiling
 --          after the passage: still inside); when that window is blocked from inside,
 --          another SAFE one, and last the way in flown backwards.
 -- home:    back to the start pose outside along the way flown (its loops erased), and
---          down (land_at_home) onto what the lower rangefinder sees.
+--          down (land_at_home) onto what the lower rangefinder sees; held short of the way
+--          for home_stuck seconds, the mission ends saying where.
 --
 -- Nothing waits for ever: a flythrough that gives up (estimate lost, passage blocked) sends
 -- the search on with that window marked doubtful; the mission has its own time budget
