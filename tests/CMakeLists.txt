@@ -202,6 +202,9 @@ echo "real scans at $d"
   # is false (it would be at the time limit whatever happened): the engine kept ticking to
   # the limit, counted the errors, and every tick after the first error was a hover that
   # held the UAV where it was.
+  uavm_mission_test(enter_that_raised_runs_again
+    ARGS ${MISSIONS}/enter_raises_once.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
+    CHECKS -DEXPECT_SUCCESS=true "-DEXPECT_MESSAGE=^set up after 2 enters$" -DMIN_MISSION_ERRORS=1 -DEXPECT_PASSAGES=0)
   uavm_mission_test(error_midflight_hovers
     ARGS ${MISSIONS}/error_midflight.lua --world ${WORLDS}/desert_hut.lua --time-limit 10 --quiet
     CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^time limit reached, the mission abandoned: mission abandoned after 250 failed ticks" -DMIN_SIM_TIME_S=10 -DMIN_MISSION_ERRORS=100

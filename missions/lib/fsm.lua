@@ -11,7 +11,8 @@
 --   m.state, m:age(ctx)     -- current state's name, seconds spent in it
 --
 -- A state's tick returns nothing to stay, or the name of the next state (its enter runs
--- at once, and its tick on the next call). Unknown names are an error naming the state.
+-- at once, and its tick on the next call; an enter that raised runs again at the next
+-- call, before the tick). Unknown names are an error naming the state.
 local fsm = {}
 local Machine = {}
 Machine.__index = Machine
@@ -30,7 +31,9 @@ function Machine:go(name, ctx, cmd)
   self.since = ctx and ctx.t or 0
   self.history[#self.history + 1] = name
   if #self.history > 64 then table.remove(self.history, 1) end
+  self.entering = from or name
   if s.enter then s.enter(self, ctx, cmd, from) end
+  self.entering = nil
 end
 
 function Machine:age(ctx)
@@ -46,6 +49,13 @@ end
 
 function Machine:tick(ctx, cmd)
   if self.since == nil then self:go(self.state, ctx, cmd) end
+  -- An enter that raised (the CPU budget's error under load, say) left its state half
+  -- set up: it runs again before the state's tick, not the tick on what it did not make.
+  if self.entering then
+    local s, from = self.states[self.state], self.entering
+    if s.enter then s.enter(self, ctx, cmd, from) end
+    self.entering = nil
+  end
   if self.next then
     local to = self.next
     self.next = nil
