@@ -67,6 +67,9 @@ M.params = {
   d_back = 2.0,            -- [m] in front of the window, the end of the way back to it
   explore_clearance = 0.75, -- [m] the exploration's paths from the walls (bumper radius 0.6 m + margin)
   explore_height = 1.4,    -- [m] above the floor at least, exploring (tables, beds, sideboards are below it)
+  -- [m] above the floor at most, when an altitude clear of the windows' sills and lintels is
+  -- sought: doorways are 2.0 m high or more, and the body's top stays 0.15 m under that.
+  explore_height_max = 1.625,
   ceiling_margin = 0.6,    -- [m] below the ceiling at least, exploring
   -- [m] The search's scan plane at least this far inside each a-priori window's opening it
   -- is to see (the altitude's error and the plane's tilt at range: WindowDetectorParams::h_tol).
@@ -601,7 +604,16 @@ states.reenter = {
   tick = function(m, ctx, cmd)
     local r = m.data.reenter
     cmd:line(r.to, { speed = P.v_wall, heading = ctx.pose.yaw })
-    if ctx.range_up == ctx.range_up and uavm.distance(ctx.pose, r.to, "xy") < 0.4 then
+    -- Back inside: under a ceiling at the point 1.6 m in, or held short of it (the bumper
+    -- near furniture or a jamb) for 3 s under a ceiling more than 0.4 m in from where the
+    -- ceiling was lost (in the opening, the lintel is a ceiling too); the UAV held short
+    -- used to count as still out and fly home from inside.
+    local d = uavm.distance(ctx.pose, r.to, "xy")
+    if not m.data.re_nearest or d < m.data.re_nearest - 0.1 then m.data.re_nearest, m.data.re_at = d, ctx.t end
+    local inward = -((ctx.pose.x - r.at.x) * r.dx + (ctx.pose.y - r.at.y) * r.dy)
+    local held = ctx.t - m.data.re_at > 3.0 and inward > 0.4  -- half the body in, not under a lintel
+    if ctx.range_up == ctx.range_up and (d < 0.4 or held) then
+      m.data.re_nearest = nil
       local ex = explore.explorer()
       for _, back in ipairs({ 0.0, 0.3 }) do
         local cx, cy = r.at.x - back * r.dx, r.at.y - back * r.dy
@@ -612,7 +624,7 @@ states.reenter = {
       return r.state
     end
     if m:age(ctx) > 20 then
-      m.data.reentries = math.huge
+      m.data.reentries, m.data.re_nearest = math.huge, nil
       return out_unplanned(m, ctx, cmd, r.phase .. ", and not back inside in 20 s")
     end
   end,
@@ -653,15 +665,19 @@ local function clear_of_sills_and_lintels(z, openings)
 end
 
 -- The rule's altitude, or the nearest to it clear of every known sill and lintel that
--- keeps to the rule's bounds (explore_height above the floor or the passage's altitude,
--- ceiling_margin below the ceiling).
+-- keeps to the rule's bounds (not below the passage's altitude, ceiling_margin below the
+-- ceiling) and under the doorways (explore_height_max).
 local function explore_altitude(ctx)
   local z = explore_altitude_rule(ctx)
   local openings = window_openings(ctx)
   if clear_of_sills_and_lintels(z, openings) then return z end
+  -- Never below the passage's altitude: the altitude filter's floor may be wrong just
+  -- inside (a UAV sent 0.9 m down by it flew into the floor slab).
   local lowest = ctx.pose.z
-  if ctx.altitude == ctx.altitude then lowest = math.min(lowest, ctx.pose.z + P.explore_height - ctx.altitude) end
   local highest = ctx.range_up == ctx.range_up and ctx.pose.z + ctx.range_up - P.ceiling_margin or math.huge
+  if ctx.altitude == ctx.altitude then
+    highest = math.min(highest, math.max(z, ctx.pose.z + P.explore_height_max - ctx.altitude))
+  end
   local best
   local m = P.opening_z_margin
   for _, o in ipairs(openings) do
