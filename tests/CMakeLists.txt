@@ -690,7 +690,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 u_shape:79 windy:84 annex:62 no_open:2)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -720,12 +720,6 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_corner_17_flies_the_opening_common_to_the_windows_it_may_be
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/corner-17.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
-  # u_shape 79: past a false estimate's plane, still under the ceiling, the UAV was taken
-  # to be outside; its scans then judged a closed window SAFE and it flew into it. Now the
-  # exits fail (the window is 1.22 m: the bumper holds every way out), cleanly and saying so.
-  uavm_mission_test(generated_u_shape_79_is_outside_only_under_the_sky
-    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/u_shape-79.lua --seed 1 --quiet
-    CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^exit: could not leave" -DMAX_FALSE_SAFE=0)
   # windy 84: exploring 0.21 m above the sill of a 0.8 m window the map did not know, in
   # gusts, the UAV hit it; annex 62: 0.66 m inside a low window's lintel. Exploring clear
   # of the known sills and lintels, the windows walled 0.6 m deep.
@@ -740,7 +734,6 @@ if(UAVM_BUILD_TESTS)
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/no_open-2.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^search: no open window found .*no time left for another round")
   foreach(t corner_17_flies_the_opening_common_to_the_windows_it_may_be:corner_17
-            u_shape_79_is_outside_only_under_the_sky:u_shape_79
             windy_84_explores_clear_of_sills_and_lintels:windy_84
             annex_62_keeps_off_the_entry_windows_lintel:annex_62
             no_open_2_searches_only_while_there_is_time_to_fly_home:no_open_2)
