@@ -478,7 +478,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field n_lost_max? integer [steps] [1, 1000000], default 200. Discard an estimate after this many steps without a detection. (3.3.2)
 ---@field sigma2_max_best? number [m²] (0, 100], default 0.002. Largest var(cx), var(cy) for the best estimate. (3.3.2)
 ---@field n_min? integer [0, 100000], default 10. Detections an estimate needs to be the best. (3.3.2)
----@field min_safe_width? number [m] [0, 50], default 1.2. Narrower estimates are never marked safe, nor chosen as the best.
+---@field min_safe_width? number [m] [0, 50], default 1.3. Narrower estimates are never marked safe, nor chosen as the best.
 ---@field min_safe_height? number [m] [0, 50], default 0.75. Lower estimates are never marked safe, nor chosen as the best.
 ---@field apriori_width_tol? number [m] [0, 5], default 0.1. An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
 ---@field min_lidar_detections? integer [1, 100000], default 5. In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)

@@ -240,8 +240,10 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
           Integer("n_min", &P::n_min, "", Closed(0, 100000), {"3.3.2", "Detections an estimate needs to be the best.", ""}),
           Real("min_safe_width", &P::min_safe_width, "m", Closed(0, 50),
                {"", "Narrower estimates are never marked safe, nor chosen as the best.",
-                "A SAFE window is one the UAV can fly through: the 0.8 m body with the bumper's margin (twice "
-                "`bumper.radius`). The sashes of a divided window (1 m each) are not."}),
+                "A SAFE window is one the UAV can fly through: twice `bumper.radius` (1.2 m: the 0.8 m body and "
+                "its margin) and 0.05 m either side for tracking — in a 1.23 m window the bumper held the UAV in "
+                "the opening until the budget (generated l_shape 67). The sashes of a divided window (1 m each) "
+                "are not."}),
           Real("min_safe_height", &P::min_safe_height, "m", Closed(0, 50),
                {"", "Lower estimates are never marked safe, nor chosen as the best.",
                 "A LiDAR pair knows no altitude: an estimate from pairs is each a-priori window of its filtered width "

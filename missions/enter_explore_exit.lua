@@ -89,6 +89,9 @@ M.params = {
   max_reentries = 8,       -- flights back in through such openings before flying home from outside
   land_time = 30.0,        -- [s] a landing not down in this long fails (saying so)
   home_stuck = 30.0,       -- [s] flying home no nearer the next point of the way for this long fails (saying where)
+  unstick_time = 5.0,      -- [s] inside, held in place this long with a return near ...
+  unstick_distance = 0.75, -- [m] ... nearer than this (the bumper's 0.6 m radius and a little) ...
+  unstick_step = 0.4,      -- [m] ... the UAV steps this far straight away from the nearest return
   dark_check = true,
   dark_look = 0.4,         -- [s] about five scans
   dark_period = 2.0,       -- [s]
@@ -953,6 +956,47 @@ function M.state()
   return s
 end
 
+-- Held by the bumper inside: lines between trail points and plans cut short at the walls
+-- left the UAV in a room's inner corner, 0.16 m from both walls, and every later line was
+-- cut at its first point (the bumper lets the UAV no nearer a return than it is) — it
+-- hovered there until the budget. A UAV that has not moved 0.2 m in unstick_time seconds,
+-- a return nearer than unstick_distance, steps unstick_step straight away from the
+-- nearest return (nearer to nothing it is near, so the bumper lets it), then the state
+-- goes on. Not in a passage (the jambs are near there by design) nor while hovering in
+-- front of a window.
+local may_be_held = { retrace = true, back_to_window = true, exit_reversed = true, reenter = true, home = true }
+local function unstick(ctx, cmd)
+  local d = machine.data
+  local u = d.unstick
+  if u then
+    if ctx.t < u.until_t and uavm.distance(ctx.pose, u.to, "xy") > 0.1 then
+      cmd:line(u.to, { speed = 0.3, heading = ctx.pose.yaw })
+      return true
+    end
+    d.unstick, d.still_at, d.still_since = nil, nil, nil
+  end
+  local moving = may_be_held[machine.state] or (machine.state == "exit" and flythrough.state() == "approaching")
+  if not moving or not ctx.inside or not ctx.scan then
+    d.still_at = nil
+    return false
+  end
+  if not d.still_at or uavm.distance(ctx.pose, d.still_at, "xy") > 0.2 then
+    d.still_at, d.still_since = { x = ctx.pose.x, y = ctx.pose.y, z = ctx.pose.z }, ctx.t
+    return false
+  end
+  if ctx.t - d.still_since < P.unstick_time then return false end
+  local range, bearing = ctx.scan:nearest()
+  if not range or range > P.unstick_distance then return false end
+  local a = ctx.scan_pose.yaw + bearing + math.pi
+  d.unstick = { to = { x = ctx.pose.x + P.unstick_step * math.cos(a), y = ctx.pose.y + P.unstick_step * math.sin(a),
+                       z = ctx.pose.z }, until_t = ctx.t + 4.0 }
+  cmd:log(string.format("held %.0f s in %s with a return %.2f m away: stepping %.1f m away from it", ctx.t - d.still_since,
+                        M.state(), range, P.unstick_step))
+  d.still_at = nil
+  cmd:line(d.unstick.to, { speed = 0.3, heading = ctx.pose.yaw })
+  return true
+end
+
 function M.tick(ctx, cmd)
   mark_trail(ctx, machine.state)
   if machine.state == "search" or machine.state == "enter" then remember_facade_windows(ctx) end
@@ -961,6 +1005,7 @@ function M.tick(ctx, cmd)
     cmd:finish(false, string.format("out of time (%.0f s) in phase %s", P.max_time, M.state()))
     return
   end
+  if unstick(ctx, cmd) then return end
   machine:tick(ctx, cmd)
 end
 

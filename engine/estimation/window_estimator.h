@@ -68,8 +68,8 @@ struct WindowEstimatorParams {
   double sigma2_max_best = 0.002;   // [m^2] max var(cx), var(cy) to be the best estimate
   int n_min = 10;                   // [-] detections an estimate needs to be the best
   // [m] narrower estimates are never safe nor best: a SAFE window is one the UAV can fly
-  // through (the 0.8 m body and the bumper's margin, twice BumperParams::radius).
-  double min_safe_width = 1.2;
+  // through (twice BumperParams::radius, and 0.05 m either side for tracking).
+  double min_safe_width = 1.3;
   // [m] Estimates lower than this are never safe nor best. A LiDAR pair knows no altitude:
   // an estimate from pairs is each a-priori window of its (filtered) width, within
   // apriori_width_tol, whose opening one of its scan planes crossed; when that is several,

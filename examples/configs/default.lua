@@ -76,7 +76,7 @@ return {
       n_lost_max = 200,  -- [steps] [1, 1000000] Discard an estimate after this many steps without a detection. (3.3.2)
       sigma2_max_best = 0.002,  -- [m²] (0, 100] Largest var(cx), var(cy) for the best estimate. (3.3.2)
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
-      min_safe_width = 1.2,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
+      min_safe_width = 1.3,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
       min_safe_height = 0.75,  -- [m] [0, 50] Lower estimates are never marked safe, nor chosen as the best.
       apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
       min_lidar_detections = 5,  -- [1, 100000] In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)
