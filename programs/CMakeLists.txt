@@ -8,7 +8,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${CMAKE_BINARY_DIR}/gene
 
 # A mission in the simulator (SimMission, its flight record, its summary scored from the
 # truth): uavm sim / repl / test and uavm.Sim.
-add_library(uavm_programs_sim STATIC sim_mission.cc sim_autopilot.cc sim_recorder.cc truth_scorer.cc summary_json.cc data_paths.cc
+add_library(uavm_programs_sim STATIC sim_mission.cc sim_autopilot.cc sim_recorder.cc truth_scorer.cc explored_area.cc summary_json.cc data_paths.cc
             engine_config_apply.cc)
 target_link_libraries(uavm_programs_sim PUBLIC uavm_runtime uavm_drivers_sim uavm_drivers_mavlink uavm_drivers_report nlohmann_json::nlohmann_json
                       ${CMAKE_DL_LIBS})

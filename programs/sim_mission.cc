@@ -82,6 +82,11 @@ SimMission::SimMission(const SimMissionOptions& options)
   }
   runner_ = std::make_unique<runtime::EngineRunner>(loop_.get(), driver, rc);
   if (options.record) recorder_ = std::make_unique<SimRecorder>(world_);
+  // The body's clearance is the bumper's radius: it keeps the centre that far from returns.
+  ExploredAreaOptions eo;
+  eo.clearance = loop_->config().bumper.radius;
+  eo.body_half_height = config_.body_half.z();
+  explored_ = std::make_unique<ExploredArea>(simulator_->scene(), eo);
 }
 
 void SimMission::RegisterTestApi() {
@@ -115,6 +120,7 @@ bool SimMission::Tick() {
   const MissionCommand& cmd = *runner_->last_output().command;
   truth_.OnTick(s, loop_->pipeline().estimator().estimates(), cmd.used_window, cmd.kind == MissionCommand::Kind::kHover,
                 loop_->host().errors());
+  if (driver_->taken().scan) explored_->OnScan(loop_->pipeline().lidar().scan(), driver_->taken().scan_truth);
   if (recorder_) {
     const sim::SimDriver::Taken& taken = driver_->taken();
     if (taken.scan) {
@@ -182,6 +188,16 @@ report::FlightRecord SimMission::Record() const {
     passages += std::string(passages.empty() ? "" : "; ") + sim::ToString(p.direction) + " through " + p.name + " at " + num(p.t, 1) + " s";
   table.push_back({"passages", passages.empty() ? "none" : passages});
   table.push_back({"false_safe_estimates", std::to_string(r.false_safe_estimates) + " of " + std::to_string(r.safe_estimates.size()) + " ever SAFE"});
+  {
+    std::string rooms;
+    for (const RoomCoverage& c : r.explored.rooms)
+      rooms += std::string(rooms.empty() ? "" : "; ") + "storey " + std::to_string(c.storey) + " room " +
+               std::to_string(c.room) + " at (" + num(c.centre.x(), 1) + ", " + num(c.centre.y(), 1) + "): " +
+               num(c.explored_m2, 1) + " of " + num(c.reachable_m2, 1) + " m2 = " + num(100 * c.fraction, 1) + " %";
+    table.push_back({"explored", r.explored.rooms.empty() ? "no room entered"
+                                                          : "mean " + num(100 * r.explored.mean_fraction, 1) +
+                                                                " % of the reachable area per room; " + rooms});
+  }
   table.push_back({"mode", ToString(options_.mode)});
   table.push_back({"seed", std::to_string(options_.seed)});
   table.push_back({"world", world_.name});
@@ -234,6 +250,7 @@ SimSummary SimMission::Summary() const {
   r.safe_estimates = truth_.SafeEstimates();
   r.false_safe_estimates = truth_.FalseSafeCount();
   r.after_first_error = truth_.after_first_error();
+  r.explored = explored_->Summary();
   r.world = world_.name;
   r.mission = options_.mission;
   r.mode = ToString(options_.mode);
@@ -283,6 +300,7 @@ Json SimSummary::ToJson() const {
   j["passages"] = PassagesJson(passages);
   j["safe_estimates"] = programs::ToJson(safe_estimates);
   j["after_first_error"] = programs::ToJson(after_first_error);
+  j["explored"] = programs::ToJson(explored);
   return j;
 }
 

@@ -24,6 +24,7 @@
 #include "drivers/report/flight_record.h"
 #include "drivers/sim/sim_driver.h"
 #include "drivers/sim/simulator.h"
+#include "programs/explored_area.h"
 #include "programs/sim_autopilot.h"
 #include "programs/sim_recorder.h"
 #include "programs/summary_json.h"
@@ -71,6 +72,7 @@ struct SimSummary {
   std::vector<sim::Passage> passages;
   std::vector<sim::Collision> collision_events;  // when and where (for people; the JSON has the count)
   std::optional<AfterFirstError> after_first_error;
+  ExploredSummary explored;                      // the rooms entered: reachable and explored area
   double max_position_error = 0, max_yaw_error = 0;
   bool used_closed_window = false;
   std::string world, mission, mode;
@@ -129,6 +131,7 @@ class SimMission {
   std::unique_ptr<EngineLoop> loop_;
   std::unique_ptr<runtime::EngineRunner> runner_;
   TruthScorer truth_;
+  std::unique_ptr<ExploredArea> explored_;  // fed every scan with its true pose
   std::string stopped_by_;
   MissionCommand last_command_;
   std::chrono::steady_clock::time_point wall0_;

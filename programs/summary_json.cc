@@ -19,6 +19,8 @@ Json SummarySkeleton() {
   // From the simulator's truth: passages (which window, which way), every estimate that
   // was ever SAFE, what the UAV did after the mission's first error.
   for (const char* k : {"passages", "safe_estimates", "after_first_error"}) j[k] = nullptr;
+  // From the simulator's truth: how much of each room entered the LiDAR saw (explored_area.h).
+  j["explored"] = nullptr;
   return j;
 }
 

@@ -45,6 +45,7 @@ DriverStep SimDriver::Advance(SensorSink* sink) {
       ApplyRplidarArrayConvention(scan->scan);
       sink->OnScan(scan->stamp, scan->scan, scan->pose, scan->mode == LidarMode::kSensitivity);
       taken_.scan = true;
+      taken_.scan_truth = scan->truth;
     }
     if (auto f = s.TakeDepthFrame(); f && s.time() >= depth_silent_until_) {
       sink->OnDepthFrame(f->stamp, f->image, f->intrinsics, f->camera);

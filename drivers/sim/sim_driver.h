@@ -39,6 +39,7 @@ class SimDriver : public Driver {
   // What the last Advance brought (for the flight record).
   struct Taken {
     bool scan = false, depth = false;
+    Pose scan_truth;  // the true pose the scan was taken from (when scan)
     std::optional<SimRangefinders> rangefinders;
     const WorldWindow* passage = nullptr;  // a window passed through, and when
     double passage_t = 0.0;

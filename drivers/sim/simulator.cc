@@ -121,6 +121,7 @@ void Simulator::RenderDueSensors() {
     sc.mode = lidar_mode_;
     sc.scan = RenderLidar(scene_, s.position, r, lidar_mode_, config_.lidar, &rng_lidar_);
     sc.pose = EstimatedPose();
+    sc.truth = TruePose();
     scan_ = std::move(sc);
   }
   if (config_.depth_enabled && t_ >= next_depth_ - 1e-9) {

@@ -67,6 +67,7 @@ struct SimScan {
   LaserScan scan;   // sensor convention: apply ApplyRplidarArrayConvention
   LidarMode mode = LidarMode::kStability;
   Pose pose;        // the UAV pose estimate when it was taken
+  Pose truth;       // and the true pose (for scoring from the truth; never to the engine)
 };
 
 struct SimDepthFrame {
