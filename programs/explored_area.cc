@@ -120,8 +120,15 @@ int ExploredArea::CellOf(double x, double y) const {
 void ExploredArea::OnScan(const PreparedScan& scan, const Pose& truth) {
   if (nx_ == 0) return;
   const Eigen::Vector3d& p = truth.position;
+  // Inside: under a slab or roof within 10 m (as Simulator::TrulyInside), and not in the
+  // thickness of a wall (passing an opening, where the roof over the walls is no storey's
+  // ceiling).
   const double ceiling = CeilingAbove(p.x(), p.y(), p.z());
-  if (!std::isfinite(ceiling)) return;
+  if (!(ceiling - p.z() <= 10.0)) return;
+  for (const sim::Wall& w : scene_.world().walls)
+    if (p.z() >= w.box.center.z() - 0.5 * w.box.size.z() && p.z() <= w.box.center.z() + 0.5 * w.box.size.z() &&
+        FootprintContains(w.box, p.x(), p.y()))
+      return;
   Storey* s = nullptr;
   for (Storey& k : storeys_)
     if (std::abs(k.ceiling_z - ceiling) < 0.05) s = &k;
@@ -230,17 +237,28 @@ void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) co
     if (label[k] == -2) label[k] = -1;
     if (label[k] >= 0) queue.push_back(k);
   }
-  while (!queue.empty()) {  // the growth, breadth first: the nearest core through free space
-    const std::size_t k = queue.front();
-    queue.pop_front();
-    const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-    for (const auto& d : kNeighbours) {
-      const int a = i + d[0], b = j + d[1];
-      if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-      const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-      if (label[m] == -1 && !not_interior[m]) label[m] = label[k], queue.push_back(m);
+  // The growth, breadth first: the nearest core through free space. Free space with no
+  // core (a room narrower than two doorway half-widths, a corridor) is a room of its own.
+  auto grow = [&]() {
+    while (!queue.empty()) {
+      const std::size_t k = queue.front();
+      queue.pop_front();
+      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
+      for (const auto& d : kNeighbours) {
+        const int a = i + d[0], b = j + d[1];
+        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
+        if (label[m] == -1 && !not_interior[m]) label[m] = label[k], queue.push_back(m);
+      }
     }
-  }
+  };
+  grow();
+  for (std::size_t k = 0; k < n; ++k)
+    if (label[k] == -1 && !not_interior[k]) {
+      label[k] = rooms++;
+      queue.push_back(k);
+      grow();
+    }
 
   // Reachable: the centre's free cells (clearance from everything in the band, under a
   // roof) connected to the first place on the storey that is one; then what the body and

@@ -10,7 +10,8 @@
 //   - the rooms: the free cells just under the ceiling (where door lintels and the wall
 //     above windows close every opening), split where the free space is narrower than
 //     2 * doorway_half_width (a doorway without a lintel), each free cell given to the
-//     room it is nearest to through free space;
+//     room it is nearest to through free space (free space narrower everywhere, a small
+//     hut or a corridor, is a room of its own);
 //   - the reachable area: at the altitude explored (the median of the UAV's altitudes on
 //     that storey), the cells the UAV's centre can reach from where it first was on the
 //     storey keeping `clearance` (the bumper's radius: the body's half-diagonal and the
@@ -67,7 +68,8 @@ class ExploredArea {
   ExploredArea(const sim::Scene& scene, const ExploredAreaOptions& options = {});
 
   // A scan as the engine got it (UAV frame bearings, +inf = no return) and the true pose
-  // it was taken from. Ignored outside (no ceiling above the UAV).
+  // it was taken from. Ignored outside (no slab or roof within 10 m above the UAV) and in
+  // the thickness of a wall (passing an opening).
   void OnScan(const PreparedScan& scan, const Pose& truth);
 
   // The rooms and their coverage so far (computed again only after new scans).

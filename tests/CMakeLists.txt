@@ -791,3 +791,11 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_fuzz_regression_lua_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_fuzz_regression_lua_tests DISCOVERY_TIMEOUT 60)
 endif()
+# explored-area (issue 12): the rooms, reachable and explored area of a flight from the
+# simulator's truth (programs/explored_area.h) on a hand-made world, and the MBZIRC figure.
+if(UAVM_BUILD_TESTS)
+  add_executable(uavm_explored_area_tests sim/explored_area_test.cc)
+  target_link_libraries(uavm_explored_area_tests PRIVATE uavm_programs_sim PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  target_compile_definitions(uavm_explored_area_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(uavm_explored_area_tests DISCOVERY_TIMEOUT 60)
+endif()
