@@ -45,8 +45,14 @@ Json OrNull(double v) {
 Json GroupFigures(const std::string& name, const std::vector<const Json*>& runs) {
   int successes = 0, not_flown = 0, collision_runs = 0, false_safe_runs = 0;
   long collisions = 0, false_safe = 0;
-  std::vector<double> clearance, sim_time, wall_time, cpu_time;
+  std::vector<double> clearance, sim_time, wall_time, cpu_time, room_fractions;
+  int explored_runs = 0;
   for (const Json* r : runs) {
+    if (r->contains("explored_fractions") && (*r)["explored_fractions"].is_array()) {
+      explored_runs += !(*r)["explored_fractions"].empty();
+      for (const Json& f : (*r)["explored_fractions"])
+        if (f.is_number()) room_fractions.push_back(f.get<double>());
+    }
     successes += Success(*r);
     not_flown += !(r->contains("flown") && (*r)["flown"].get<bool>());
     const double c = Num(*r, "collisions", 0);
@@ -83,6 +89,12 @@ Json GroupFigures(const std::string& name, const std::vector<const Json*>& runs)
   // CPU time of the run's process: missions per core-hour whatever else shared the machine.
   g["cpu_time_mean_s"] = OrNull(Mean(cpu_time));
   g["missions_per_core_hour"] = OrNull(cpu_time.empty() ? NAN : std::round(3600.0 / Mean(cpu_time)));
+  // The rooms the runs entered: the mean of their explored fractions (issue 12: >= 95 %).
+  g["explored_runs"] = explored_runs;
+  g["explored_rooms"] = static_cast<int>(room_fractions.size());
+  g["explored_fraction_mean"] = OrNull(Mean(room_fractions));
+  g["explored_rooms_below_95"] =
+      static_cast<int>(std::count_if(room_fractions.begin(), room_fractions.end(), [](double f) { return f < 0.95; }));
   return g;
 }
 
@@ -188,12 +200,22 @@ const char* kStyle =
     "th{background:#f3f3f3}.ci{color:#666}.bad{color:#b00}.ok{color:#070}h2{margin-top:1.5em}"
     "td.msg{max-width:40em}";
 
+// "97.3 % (12; 1)": the mean explored fraction over the rooms, how many, how many below 95 %.
+std::string ExploredCell(const Json& g) {
+  if (!g.contains("explored_fraction_mean") || !g["explored_fraction_mean"].is_number()) return "–";
+  char b[96];
+  std::snprintf(b, sizeof b, "%.1f %% (%d; %d)", 100 * g["explored_fraction_mean"].get<double>(),
+                g["explored_rooms"].get<int>(), g["explored_rooms_below_95"].get<int>());
+  return b;
+}
+
 std::string GroupTable(const Json& groups) {
   std::ostringstream s;
   s << "<table><tr><th>group</th><th>runs</th><th>successes</th><th>success rate [95 % CI]</th><th></th>"
        "<th>not flown</th><th>runs with collisions</th><th>false SAFE estimates (runs)</th>"
        "<th>min clearance [m] (min / median)</th><th>sim time per mission [s] (mean / median)</th>"
-       "<th>wall time per mission [s]</th><th>CPU time per mission [s]</th><th>missions per core-hour</th></tr>";
+       "<th>wall time per mission [s]</th><th>CPU time per mission [s]</th><th>missions per core-hour</th>"
+       "<th>explored fraction, mean over rooms (rooms; below 95 %)</th></tr>";
   for (const Json& g : groups)
     s << "<tr><td>" << Escape(g["name"].get<std::string>()) << "</td><td>" << g["runs"] << "</td><td>" << g["successes"]
       << "</td><td>" << Percent(g) << "</td><td>" << RateBar(g) << "</td><td>" << g["not_flown"] << "</td><td>"
@@ -201,7 +223,7 @@ std::string GroupTable(const Json& groups) {
       << Fmt(g["min_clearance_min_m"]) << " / " << Fmt(g["min_clearance_median_m"]) << "</td><td>"
       << Fmt(g["sim_time_mean_s"], "%.1f") << " / " << Fmt(g["sim_time_median_s"], "%.1f") << "</td><td>"
       << Fmt(g["wall_time_mean_s"], "%.2f") << "</td><td>" << Fmt(g["cpu_time_mean_s"], "%.2f") << "</td><td>"
-      << Fmt(g["missions_per_core_hour"], "%.0f") << "</td></tr>";
+      << Fmt(g["missions_per_core_hour"], "%.0f") << "</td><td>" << ExploredCell(g) << "</td></tr>";
   s << "</table>";
   return s.str();
 }

@@ -4,7 +4,8 @@
 // approximation, which gives intervals outside [0, 1] and none at all for 0 or n
 // successes): overall, per world class, per mode, per mission and per parameter set.
 // Beside it per group: runs with a collision, false SAFE estimates, the closest approach
-// and simulated time per mission; distributions of the clearance and of the chosen
+// and simulated time per mission, the mean explored fraction over the rooms the runs
+// entered (results' explored_fractions); distributions of the clearance and of the chosen
 // window's estimate error; every failure with its message and a link to its run's report.
 //
 // The HTML is one self-contained file (inline CSS and SVG; the only links are to the

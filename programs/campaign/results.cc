@@ -70,6 +70,17 @@ Json MakeResult(const Run& run, int exit_code, const std::string& stdout_text, c
   const Json safe = get("safe_estimates");
   j["safe_estimates"] = safe.is_array() ? Json(safe.size()) : Json(nullptr);
   j["window_errors"] = get("window_errors");
+  // The rooms entered (summary "explored"): the mean explored fraction of their reachable
+  // area, how many, and each one's fraction (null when the summary has none).
+  const Json explored = get("explored");
+  const bool has_rooms = explored.is_object() && explored.contains("rooms") && explored["rooms"].is_array();
+  Json fractions = Json::array();
+  if (has_rooms)
+    for (const Json& r : explored["rooms"])
+      if (r.contains("fraction") && r["fraction"].is_number()) fractions.push_back(r["fraction"]);
+  j["explored_fraction"] = has_rooms && explored.contains("mean_fraction") ? explored["mean_fraction"] : Json(nullptr);
+  j["explored_rooms"] = has_rooms ? Json(fractions.size()) : Json(nullptr);
+  j["explored_fractions"] = has_rooms ? fractions : Json(nullptr);
   j["report"] = nullptr;
   j["timing"] = {{"wall_time_s", get("wall_time_s")}, {"real_time_factor", get("real_time_factor")}};
   return j;

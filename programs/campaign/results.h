@@ -2,7 +2,8 @@
 //
 // A line holds the run (key, mission, world, class, seeds, mode, parameters), how it
 // ended (exit code, success, collisions, false_safe_estimates, clearance, times, message,
-// window errors) and, for a failure, where its report is (relative to the results file).
+// window errors, the explored fraction of the rooms entered: explored_fraction,
+// explored_rooms, explored_fractions) and, for a failure, where its report is (relative to the results file).
 // What depends on the machine — wall time and real-time factor — sits under "timing", so
 // two campaigns of the same manifest compare equal on everything else
 // (CanonicalLine) wherever and however they ran.

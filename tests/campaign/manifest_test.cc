@@ -159,5 +159,31 @@ TEST(BatchScripts, ParallelLinesAndSlurmArray) {
   EXPECT_NE(sbatch.find("--shard \"$SLURM_ARRAY_TASK_ID/3\""), std::string::npos);
 }
 
+
+// explored-area: the rooms' explored fractions from the summary into the result, and
+// their mean over the rooms (not over the runs) into the group's figures.
+TEST(Results, ExploredFractionsOfTheRoomsAndTheirMeanPerGroup) {
+  const Manifest m = Parse(R"(return {missions = {"a"}, worlds = {{class = "simple", seeds = {1, 2}}}})");
+  const std::vector<campaign::Run> runs = ExpandRuns(m);
+  const Json a = MakeResult(runs[0], 0,
+                            "{\"success\": true, \"explored\": {\"rooms\": [{\"fraction\": 1.0}, {\"fraction\": 0.5}], "
+                            "\"mean_fraction\": 0.75}}\n",
+                            "");
+  EXPECT_EQ(a["explored_fraction"], 0.75);
+  EXPECT_EQ(a["explored_rooms"], 2);
+  ASSERT_TRUE(a["explored_fractions"].is_array());
+  EXPECT_EQ(a["explored_fractions"][1], 0.5);
+  const Json b = MakeResult(runs[1], 0, "{\"success\": true, \"explored\": {\"rooms\": [{\"fraction\": 0.9}], "
+                                        "\"mean_fraction\": 0.9}}\n", "");
+  const Json none = MakeResult(runs[1], 0, "{\"success\": true, \"explored\": null}\n", "");
+  EXPECT_TRUE(none["explored_fraction"].is_null());
+  EXPECT_TRUE(none["explored_rooms"].is_null());
+  const Json s = CampaignSummary({a, b, none}, "t");
+  EXPECT_EQ(s["overall"]["explored_rooms"], 3);
+  EXPECT_EQ(s["overall"]["explored_runs"], 2);
+  EXPECT_NEAR(s["overall"]["explored_fraction_mean"].get<double>(), (1.0 + 0.5 + 0.9) / 3, 1e-6);
+  EXPECT_EQ(s["overall"]["explored_rooms_below_95"], 2);
+}
+
 }  // namespace
 }  // namespace uavm::programs::campaign
