@@ -799,3 +799,8 @@ if(UAVM_BUILD_TESTS)
   target_compile_definitions(uavm_explored_area_tests PRIVATE UAVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(uavm_explored_area_tests DISCOVERY_TIMEOUT 60)
 endif()
+# explored-area (issue 12): the exploration's map read back from the mission log and drawn
+# under the truth in the report's map.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_report_tests PRIVATE report/logged_map_test.cc)
+endif()

@@ -85,6 +85,17 @@ struct UsedWindow {
   int window = -1;
 };
 
+// The exploration's occupancy map as the mission logged it (logged_map.h), in the
+// mission's own frame: `rows` of `width` characters, the northmost first, each a square of
+// `cell` metres ('#' occupied, '.' free, ' ' unknown), the south-west corner of the
+// southmost row at (x0, y0). width 0: none was logged.
+struct LoggedMap {
+  double x0 = 0.0, y0 = 0.0, cell = 0.2;
+  int width = 0, height = 0;
+  std::vector<std::string> rows;
+  double t = 0.0;  // [s] when it was logged
+};
+
 struct FlightRecord {
   std::string title;                                   // e.g. the mission in the world
   std::vector<std::pair<std::string, std::string>> summary;  // the JSON summary's fields, as text
@@ -102,6 +113,7 @@ struct FlightRecord {
   std::vector<AltitudeSample> altitude;
   std::vector<Event> events;
   std::vector<UsedWindow> used;                        // the windows flown through, in order
+  LoggedMap exploration_map;                           // the last one the mission logged
 };
 
 }  // namespace uavm::report

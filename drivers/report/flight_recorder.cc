@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "drivers/report/logged_map.h"
+
 namespace uavm::report {
 
 void FlightRecorder::SetWorld(std::vector<MapBox> walls, std::vector<MapBox> obstacles, std::vector<MapBox> smoke,
@@ -121,6 +123,7 @@ FlightRecord FlightRecorder::Finish(const WindowEstimator& estimator, std::vecto
   r.title = std::move(title);
   r.summary = std::move(summary);
   std::stable_sort(r.events.begin(), r.events.end(), [](const report::Event& a, const report::Event& b) { return a.t < b.t; });
+  r.exploration_map = LoggedMapFromEvents(r.events);
   for (const WindowEstimate& e : estimator.estimates()) {
     FinalEstimate f;
     f.id = e.id;

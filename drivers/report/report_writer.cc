@@ -104,6 +104,31 @@ bool OnAWall(const FlightRecord& r, double x, double y) {
   return false;
 }
 
+// The exploration's map as the mission logged it, a faint layer: each row's runs of free
+// and of occupied characters as one rectangle each (a few hundred for a floor).
+constexpr const char* kMapFree = "#d9cdea";
+constexpr const char* kMapOccupied = "#8c6bb1";
+void DrawLoggedMap(const LoggedMap& m, const Plot& p, SvgCanvas* c) {
+  c->Raw("<g class=\"exploration-map\" fill-opacity=\"0.55\">");
+  for (int row = 0; row < static_cast<int>(m.rows.size()); ++row) {
+    const std::string& line = m.rows[static_cast<std::size_t>(row)];
+    const double y_lo = m.y0 + (m.height - 1 - row) * m.cell, y_hi = y_lo + m.cell;
+    std::size_t i = 0;
+    while (i < line.size()) {
+      const char ch = line[i];
+      std::size_t j = i;
+      while (j < line.size() && line[j] == ch) ++j;
+      if (ch == '.' || ch == '#') {
+        const double x_lo = m.x0 + static_cast<double>(i) * m.cell, x_hi = m.x0 + static_cast<double>(j) * m.cell;
+        c->Rect(p.X(x_lo), p.Y(y_hi), p.X(x_hi) - p.X(x_lo), p.Y(y_lo) - p.Y(y_hi),
+                std::string("fill=\"") + (ch == '.' ? kMapFree : kMapOccupied) + "\" stroke=\"none\"");
+      }
+      i = j;
+    }
+  }
+  c->Raw("</g>");
+}
+
 // The top-down map over `ext` (data metres).
 std::string MapSvg(const FlightRecord& r, Extent ext, const std::string& title) {
   const auto [z_lo, z_hi] = FlownAltitudes(r);
@@ -121,6 +146,12 @@ std::string MapSvg(const FlightRecord& r, Extent ext, const std::string& title) 
     if (flown(b.z_min, b.z_max)) c.Polygon(PolygonPoints(p, Corners(b)), "fill=\"#b08d57\" fill-opacity=\"0.22\" stroke=\"#b08d57\" stroke-dasharray=\"5,4\"");
   for (const MapBox& b : r.smoke)
     if (flown(b.z_min, b.z_max)) p.AddLegend("smoke", "#b08d57", "band");
+  // What the mission built, under everything the truth has.
+  if (r.exploration_map.width > 0) {
+    DrawLoggedMap(r.exploration_map, p, &c);
+    p.AddLegend("mission's map: free (its frame)", kMapFree, "block");
+    p.AddLegend("mission's map: occupied", kMapOccupied, "block");
+  }
   // LiDAR returns under the walls, so that the walls stay readable. With a map, those
   // off every wall and obstacle (ground and slab hits of the tilted scan) are drawn
   // faint: they are no walls.
@@ -445,7 +476,9 @@ bool WriteReport(const FlightRecord& r, const std::string& dir, std::string* err
   svg["map.svg"] = MapSvg(r, WorldExtent(r), "Top-down map");
   figures.push_back({"map.svg", "The flight from above: walls (grey) with their openings as the truth has them, obstacles, "
                                 "smoke, the LiDAR returns, the path coloured by mission state, and the final window estimates "
-                                "with 3-sigma ellipses of their centres."});
+                                "with 3-sigma ellipses of their centres. Under them, faint, the exploration's occupancy map as "
+                                "the mission logged it (free and occupied, 0.2 m squares, in the mission's own frame), when "
+                                "it logged one."});
   if (!r.used.empty() && r.used[0].window >= 0 && r.used[0].window < static_cast<int>(r.windows.size())) {
     const auto& w = r.windows[r.used[0].window];
     Extent z{w.center.x() - 5, w.center.x() + 5, w.center.y() - 5, w.center.y() + 5};

@@ -46,6 +46,16 @@ if [ "$what" = files ]; then
   grep -q '<td>collision</td>' "$dir/crash/report.html" || fail "the collision is not in the events"
   grep -q '>collision</text>' "$dir/crash/map.svg" || fail "the collision is not on the map"
   grep -q '<th>success</th><td class="bad">false</td>' "$dir/crash/report.html" || fail "the failure is not in the summary"
+  # The whole mission explores: the report's map shows the exploration's map (from the
+  # mission log) under the truth, with its legend entry, and the summary the explored rooms.
+  "$uavm" sim "$src/missions/enter_explore_exit.lua" --world "$src/tests/worlds/explore_two_rooms.lua" \
+    --report "$dir/explore" --quiet > /dev/null 2>&1 || fail "the exploration flight failed"
+  xmllint --noout "$dir/explore/map.svg" || fail "explore report: map.svg is not well-formed"
+  grep -q 'class="exploration-map"' "$dir/explore/map.svg" || fail "the exploration's map is not on the report's map"
+  grep -q "map: free (its frame)</text>" "$dir/explore/map.svg" || fail "the exploration's map has no legend entry"
+  [ "$(grep -c '<rect' "$dir/explore/map.svg")" -gt 40 ] || fail "the exploration's map is (nearly) empty"
+  ! grep -q 'class="exploration-map"' "$dir/r/map.svg" || fail "a flight without exploration shows a map"
+  grep -q '"reachable_m2":' "$dir/explore/summary.json" || fail "the summary has no explored rooms"
   echo "report files ok"
   exit 0
 fi
