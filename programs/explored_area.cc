@@ -133,23 +133,55 @@ void ExploredArea::OnScan(const PreparedScan& scan, const Pose& truth) {
   for (Storey& k : storeys_)
     if (std::abs(k.ceiling_z - ceiling) < 0.05) s = &k;
   if (!s) {
-    storeys_.push_back({ceiling, std::vector<std::uint8_t>(static_cast<std::size_t>(nx_) * ny_, 0), {}, {}});
+    storeys_.emplace_back();
+    storeys_.back().ceiling_z = ceiling;
+    storeys_.back().seen.assign(static_cast<std::size_t>(nx_) * ny_, 0);
     s = &storeys_.back();
   }
   ++scans_;
   s->positions.push_back(p.head<2>());
   s->altitudes.push_back(p.z());
-  for (int i = 0; i < scan.size(); ++i) {
+  // A scan from within a cell of the last one marked, with no more returns, sees what it
+  // saw (a hover, a turn in place): not marked again.
+  int returns = 0;
+  for (int i = 0; i < scan.size(); ++i) returns += scan.HasReturn(i);
+  if (s->marked_returns >= 0 && (p.head<2>() - s->marked_at).norm() < options_.resolution && returns <= s->marked_returns)
+    return;
+  s->marked_at = p.head<2>();
+  s->marked_returns = returns;
+  // Near the UAV the beams are far denser than the cells: beam i, whose index is a
+  // multiple of k = 2^j and no higher power, starts where beams k apart are half a cell
+  // apart (beams 64 apart or coarser start at the UAV), or where either of its two
+  // neighbours of the coarser level (i - k, i + k) ended, if that is nearer: every cell is
+  // still crossed, at a quarter of the cost in a 20 m room.
+  const int n = scan.size();
+  auto range = [&](int i) {
+    if (i < 0 || i >= n) {
+      if (!scan.circular) return std::numeric_limits<double>::infinity();
+      i = (i % n + n) % n;
+    }
+    return scan.HasReturn(i) ? scan.ranges[static_cast<std::size_t>(i)] : 0.0;  // no return: covers nothing
+  };
+  for (int i = 0; i < n; ++i) {
     if (!scan.HasReturn(i)) continue;
+    const int k = i == 0 ? kCoarsestStride : std::min(kCoarsestStride, i & -i);
+    double start = 0.0;
+    if (k < kCoarsestStride && scan.angle_increment > 0) {
+      start = 0.5 * options_.resolution / (k * scan.angle_increment);
+      start = std::min({start, range(i - k), range(i + k)});
+    }
     const double a = truth.yaw + scan.Bearing(i);
-    MarkBeam(s, p.head<2>(), Eigen::Vector2d(std::cos(a), std::sin(a)), scan.ranges[static_cast<std::size_t>(i)]);
+    MarkBeam(s, p.head<2>(), Eigen::Vector2d(std::cos(a), std::sin(a)), start, scan.ranges[static_cast<std::size_t>(i)]);
   }
 }
 
-// The cells the segment from + t * dir, t in [0, range), passes through (Amanatides and
-// Woo's grid walk: each cell once).
-void ExploredArea::MarkBeam(Storey* s, const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double range) const {
+// The cells the segment origin + t * dir, t in [start, range), passes through (Amanatides
+// and Woo's grid walk: each cell once).
+void ExploredArea::MarkBeam(Storey* s, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, double start,
+                            double range) const {
   const double r = options_.resolution;
+  const Eigen::Vector2d from = origin + start * dir;
+  range -= start;
   const double gx = (from.x() - x0_) / r, gy = (from.y() - y0_) / r;
   int ix = static_cast<int>(std::floor(gx)), iy = static_cast<int>(std::floor(gy));
   const int step_x = dir.x() >= 0 ? 1 : -1, step_y = dir.y() >= 0 ? 1 : -1;

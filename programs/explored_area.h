@@ -21,8 +21,9 @@
 //     crossed) and their fraction; the mean of the fractions over those rooms.
 //
 // docs/summary.md ("explored") gives the definition and why the beams, not the mission's
-// own map, are the measure. Per scan the cost is one grid walk per beam (no ray casts);
-// the rooms and the flood fills are computed once, when asked.
+// own map, are the measure. Per scan the cost is a grid walk per beam (no ray casts), the
+// dense beams near the UAV shortened, none for a scan from where the last one was; the
+// rooms and the flood fills are computed once, when asked.
 #pragma once
 
 #include <Eigen/Core>
@@ -83,11 +84,14 @@ class ExploredArea {
     std::vector<std::uint8_t> seen;          // per cell: a beam crossed it
     std::vector<Eigen::Vector2d> positions;  // the UAV's, a scan each, in order
     std::vector<double> altitudes;
+    Eigen::Vector2d marked_at = Eigen::Vector2d::Zero();  // where the last scan marked was taken
+    int marked_returns = -1;                              // and its returns (-1: none yet)
   };
+  static constexpr int kCoarsestStride = 64;  // beams this far apart (and 0) start at the UAV
   // The lowest bottom of a floor slab or ceiling above (x, y, z); NaN for none.
   double CeilingAbove(double x, double y, double z) const;
   int CellOf(double x, double y) const;  // -1 outside the grid
-  void MarkBeam(Storey* s, const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double range) const;
+  void MarkBeam(Storey* s, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, double start, double range) const;
   void Evaluate(const Storey& s, int index, ExploredSummary* out) const;
 
   const sim::Scene& scene_;
