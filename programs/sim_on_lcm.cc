@@ -15,6 +15,7 @@
 #include "drivers/sim/passages.h"
 #include "drivers/sim/world_loader.h"
 #include "programs/engine_config_apply.h"
+#include "programs/explored_area.h"
 #include "programs/lcm_programs.h"
 #include "runtime/engine_loop.h"
 #include "runtime/engine_runner.h"
@@ -171,6 +172,14 @@ int RunSimOnLcm(const SimLcmOptions& o, Json* json, std::string* error) {
   bool finished = false, success = false;
   std::string message = "time limit reached";
   TruthScorer truth;
+  // The rooms' explored area, from the scans as published (the in-process engine's
+  // bumper radius as the body's clearance, else the default one).
+  ExploredAreaOptions explored_options;
+  if (engine) explored_options.clearance = engine->loop.config().bumper.radius;
+  explored_options.body_half_height = cfg.body_half.z();
+  ExploredArea explored(s.scene(), explored_options);
+  PreparedScan explored_scan;
+  BeamDefects explored_defects;
   std::vector<WindowEstimate> external_estimates;  // the external engine's, as last published
   int external_errors = 0;
   std::int64_t ticks_seen = 0;
@@ -181,6 +190,8 @@ int RunSimOnLcm(const SimLcmOptions& o, Json* json, std::string* error) {
       passages.Update(s);
       if (auto scan = s.TakeScan()) {
         ApplyRplidarArrayConvention(scan->scan);
+        if (PrepareScan(scan->scan, ScanLimits{}, &explored_scan, &explored_defects) == ScanRejection::kNone)
+          explored.OnScan(explored_scan, scan->truth);
         uavm_lcm::laser_scan_t m{};
         m.utime = stamp(scan->stamp);
         m.seq = ++scan_seq;
@@ -308,6 +319,7 @@ int RunSimOnLcm(const SimLcmOptions& o, Json* json, std::string* error) {
   r.safe_estimates = truth.SafeEstimates();
   r.false_safe_estimates = truth.FalseSafeCount();
   r.after_first_error = truth.after_first_error();
+  r.explored = explored.Summary();
   r.world = world.name;
   r.mission = o.external ? "" : o.sim.mission;
   r.mode = ToString(o.sim.mode);
