@@ -342,7 +342,16 @@ void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) co
     }
   }
 
+  // The room entered: the first reachable room cell the UAV was in (the seed may lie in
+  // the opening it came through, which is no room's).
+  int entry_room = -1;
   std::vector<RoomCoverage> cov(static_cast<std::size_t>(rooms));
+  for (const Eigen::Vector2d& p : s.positions) {
+    const int k = CellOf(p.x(), p.y());
+    if (k < 0 || source[static_cast<std::size_t>(k)] < 0 || label[static_cast<std::size_t>(k)] < 0) continue;
+    if (entry_room < 0) entry_room = label[static_cast<std::size_t>(k)];
+    cov[static_cast<std::size_t>(label[static_cast<std::size_t>(k)])].visited = true;
+  }
   std::vector<long> reach(static_cast<std::size_t>(rooms), 0), seen(static_cast<std::size_t>(rooms), 0);
   for (std::size_t k = 0; k < n; ++k) {
     if (source[k] < 0 || label[k] < 0) continue;
@@ -364,6 +373,7 @@ void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) co
     c.reachable_m2 = area;
     c.explored_m2 = static_cast<double>(seen[r]) * cell_m2;
     c.fraction = static_cast<double>(seen[r]) / static_cast<double>(reach[r]);
+    c.entry = entry_room == static_cast<int>(r);
     out->rooms.push_back(c);
     out->reachable_m2 += c.reachable_m2;
     out->explored_m2 += c.explored_m2;
@@ -392,6 +402,8 @@ Json ToJson(const ExploredSummary& s) {
                      {"y", Rounded(r.centre.y())},
                      {"ceiling_z_m", Rounded(r.ceiling_z)},
                      {"altitude_m", Rounded(r.altitude)},
+                     {"entry", r.entry},
+                     {"visited", r.visited},
                      {"reachable_m2", Rounded(r.reachable_m2)},
                      {"explored_m2", Rounded(r.explored_m2)},
                      {"fraction", Rounded(r.fraction)}});

@@ -55,6 +55,8 @@ struct RoomCoverage {
   double altitude = 0.0;              // [m] the altitude explored (median flown on the storey)
   double reachable_m2 = 0.0, explored_m2 = 0.0;
   double fraction = 0.0;              // explored_m2 / reachable_m2
+  bool entry = false;                 // the room entered (the first one the UAV was in)
+  bool visited = false;               // the UAV's centre was in it at some scan
 };
 
 struct ExploredSummary {
@@ -105,7 +107,8 @@ class ExploredArea {
 };
 
 // The summary's "explored" object: {rooms: [{storey, room, x, y, ceiling_z_m, altitude_m,
-// reachable_m2, explored_m2, fraction}], mean_fraction, reachable_m2, explored_m2, scans}.
+// entry, visited, reachable_m2, explored_m2, fraction}], mean_fraction, reachable_m2, explored_m2,
+// scans}.
 Json ToJson(const ExploredSummary& s);
 
 namespace explored_detail {

@@ -99,6 +99,10 @@ TEST(ExploredArea, TwoRoomsJoinedByADoorwaySeenFromTheWestRoomOnly) {
   EXPECT_NEAR(west.explored_m2 / west.reachable_m2, west.fraction, 1e-9);
   EXPECT_NEAR(s.mean_fraction, 0.5 * (west.fraction + east.fraction), 1e-9);
   EXPECT_EQ(s.scans, 1);
+  EXPECT_TRUE(west.entry);
+  EXPECT_FALSE(east.entry);
+  EXPECT_TRUE(west.visited);
+  EXPECT_FALSE(east.visited);
 }
 
 TEST(ExploredArea, ScansFromBothSidesOfTheColumnAndTheEastRoomSeeEverything) {
