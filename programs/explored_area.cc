@@ -77,7 +77,108 @@ void AddFootprint(const sim::Box& b, double* lo_x, double* lo_y, double* hi_x, d
   }
 }
 
-constexpr int kNeighbours[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+// Calls f(m) for each of the 4-neighbours m of cell k in an nx x ny grid.
+template <typename F>
+void ForNeighbours(std::size_t k, int nx, int ny, F f) {
+  constexpr int kSteps[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  const std::size_t w = static_cast<std::size_t>(nx);
+  const int i = static_cast<int>(k % w), j = static_cast<int>(k / w);
+  for (const auto& d : kSteps) {
+    const int a = i + d[0], b = j + d[1];
+    if (a >= 0 && b >= 0 && a < nx && b < ny) f(static_cast<std::size_t>(b) * nx + a);
+  }
+}
+
+// The rooms of the free cells (not `blocked`): their cores, the cells farther than
+// sqrt(core_d2) cells from any blocked one, split the free space at its narrow places;
+// cores smaller than `min_core` cells (niches) are none; every free cell joins the core
+// nearest to it through free space, and free space with no core is a room of its own.
+// Per cell the room's index, -1 for none; `rooms` their number.
+std::vector<int> SegmentRooms(const std::vector<std::uint8_t>& blocked, int nx, int ny, double core_d2,
+                              std::size_t min_core, int* rooms) {
+  const std::size_t n = blocked.size();
+  const std::vector<float> d2 = SquaredDistance(blocked, nx, ny);
+  std::vector<int> label(n, -1);
+  std::deque<std::size_t> queue;
+  std::vector<std::size_t> members;
+  *rooms = 0;
+  for (std::size_t k0 = 0; k0 < n; ++k0) {
+    if (label[k0] != -1 || !(d2[k0] > core_d2)) continue;
+    members.clear();
+    label[k0] = *rooms;
+    queue.push_back(k0);
+    while (!queue.empty()) {
+      const std::size_t k = queue.front();
+      queue.pop_front();
+      members.push_back(k);
+      ForNeighbours(k, nx, ny, [&](std::size_t m) {
+        if (label[m] == -1 && d2[m] > core_d2) label[m] = *rooms, queue.push_back(m);
+      });
+    }
+    if (members.size() < min_core)
+      for (std::size_t k : members) label[k] = -2;  // a niche: joins a room below
+    else ++*rooms;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (label[k] == -2) label[k] = -1;
+    if (label[k] >= 0) queue.push_back(k);
+  }
+  // The growth, breadth first: the nearest core through free space.
+  auto grow = [&]() {
+    while (!queue.empty()) {
+      const std::size_t k = queue.front();
+      queue.pop_front();
+      ForNeighbours(k, nx, ny, [&](std::size_t m) {
+        if (label[m] == -1 && !blocked[m]) label[m] = label[k], queue.push_back(m);
+      });
+    }
+  };
+  grow();
+  for (std::size_t k = 0; k < n; ++k)
+    if (label[k] == -1 && !blocked[k]) {
+      label[k] = (*rooms)++;
+      queue.push_back(k);
+      grow();
+    }
+  return label;
+}
+
+// What the body and its margin sweep from `seed` (n: none): the `centre_ok` cells
+// connected to it, then the `open_cell` ones (free, under a roof) within sqrt(clear_d2) cells of one of those,
+// reached through free space. Per cell the centre cell it is swept from, -1 for none.
+std::vector<int> SweptFrom(std::size_t seed, const std::vector<std::uint8_t>& centre_ok,
+                           const std::vector<std::uint8_t>& open_cell, int nx, int ny, double clear_d2) {
+  std::vector<int> source(centre_ok.size(), -1);
+  if (seed >= centre_ok.size()) return source;
+  std::deque<std::size_t> queue;
+  std::vector<std::size_t> centres;
+  source[seed] = static_cast<int>(seed);
+  queue.push_back(seed);
+  while (!queue.empty()) {
+    const std::size_t k = queue.front();
+    queue.pop_front();
+    centres.push_back(k);
+    ForNeighbours(k, nx, ny, [&](std::size_t m) {
+      if (source[m] == -1 && centre_ok[m]) source[m] = static_cast<int>(m), queue.push_back(m);
+    });
+  }
+  for (std::size_t k : centres) queue.push_back(k);
+  while (!queue.empty()) {
+    const std::size_t k = queue.front();
+    queue.pop_front();
+    const std::size_t c = static_cast<std::size_t>(source[k]);
+    const std::size_t w = static_cast<std::size_t>(nx);
+    const double ci = static_cast<double>(c % w), cj = static_cast<double>(c / w);
+    ForNeighbours(k, nx, ny, [&](std::size_t m) {
+      if (source[m] != -1 || !open_cell[m]) return;
+      const double a = static_cast<double>(m % w) - ci, b = static_cast<double>(m / w) - cj;
+      if (a * a + b * b > clear_d2) return;
+      source[m] = static_cast<int>(c);
+      queue.push_back(m);
+    });
+  }
+  return source;
+}
 
 }  // namespace
 
@@ -198,20 +299,12 @@ void ExploredArea::MarkBeam(Storey* s, const Eigen::Vector2d& origin, const Eige
   }
 }
 
-void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) const {
-  const double res = options_.resolution, cell_m2 = res * res;
+void ExploredArea::Rasterise(double z_slice, double band_lo, double band_hi, StoreyCells* c) const {
+  const double res = options_.resolution;
   const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
-  const double z_slice = s.ceiling_z - 0.05;  // under the lintels of doors and windows
-  std::vector<double> zs = s.altitudes;
-  std::nth_element(zs.begin(), zs.begin() + static_cast<long>(zs.size() / 2), zs.end());
-  const double z_e = zs[zs.size() / 2];
-  const double band_lo = z_e - options_.body_half_height, band_hi = z_e + options_.body_half_height;
-  auto cx = [&](std::size_t k) { return x0_ + (static_cast<double>(k % nx_) + 0.5) * res; };
-  auto cy = [&](std::size_t k) { return y0_ + (static_cast<double>(k / nx_) + 0.5) * res; };
-
-  // Solids as cells: a cell is blocked where its centre lies within a solid grown by half a
-  // cell (so that a thin slanted wall leaves no gap), at the slice and in the body's band.
-  std::vector<std::uint8_t> blocked_slice(n, 0), blocked(n, 0), roofed(n, 0);
+  c->blocked_slice.assign(n, 0);
+  c->blocked.assign(n, 0);
+  c->roofed.assign(n, 0);
   for (const sim::Box& b : scene_.compiled().solids) {
     const double z0 = b.center.z() - 0.5 * b.size.z(), z1 = b.center.z() + 0.5 * b.size.z();
     const bool at_slice = z0 <= z_slice && z1 >= z_slice, in_band = z1 >= band_lo && z0 <= band_hi;
@@ -225,122 +318,49 @@ void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) co
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
-        if (!FootprintContains(b, cx(k), cy(k), 0.5 * res)) continue;
-        if (at_slice) blocked_slice[k] = 1;
-        if (in_band) blocked[k] = 1;
+        if (!FootprintContains(b, CellX(k), CellY(k), 0.5 * res)) continue;
+        if (at_slice) c->blocked_slice[k] = 1;
+        if (in_band) c->blocked[k] = 1;
       }
   }
-  for (std::size_t k = 0; k < n; ++k) roofed[k] = std::isfinite(CeilingAbove(cx(k), cy(k), z_slice));
+  for (std::size_t k = 0; k < n; ++k) c->roofed[k] = std::isfinite(CeilingAbove(CellX(k), CellY(k), z_slice));
+}
 
-  // Rooms: the free cells under a roof at the slice; their cores (farther than
-  // doorway_half_width from anything else) split at doorways; every free cell joins the
-  // core nearest to it through free space.
+void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) const {
+  const double res = options_.resolution, cell_m2 = res * res;
+  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  const double z_slice = s.ceiling_z - 0.05;  // under the lintels of doors and windows
+  std::vector<double> zs = s.altitudes;
+  std::nth_element(zs.begin(), zs.begin() + static_cast<long>(zs.size() / 2), zs.end());
+  const double z_e = zs[zs.size() / 2];
+  StoreyCells c;
+  Rasterise(z_slice, z_e - options_.body_half_height, z_e + options_.body_half_height, &c);
+
   std::vector<std::uint8_t> not_interior(n);
-  for (std::size_t k = 0; k < n; ++k) not_interior[k] = blocked_slice[k] || !roofed[k];
-  const std::vector<float> d2_room = SquaredDistance(not_interior, nx_, ny_);
-  const double core_d2 = std::pow(options_.doorway_half_width / res, 2);
-  std::vector<int> label(n, -1);
-  std::deque<std::size_t> queue;
+  for (std::size_t k = 0; k < n; ++k) not_interior[k] = c.blocked_slice[k] || !c.roofed[k];
   int rooms = 0;
-  const std::size_t min_core = static_cast<std::size_t>(std::ceil(options_.min_room_m2 / cell_m2));
-  std::vector<std::size_t> members;
-  for (std::size_t k0 = 0; k0 < n; ++k0) {
-    if (label[k0] != -1 || !(d2_room[k0] > core_d2)) continue;
-    members.clear();
-    label[k0] = rooms;
-    queue.push_back(k0);
-    while (!queue.empty()) {
-      const std::size_t k = queue.front();
-      queue.pop_front();
-      members.push_back(k);
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      for (const auto& d : kNeighbours) {
-        const int a = i + d[0], b = j + d[1];
-        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-        if (label[m] == -1 && d2_room[m] > core_d2) label[m] = rooms, queue.push_back(m);
-      }
-    }
-    if (members.size() < min_core)
-      for (std::size_t k : members) label[k] = -2;  // a niche: joins a room below
-    else ++rooms;
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (label[k] == -2) label[k] = -1;
-    if (label[k] >= 0) queue.push_back(k);
-  }
-  // The growth, breadth first: the nearest core through free space. Free space with no
-  // core (a room narrower than two doorway half-widths, a corridor) is a room of its own.
-  auto grow = [&]() {
-    while (!queue.empty()) {
-      const std::size_t k = queue.front();
-      queue.pop_front();
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      for (const auto& d : kNeighbours) {
-        const int a = i + d[0], b = j + d[1];
-        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-        if (label[m] == -1 && !not_interior[m]) label[m] = label[k], queue.push_back(m);
-      }
-    }
-  };
-  grow();
-  for (std::size_t k = 0; k < n; ++k)
-    if (label[k] == -1 && !not_interior[k]) {
-      label[k] = rooms++;
-      queue.push_back(k);
-      grow();
-    }
+  const std::vector<int> label =
+      SegmentRooms(not_interior, nx_, ny_, std::pow(options_.doorway_half_width / res, 2),
+                   static_cast<std::size_t>(std::ceil(options_.min_room_m2 / cell_m2)), &rooms);
 
-  // Reachable: the centre's free cells (clearance from everything in the band, under a
-  // roof) connected to the first place on the storey that is one; then what the body and
-  // its margin sweep from those, through free space.
-  const std::vector<float> d2 = SquaredDistance(blocked, nx_, ny_);
-  const double clear_cells = options_.clearance / res, clear_d2 = clear_cells * clear_cells;
-  auto centre_ok = [&](std::size_t k) { return roofed[k] && !blocked[k] && d2[k] >= clear_d2; };
+  // The centre's cells: clearance from everything in the band, under a roof; the flood
+  // starts at the first place on the storey that is one.
+  const std::vector<float> d2 = SquaredDistance(c.blocked, nx_, ny_);
+  const double clear_d2 = std::pow(options_.clearance / res, 2);
+  std::vector<std::uint8_t> centre_ok(n), open_cell(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    open_cell[k] = c.roofed[k] && !c.blocked[k];
+    centre_ok[k] = open_cell[k] && d2[k] >= clear_d2;
+  }
   std::size_t seed = n;
   for (const Eigen::Vector2d& p : s.positions) {
     const int k = CellOf(p.x(), p.y());
-    if (k >= 0 && centre_ok(static_cast<std::size_t>(k))) {
+    if (k >= 0 && centre_ok[static_cast<std::size_t>(k)]) {
       seed = static_cast<std::size_t>(k);
       break;
     }
   }
-  std::vector<int> source(n, -1);  // per reachable cell: the centre cell it is swept from
-  if (seed < n) {
-    source[seed] = static_cast<int>(seed);
-    queue.push_back(seed);
-    std::vector<std::size_t> centres;
-    while (!queue.empty()) {
-      const std::size_t k = queue.front();
-      queue.pop_front();
-      centres.push_back(k);
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      for (const auto& d : kNeighbours) {
-        const int a = i + d[0], b = j + d[1];
-        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-        if (source[m] == -1 && centre_ok(m)) source[m] = static_cast<int>(m), queue.push_back(m);
-      }
-    }
-    for (std::size_t k : centres) queue.push_back(k);
-    while (!queue.empty()) {  // the sweep: free cells within clearance of their centre
-      const std::size_t k = queue.front();
-      queue.pop_front();
-      const std::size_t c = static_cast<std::size_t>(source[k]);
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      const int ci = static_cast<int>(c % nx_), cj = static_cast<int>(c / nx_);
-      for (const auto& d : kNeighbours) {
-        const int a = i + d[0], b = j + d[1];
-        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-        if (source[m] != -1 || blocked[m] || !roofed[m]) continue;
-        if (double(a - ci) * (a - ci) + double(b - cj) * (b - cj) > clear_d2) continue;
-        source[m] = static_cast<int>(c);
-        queue.push_back(m);
-      }
-    }
-  }
+  const std::vector<int> source = SweptFrom(seed, centre_ok, open_cell, nx_, ny_, clear_d2);
 
   // The room entered: the first reachable room cell the UAV was in (the seed may lie in
   // the opening it came through, which is no room's).
@@ -358,25 +378,25 @@ void ExploredArea::Evaluate(const Storey& s, int index, ExploredSummary* out) co
     const std::size_t r = static_cast<std::size_t>(label[k]);
     ++reach[r];
     seen[r] += s.seen[k];
-    cov[r].centre += Eigen::Vector2d(cx(k), cy(k));
+    cov[r].centre += Eigen::Vector2d(CellX(k), CellY(k));
   }
   int room_index = 0;
   for (std::size_t r = 0; r < cov.size(); ++r) {
     const double area = static_cast<double>(reach[r]) * cell_m2;
     if (area < options_.min_room_m2) continue;  // a corner of a room seen only through a doorway
-    RoomCoverage& c = cov[r];
-    c.storey = index;
-    c.room = room_index++;
-    c.centre /= static_cast<double>(reach[r]);
-    c.ceiling_z = s.ceiling_z;
-    c.altitude = z_e;
-    c.reachable_m2 = area;
-    c.explored_m2 = static_cast<double>(seen[r]) * cell_m2;
-    c.fraction = static_cast<double>(seen[r]) / static_cast<double>(reach[r]);
-    c.entry = entry_room == static_cast<int>(r);
-    out->rooms.push_back(c);
-    out->reachable_m2 += c.reachable_m2;
-    out->explored_m2 += c.explored_m2;
+    RoomCoverage& rc = cov[r];
+    rc.storey = index;
+    rc.room = room_index++;
+    rc.centre /= static_cast<double>(reach[r]);
+    rc.ceiling_z = s.ceiling_z;
+    rc.altitude = z_e;
+    rc.reachable_m2 = area;
+    rc.explored_m2 = static_cast<double>(seen[r]) * cell_m2;
+    rc.fraction = static_cast<double>(seen[r]) / static_cast<double>(reach[r]);
+    rc.entry = entry_room == static_cast<int>(r);
+    out->rooms.push_back(rc);
+    out->reachable_m2 += rc.reachable_m2;
+    out->explored_m2 += rc.explored_m2;
   }
 }
 

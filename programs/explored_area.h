@@ -90,6 +90,17 @@ class ExploredArea {
     int marked_returns = -1;                              // and its returns (-1: none yet)
   };
   static constexpr int kCoarsestStride = 64;  // beams this far apart (and 0) start at the UAV
+  // A storey's solids as cells (a cell is a solid's where its centre lies within the
+  // solid grown by half a cell, so that a thin slanted wall leaves no gap): at the rooms'
+  // slice, in the body's band; and the cells under a slab or roof at the slice.
+  struct StoreyCells {
+    std::vector<std::uint8_t> blocked_slice, blocked, roofed;
+  };
+  void Rasterise(double z_slice, double band_lo, double band_hi, StoreyCells* cells) const;
+  // The centre of cell k.
+  double CellX(std::size_t k) const { return x0_ + (static_cast<double>(k % Width()) + 0.5) * options_.resolution; }
+  double CellY(std::size_t k) const { return y0_ + (static_cast<double>(k / Width()) + 0.5) * options_.resolution; }
+  std::size_t Width() const { return static_cast<std::size_t>(nx_); }
   // The lowest bottom of a floor slab or ceiling above (x, y, z); NaN for none.
   double CeilingAbove(double x, double y, double z) const;
   int CellOf(double x, double y) const;  // -1 outside the grid
