@@ -180,6 +180,8 @@ TEST(ExploredAreaMission, MbzircGroundFloorIsExploredWhole) {
   ASSERT_EQ(r.explored.rooms.size(), 1u);
   const RoomCoverage& c = r.explored.rooms[0];
   EXPECT_NEAR(c.ceiling_z, 4.8, 1e-9);
+  EXPECT_TRUE(c.entry);
+  EXPECT_TRUE(c.visited);
   EXPECT_GT(c.reachable_m2, 205.0);  // 19.4 x 11.4 m less the margins (the cupboards are below the UAV)
   EXPECT_LT(c.reachable_m2, 221.2);
   EXPECT_GE(c.fraction, 0.99);
