@@ -89,7 +89,7 @@ M.params = {
   max_reentries = 8,       -- flights back in through such openings before flying home from outside
   land_time = 30.0,        -- [s] a landing not down in this long fails (saying so)
   home_stuck = 30.0,       -- [s] flying home no nearer the next point of the way for this long fails (saying where)
-  unstick_time = 5.0,      -- [s] inside, held in place this long with a return near ...
+  unstick_time = 3.0,      -- [s] held in place this long (inside; re-entering or home, outside too) with a return near ...
   unstick_distance = 0.75, -- [m] ... nearer than this (the bumper's 0.6 m radius and a little) ...
   unstick_step = 0.4,      -- [m] ... the UAV steps this far straight away from the nearest return
   dark_check = true,
@@ -582,7 +582,11 @@ local function out_unplanned(m, ctx, cmd, phase, phase_state)
     if n > 0.05 then dx, dy = dx / n, dy / n else dx, dy = math.cos(ctx.pose.yaw), math.sin(ctx.pose.yaw) end
     -- 1.6 m back from where the ceiling was lost: clear of the new walls by more than the
     -- exploration's clearance, so that it can plan from there.
+    -- First back to 0.8 m outside that point on the same line (the gusts may have blown
+    -- the UAV aside: a straight line from there to inside met the wall beside the opening,
+    -- the bumper held it there, and the gusts pushed it into the wall), then in.
     d.reenter = { to = { x = d.ceiling_lost.x - 1.6 * dx, y = d.ceiling_lost.y - 1.6 * dy, z = d.last_inside.z },
+                  front = { x = d.ceiling_lost.x + 0.8 * dx, y = d.ceiling_lost.y + 0.8 * dy, z = d.last_inside.z },
                   at = d.ceiling_lost, dx = dx, dy = dy, phase = phase, state = phase_state }
     cmd:log(string.format("left the building through an unknown opening near (%.1f, %.1f) while %s (no ceiling "
                           .. "for %.1f s): back in the way it came", d.ceiling_lost.x, d.ceiling_lost.y, phase,
@@ -606,7 +610,14 @@ end
 states.reenter = {
   tick = function(m, ctx, cmd)
     local r = m.data.reenter
-    cmd:line(r.to, { speed = P.v_wall, heading = ctx.pose.yaw })
+    if r.front then
+      local dx, dy = r.front.x - ctx.pose.x, r.front.y - ctx.pose.y
+      -- Already on the line in (less than 0.3 m off it, between the front point and inside)?
+      local off = math.abs(dx * r.dy - dy * r.dx)
+      local along = -(dx * r.dx + dy * r.dy)  -- > 0: nearer the opening than the front point
+      if off < 0.3 and along > -0.2 then r.front = nil end
+    end
+    cmd:line(r.front or r.to, { speed = P.v_wall, heading = ctx.pose.yaw })
     -- Back inside: under a ceiling at the point 1.6 m in, or held short of it (the bumper
     -- near furniture or a jamb) for 3 s under a ceiling more than 0.4 m in from where the
     -- ceiling was lost (in the opening, the lintel is a ceiling too); the UAV held short
@@ -976,7 +987,8 @@ local function unstick(ctx, cmd)
     d.unstick, d.still_at, d.still_since = nil, nil, nil
   end
   local moving = may_be_held[machine.state] or (machine.state == "exit" and flythrough.state() == "approaching")
-  if not moving or not ctx.inside or not ctx.scan then
+  local outside_too = machine.state == "reenter" or machine.state == "home"  -- held against the facade
+  if not moving or not (ctx.inside or outside_too) or not ctx.scan then
     d.still_at = nil
     return false
   end
