@@ -39,6 +39,15 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
   return true;
 }
 
+double LidarWindowDetector::EdgeSpacing(const EdgeCandidate& e) const {
+  // r * dtheta over the sine between beam and wall, which grows without bound at grazing
+  // incidence (capped at 1/0.2).
+  const Eigen::Vector2d u = e.point / std::max(e.range, 1e-9);
+  const Eigen::Vector2d& t = e.wall_direction;
+  const double sine = t.squaredNorm() > 0.0 ? std::abs(u.x() * t.y() - u.y() * t.x()) : 1.0;
+  return e.range * scan_.angle_increment / std::max(sine, 0.2);
+}
+
 LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
                                                          const EdgeCandidate& b,
                                                          double margin) const {
@@ -65,9 +74,16 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
     normal = -normal;
     c = -c;
   }
-  // How many beams the walk below visits: the fraction of eq. 3.11 is known to fail as
-  // soon as the beams stopped at the line reach f_max of them.
-  const int total = scan_.circular ? ((to - from - 1) % n + n) % n : (from < to ? to - from - 1 : n - 1 - from);
+  // Along the window line from a to b: where the jambs are.
+  const Eigen::Vector2d along_line = chord / len;
+  // A jamb is placed no better than its beams' spacing on its wall (6-7 cm at 60-70 deg
+  // from 5 m), and range noise at a slant moves a reveal's returns along the line.
+  const double tol_a = params_.reveal_tolerance + EdgeSpacing(a);
+  const double tol_b = params_.reveal_tolerance + EdgeSpacing(b);
+  // How many beams the walk below counts: the fraction of eq. 3.11 is known to fail as
+  // soon as the beams stopped at the line reach f_max of them. Beams found on a reveal
+  // leave the count, so it only shrinks and the early stop stays valid.
+  int total = scan_.circular ? ((to - from - 1) % n + n) % n : (from < to ? to - from - 1 : n - 1 - from);
   for (int k = scan_.Next(from); k >= 0 && k != to; k = scan_.Next(k)) {
     if (!scan_.HasReturn(k)) {
       // Beams without return all go through: the run up to the next return (or to the
@@ -80,17 +96,29 @@ LidarWindowDetector::Gap LidarWindowDetector::MeasureGap(const EdgeCandidate& a,
       k = end - 1;  // the loop's Next(k) goes on from the end of the run
       continue;
     }
+    // Depth of the return behind the window line, perpendicular to it. Comparing with the
+    // line rather than with max(d1, d2) of eq. 3.10 keeps obliquely seen windows (face-on
+    // the two are the same); perpendicular rather than along the beam, because a recess
+    // is as deep seen obliquely as face-on: along the beam a shutter 0.15 m into a thick
+    // wall, seen at 49 deg, read 0.23 m deep and passed d_beyond_outside.
+    const Eigen::Vector2d& p = scan_.points[k];
+    const double depth = normal.dot(p) - c;
+    // A return on a jamb's reveal — within a wall's thickness behind the line, where the
+    // line ends — is the window's own frame, not something in the opening: seen
+    // obliquely, the far reveal fills a good part of the view through the opening (from
+    // inside at 60-70 deg through a 0.3 m wall, a third of it). It neither blocks nor
+    // shows the opening empty, and is left out of the fraction.
+    const double u = along_line.dot(p - a.point);
+    const bool at_jamb = std::abs(u) < tol_a || std::abs(u - len) < tol_b;
+    if (at_jamb && depth > -params_.reveal_tolerance && depth < params_.max_reveal_depth) {
+      --total;
+      continue;
+    }
     ++gap.beams;
     ++gap.beams_finite;
-    // Range at which beam k crosses the window line. Comparing with it, rather than with
-    // max(d1, d2) of eq. 3.10, keeps obliquely seen windows: for a window seen face-on
-    // the two are the same.
-    const double r = scan_.ranges[k];
-    const double along = normal.dot(scan_.points[k]) / r;  // cos of the beam to the normal
-    const double r_line = along > 1e-9 ? c / along : std::numeric_limits<double>::infinity();
-    if (r > r_line + margin) {
+    if (depth > margin) {
       ++gap.beams_through;
-    } else if (double(gap.beams - gap.beams_through) / total >= params_.f_max) {
+    } else if (total > 0 && double(gap.beams - gap.beams_through) / total >= params_.f_max) {
       gap.cut_short = true;  // SpaceIsEmpty's fraction can only grow from here
       return gap;
     }
@@ -116,12 +144,7 @@ LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
   const EdgeCandidate& e2 = a_first ? b : a;
   LidarWindowDetection det;
   auto quantisation = [&](const EdgeCandidate& e) {
-    // Beam spacing on the wall: r * dtheta over the sine between beam and wall, which
-    // grows without bound at grazing incidence (capped at 1/0.2).
-    const Eigen::Vector2d u = e.point / std::max(e.range, 1e-9);
-    const Eigen::Vector2d& t = e.wall_direction;
-    const double sine = t.squaredNorm() > 0.0 ? std::abs(u.x() * t.y() - u.y() * t.x()) : 1.0;
-    const double s = e.range * scan_.angle_increment / std::max(sine, 0.2);
+    const double s = EdgeSpacing(e);
     return s * s / 12.0;
   };
   det.edge_var1 = quantisation(e1);
@@ -318,7 +341,11 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       const Gap gap = MeasureGap(a, b, margin);
       if (!SpaceIsEmpty(gap)) continue;  // line 7, eq. 3.14
       // Line 8, eq. 3.15 read as a minimum: the window must subtend at least fov_min.
-      if ((gap.beams + 1) * scan_.angle_increment < params_.fov_min) continue;
+      // The angle between the edges (not the beams counted in the gap, which leave out a
+      // reveal's).
+      const double fov = std::abs(std::atan2(a.point.x() * b.point.y() - a.point.y() * b.point.x(),
+                                             a.point.dot(b.point)));
+      if (fov + 1e-9 < params_.fov_min) continue;
       // Line 10 (the thesis: outside only, where the LiDAR is in its outdoor mode): a gap
       // with too few returns in a scan that cannot see black may be a black cover. Tied to
       // the mode, not the place: switched to the outdoor mode before leaving, the LiDAR

@@ -42,6 +42,12 @@ struct LidarDetectorParams {
   double f_max = 0.2;             // max fraction of beams between the edges not beyond the window
   double d_beyond_outside = 0.2;  // [m] a beam counts as through the window when it goes this far behind it
   double d_empty = 1.0;           // [m] eq. 3.14: free space required behind a window seen from inside
+  // [m] returns less than this behind the window line and within reveal_tolerance of a
+  // jamb (along the line) are the jamb's reveal: left out of SPACE_IS_EMPTY. Walls are
+  // 0.1-0.5 m thick.
+  double max_reveal_depth = 0.6;
+  // [m] of the jamb along the line (plus its beams' spacing on the wall), and in front of it
+  double reveal_tolerance = 0.05;
   // [m] the indoor (sensitivity) mode's range on dark and black surfaces: from inside,
   // farther gaps without a single return are not reported (a cover may be beyond reach).
   double black_range = 10.0;
@@ -140,6 +146,8 @@ class LidarWindowDetector {
   // every gap to its end made one scan take a quarter of a second).
   Gap MeasureGap(const EdgeCandidate& a, const EdgeCandidate& b, double margin) const;
   bool SpaceIsEmpty(const Gap& gap) const;
+  // [m] the spacing of the edge's beams on its wall: how well the edge is placed.
+  double EdgeSpacing(const EdgeCandidate& e) const;
   LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
                                      const LidarScanContext& ctx) const;
 

@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "engine/engine_pipeline.h"
 #include "engine/perception/lidar_window_detector.h"
 #include "tests/support/labelled_scans.h"
 
@@ -56,10 +57,11 @@ std::map<std::string, Cell> Measure(Cell* all) {
           if (!ls.valid) continue;
           ++cell.scans;
           if (!det.ProcessScan(ls.scan)) continue;
-          LidarScanContext ctx;
-          ctx.uav = ls.uav;
-          ctx.inside = inside;
-          ctx.black_invisible = mode == ScanMode::kStability;
+          // The context the engine gives the detector in flight (EnginePipeline::OnScan):
+          // outside, even the sensitivity mode's "no return" is no look at empty space
+          // (sunlit surfaces blind it, black is seen only to black_range).
+          const LidarScanContext ctx =
+              FlightScanContext(ls.uav, inside, std::nullopt, mode == ScanMode::kSensitivity, nullptr);
           out.clear();
           det.DetectStandalone({{ls.window_width, 1.4, 1.5}}, ctx, &out);
           // Where the mode cannot tell an open window from a black cover or see the facade
@@ -89,6 +91,9 @@ std::map<std::string, Cell> Measure(Cell* all) {
             }
             cell.correct += open ? 1 : 0;
             cell.on_closed += (closed && !open) ? 1 : 0;
+            if (!open && std::getenv("UAVM_DETECTION_MISSES"))
+              std::printf("false: %s seed %d w %.2f range %.2f inc %.1f%s\n", key.c_str(), s, ls.window_width,
+                          ls.range, ls.incidence * 57.2958, closed ? " (on a covered/closed window)" : "");
           }
         }
         all->scans += cell.scans;
