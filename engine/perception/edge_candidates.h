@@ -30,6 +30,11 @@ struct EdgeCandidate {
   double segment_length = 0.0;  // [m] end to end of that segment
   // Unit direction of that segment (the wall the edge belongs to); zero when unknown.
   Eigen::Vector2d wall_direction = Eigen::Vector2d::Zero();
+  // A corner joins two walls: the direction of the other final segment meeting at it
+  // (of at least 3 beams); zero when there is none. At a window's jamb seen obliquely one
+  // of the two is the facade, the other the reveal or the building's side wall, and
+  // either may be the longer.
+  Eigen::Vector2d other_wall_direction = Eigen::Vector2d::Zero();
 };
 
 // Beams first, first+1, ..., first+count-1, modulo the scan size on a circular scan.
@@ -73,7 +78,8 @@ void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegmen
                           std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack,
                           LeafIndex* index = nullptr);
 
-// Sets segment_beams and wall_direction of every candidate from the final segments.
+// Sets segment_beams, wall_direction and other_wall_direction of every candidate from
+// the final segments.
 // `index`: built on `leaves` (as IterativeEndPointFit leaves it), or null to build one.
 void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegment>& leaves,
                           std::vector<EdgeCandidate>* edges, const LeafIndex* index = nullptr);

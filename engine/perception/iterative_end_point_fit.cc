@@ -195,17 +195,27 @@ void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegmen
     local.Build(leaves, n);
     index = &local;
   }
+  auto direction = [&](const ScanSegment& s) -> Eigen::Vector2d {
+    const Eigen::Vector2d d = scan.points[s.last(n)] - scan.points[s.first];
+    return d.allFinite() && d.norm() > 1e-6 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d::Zero();
+  };
   for (EdgeCandidate& e : *edges) {
-    const int at = e.beam >= 0 && e.beam < n ? index->longest[e.beam] : -1;
+    const bool valid = e.beam >= 0 && e.beam < n;
+    const int at = valid ? index->longest[e.beam] : -1;
     const ScanSegment* wall = at >= 0 ? &leaves[at] : nullptr;
     e.segment_beams = wall ? wall->count : 0;
     e.segment_length = 0.0;
     e.wall_direction.setZero();
+    e.other_wall_direction.setZero();
     if (wall && wall->count >= 2) {
-      const Eigen::Vector2d d = scan.points[wall->last(n)] - scan.points[wall->first];
-      if (d.allFinite() && d.norm() > 1e-6) {
-        e.wall_direction = d.normalized();
-        e.segment_length = d.norm();
+      e.wall_direction = direction(*wall);
+      if (e.wall_direction.squaredNorm() > 0.0)
+        e.segment_length = (scan.points[wall->last(n)] - scan.points[wall->first]).norm();
+    }
+    if (e.kind == EdgeKind::kCorner && valid) {
+      for (const int other : {index->starting[e.beam], index->ending[e.beam]}) {
+        if (other < 0 || other == at || leaves[other].count < 3) continue;
+        e.other_wall_direction = direction(leaves[other]);
       }
     }
   }

@@ -273,12 +273,16 @@ double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
   // line runs along the walls its edges end. Seen obliquely through a thick wall, the far
   // edge may also be found at the inner end of the reveal; that pair can match the width
   // as well, but cuts across the wall.
+  // A corner ends two walls (the facade and a reveal or side wall, either the longer):
+  // it is misaligned only when neither runs along the pair.
   const Eigen::Vector2d line = (b.point - a.point).normalized();
+  auto sine = [&](const Eigen::Vector2d& wall) { return std::abs(line.x() * wall.y() - line.y() * wall.x()); };
   double misalignment = 0.0;
   for (const EdgeCandidate* e : {&a, &b}) {
-    if (e->wall_direction.squaredNorm() > 0.0)
-      misalignment = std::max(misalignment, std::abs(line.x() * e->wall_direction.y() -
-                                                     line.y() * e->wall_direction.x()));
+    if (e->wall_direction.squaredNorm() == 0.0) continue;
+    double m = sine(e->wall_direction);
+    if (e->other_wall_direction.squaredNorm() > 0.0) m = std::min(m, sine(e->other_wall_direction));
+    misalignment = std::max(misalignment, m);
   }
   return misalignment;
 }

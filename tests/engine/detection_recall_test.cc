@@ -69,11 +69,18 @@ std::map<std::string, Cell> Measure(Cell* all) {
           // the sun the sensitivity mode sees no facade; inside, looking out into open air,
           // the stability mode gets no return from an opening or a cover alike, and the
           // sensitivity mode beyond black_range neither.
+          // And where "no return" is no look at empty space (ctx.black_invisible: the
+          // stability mode, or any mode outside), only the returns from behind an opening
+          // tell it from a black cover: a window onto a room beyond the sensor's reach is
+          // a dark gap to any algorithm (a majority of its beams must show the room).
           const bool can_see = !(mode == ScanMode::kSensitivity && ls.sunlit) &&
                                !(inside && mode == ScanMode::kStability) &&
                                !(inside && ls.range > det.params().black_range);
+          auto seen = [&](const testing::TruthOpening& o) {
+            return can_see && o.edges_visible && (!ctx.black_invisible || o.seen_behind >= 0.5);
+          };
           for (const auto& o : ls.openings) {
-            if (o.state != OpeningState::kOpen || !o.edges_visible || !can_see) continue;
+            if (o.state != OpeningState::kOpen || !seen(o)) continue;
             ++cell.windows;
             bool found = false;
             for (const auto& d : out) found = found || Describes(d, o, 0.5);

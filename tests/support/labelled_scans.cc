@@ -78,10 +78,11 @@ OpeningState DrawState(Draw& d) {
   return u < 0.4 ? OpeningState::kOpen : (u < 0.7 ? OpeningState::kCovered : OpeningState::kClosed);
 }
 
-Facade BuildFacade(Draw& d, ScanCategory cat, double w) {
+Facade BuildFacade(Draw& d, ScanCategory cat, double w, bool inside) {
   Facade f;
   f.t = d.Uniform(0.1, 0.5);
-  f.depth = cat == ScanCategory::kFar ? d.Uniform(11.0, 16.0) : d.Uniform(3.0, 8.0);
+  // Rooms 3-8 m deep; 11-16 m where the sensor stands 10-15 m inside.
+  f.depth = cat == ScanCategory::kFar && inside ? d.Uniform(11.0, 16.0) : d.Uniform(3.0, 8.0);
   OpeningState target_state = OpeningState::kOpen;
   if (cat == ScanCategory::kCovered) target_state = OpeningState::kCovered;
   if (cat == ScanCategory::kClosed) target_state = OpeningState::kClosed;
@@ -206,7 +207,7 @@ LabelledScan GenerateLabelledScan(std::uint64_t seed, ScanCategory cat, ScanMode
   out.sunlit = !inside && d.Chance(0.5);
   const double w = d.Uniform(1.0, 2.6);
   out.window_width = w;
-  Facade f = BuildFacade(d, cat, w);
+  Facade f = BuildFacade(d, cat, w, inside);
   const Eigen::Vector2d centre(0.5 * w, 0.0);
   // The sensor: outside in front of the target window, or in the room behind it.
   Eigen::Vector2d p = centre;
@@ -281,6 +282,20 @@ LabelledScan GenerateLabelledScan(std::uint64_t seed, ScanCategory cat, ScanMode
     const double grazing = std::abs(dir.dot(e));  // cos of the angle to the surface = sin(incidence)
     if (grazing > std::sin(80.0 * kPi / 180.0) && d.Chance(0.5)) continue;
     truth[i] = h.distance;
+  }
+  // What each opening shows behind it.
+  for (std::size_t k = 0; k < f.openings.size(); ++k) {
+    const double yface = inside ? f.t : 0.0;
+    const Segment line{world({f.openings[k].x0, yface}), world({f.openings[k].x1, yface}), false, false};
+    int crossing = 0, behind = 0;
+    for (int i = 0; i < kBeams; ++i) {
+      const double a = out.uav.yaw + scan.angle_min + scan.angle_increment * i;
+      const double at = Intersect(pw, {std::cos(a), std::sin(a)}, line);
+      if (!std::isfinite(at)) continue;
+      ++crossing;
+      behind += truth[i] > at + 0.3 ? 1 : 0;
+    }
+    out.openings[k].seen_behind = crossing ? double(behind) / crossing : 0.0;
   }
   for (int i = 0; i < kBeams; ++i) {
     double r = truth[i];

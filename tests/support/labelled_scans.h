@@ -48,6 +48,11 @@ struct TruthOpening {
   OpeningState state = OpeningState::kOpen;
   bool edges_visible = false;  // both jambs seen from the sensor (nothing in between)
   bool target = false;         // the window the category is about
+  // Of the beams crossing the opening (between the jambs, on the face seen), the share
+  // that return from behind it (noise-free, with the mode's blindness): what the scan
+  // shows of the room (or, from inside, of anything out there). A mode blind to black
+  // can tell an open window from a black cover only by these returns.
+  double seen_behind = 0.0;
 };
 
 struct LabelledScan {
