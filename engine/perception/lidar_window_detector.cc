@@ -278,10 +278,24 @@ double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
   const Eigen::Vector2d line = (b.point - a.point).normalized();
   auto sine = [&](const Eigen::Vector2d& wall) { return std::abs(line.x() * wall.y() - line.y() * wall.x()); };
   double misalignment = 0.0;
+  // A jump edge may also end a wall perpendicular to the pair, running from the window
+  // line towards the sensor: from inside, a jamb is the end of its reveal (the inner pier
+  // before it is often a few centimetres, within d_thr_iepf of the reveal's line), and at
+  // a building's corner the end of the side wall. A perpendicular wall behind the line
+  // is no jamb (a pillar's face beside the facade's edge made a "window" across the gap).
+  Eigen::Vector2d normal(-line.y(), line.x());
+  if (normal.dot(a.point) < 0.0) normal = -normal;
+  const double c = normal.dot(a.point);
   for (const EdgeCandidate* e : {&a, &b}) {
     if (e->wall_direction.squaredNorm() == 0.0) continue;
     double m = sine(e->wall_direction);
     if (e->other_wall_direction.squaredNorm() > 0.0) m = std::min(m, sine(e->other_wall_direction));
+    if (e->kind != EdgeKind::kCorner && params_.perpendicular_jambs) {
+      // The wall lies before a start edge (lower bearings) and after an end edge.
+      const double to_wall = e->kind == EdgeKind::kStartEdge ? -1.0 : 1.0;
+      const Eigen::Vector2d middle = e->point + to_wall * 0.5 * e->segment_length * e->wall_direction;
+      if (normal.dot(middle) < c) m = std::min(m, std::abs(line.dot(e->wall_direction)));
+    }
     misalignment = std::max(misalignment, m);
   }
   return misalignment;

@@ -65,6 +65,9 @@ struct LidarDetectorParams {
   // [rad] pairs whose line turns more than this from the wall of either edge are not a
   // window in that wall (e.g. the far edge found at the inner end of a reveal).
   double max_misalignment = DegToRad(30.0);
+  // A jump edge ending a wall at right angles to the pair is aligned too (a reveal's end
+  // seen from inside, a side wall's end at a corner).
+  bool perpendicular_jambs = true;
   // [m] edges whose beams fall further apart than this on their wall (far away or at
   // grazing incidence) are too coarse to place a window: such pairs are not reported.
   double max_edge_spacing = 0.2;

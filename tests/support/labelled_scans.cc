@@ -95,7 +95,10 @@ Facade BuildFacade(Draw& d, ScanCategory cat, double w, bool inside) {
     double edge = left ? 0.0 : w;
     const double dir = left ? -1.0 : 1.0;
     if (cat == ScanCategory::kCorner && left == corner_left) {
-      edge += dir * d.Uniform(0.3, 0.8);
+      // The side wall is as thick as the facade: a pier shorter than that (plus 0.1 m)
+      // would put the side wall's inner face inside the opening, a building that cannot
+      // exist (and whose jamb is nowhere from inside).
+      edge += dir * std::max(d.Uniform(0.3, 0.8), f.t + 0.1);
     } else {
       // Wide piers at grazing incidence, so that a room holds a view that oblique from inside.
       const double pier = cat == ScanCategory::kGrazing ? d.Uniform(3.0, 7.0) : d.Uniform(1.0, 3.0);
