@@ -44,6 +44,16 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                 "Above range noise, below a window reveal's depth of view. See [algorithms](algorithms.md#space_is_empty)."}),
           Real("d_empty", &P::d_empty, "m", Closed(0, 20),
                {"eq. 3.14", "Free space required behind a window seen from inside.", ""}),
+          Real("max_reveal_depth", &P::max_reveal_depth, "m", Closed(0, 10),
+               {"SPACE_IS_EMPTY", "Returns less than this behind the window line, at a jamb (within `reveal_tolerance` plus "
+                                  "the edge's beam spacing along the line), are the jamb's reveal and left out of the "
+                                  "fraction.",
+                "Walls are 0.1–0.5 m thick. Seen obliquely the far reveal fills part of the view through the opening "
+                "(from inside at 60–70°, a third of it). Ours: see [algorithms](algorithms.md#measured-on-labelled-scans)."}),
+          Real("reveal_tolerance", &P::reveal_tolerance, "m", Closed(0, 1),
+               {"SPACE_IS_EMPTY", "How far from a jamb along the window line (plus the edge's beam spacing on its wall), and "
+                                  "in front of the line, a return still counts as the reveal.",
+                "Range noise and the edge's quantisation."}),
           Real("black_range", &P::black_range, "m", OpenClosed(0, 100),
                {"Alg. 4", "From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its "
                           "beams returning, is not reported.",
@@ -81,6 +91,12 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                {"", "Standalone pairs whose line turns more than this from the wall either edge ends are not a window "
                     "in that wall.",
                 "The reveal case above, when the proper pair is not available."}),
+          Boolean("perpendicular_jambs", &P::perpendicular_jambs,
+                  {"", "A jump edge ending a wall at right angles to the pair, the wall in front of the window line, is "
+                       "aligned too.",
+                   "From inside a jamb is the end of its reveal, at a building's corner the end of the side wall: "
+                   "`max_misalignment` refused every such pair. Ours: see "
+                   "[algorithms](algorithms.md#measured-on-labelled-scans)."}),
           Real("max_edge_spacing", &P::max_edge_spacing, "m", OpenClosed(0, 10),
                {"", "Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.",
                 "At 0.54°: 21 m face-on, or 9 m at 60° incidence. The edge is too coarse to place a window, and such "

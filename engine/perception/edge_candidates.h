@@ -73,10 +73,13 @@ struct LeafIndex {
 // d_thr (and drops their corner). The final segments go to `leaves` (cleared first);
 // `stack` and `index` are scratch space (index: built on the leaves when it returns).
 // Beams without return inside a segment are ignored.
+// The threshold is max(d_thr, d_thr_per_m x range) of the point (split) or of the
+// segment's farther end (merge): range noise grows with the range, and a fixed threshold
+// split far walls at noise (d_thr_per_m = 0: the thesis' fixed threshold).
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
                           std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack,
-                          LeafIndex* index = nullptr);
+                          LeafIndex* index = nullptr, double d_thr_per_m = 0.0);
 
 // Sets segment_beams, wall_direction and other_wall_direction of every candidate from
 // the final segments.

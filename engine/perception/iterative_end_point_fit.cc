@@ -56,7 +56,7 @@ void LeafIndex::Build(const std::vector<ScanSegment>& leaves, int n) {
 void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegment>& segments,
                           double d_thr, std::vector<EdgeCandidate>* edges,
                           std::vector<ScanSegment>* leaves, std::vector<ScanSegment>* stack,
-                          LeafIndex* index) {
+                          LeafIndex* index, double d_thr_per_m) {
   leaves->clear();
   const int n = scan.size();
   const std::size_t first_corner = edges->size();
@@ -101,7 +101,7 @@ void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegmen
           k_max = k;
         }
       }
-      if (k_max < 0 || d_max <= d_thr) {
+      if (k_max < 0 || d_max <= std::max(d_thr, d_thr_per_m * scan.ranges[(s.first + std::max(k_max, 0)) % n])) {
         leaves->push_back(s);
         continue;
       }
@@ -133,7 +133,9 @@ void IterativeEndPointFit(const PreparedScan& scan, const std::vector<ScanSegmen
       if (out > root_leaves) {
         ScanSegment& cur = (*leaves)[out - 1];
         const ScanSegment joined{cur.first, cur.count + next.count - 1};
-        if (cur.last(n) == next.first && joined.count <= n && ChordDeviation(scan, joined) <= d_thr) {
+        const double far_end = std::max(scan.ranges[joined.first], scan.ranges[joined.last(n)]);
+        if (cur.last(n) == next.first && joined.count <= n &&
+            ChordDeviation(scan, joined) <= std::max(d_thr, d_thr_per_m * far_end)) {
           cur = joined;
           continue;
         }
@@ -195,9 +197,16 @@ void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegmen
     local.Build(leaves, n);
     index = &local;
   }
+  // The wall's direction: the line fitted to all of its returns, oriented first to last.
+  // The end points alone made a short far wall's direction noise: a mixed pixel at the
+  // jump (10 cm at 9.8 m) turned an 8-beam pier 23 deg off the facade.
   auto direction = [&](const ScanSegment& s) -> Eigen::Vector2d {
     const Eigen::Vector2d d = scan.points[s.last(n)] - scan.points[s.first];
-    return d.allFinite() && d.norm() > 1e-6 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d::Zero();
+    if (!d.allFinite() || d.norm() <= 1e-6) return Eigen::Vector2d::Zero();
+    Eigen::Vector2d p, fitted;
+    if (s.count >= 3 && FitLine(scan, s, -1, &p, &fitted) && fitted.allFinite())
+      return fitted.dot(d) >= 0.0 ? fitted : Eigen::Vector2d(-fitted);
+    return d.normalized();
   };
   for (EdgeCandidate& e : *edges) {
     const bool valid = e.beam >= 0 && e.beam < n;

@@ -33,7 +33,8 @@ bool LidarWindowDetector::ProcessScan(const LaserScan& scan) {
     next_return_[static_cast<std::size_t>(i)] = next;
   }
   SuccessiveEdgeFollowing(scan_, params_.d_thr_sef, params_.sub_beam_edges, &candidates_, &sef_segments_);
-  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_, &leaf_index_);
+  IterativeEndPointFit(scan_, sef_segments_, params_.d_thr_iepf, &candidates_, &leaves_, &stack_, &leaf_index_,
+                       params_.d_thr_iepf_per_m);
   AssignSegmentLengths(scan_, leaves_, &candidates_, &leaf_index_);
   RefineCorners(scan_, leaves_, &candidates_, &leaf_index_);
   return true;

@@ -28,6 +28,10 @@ struct LidarDetectorParams {
   bool sub_beam_edges = true;
   // Alg. 2: distance from the chord that splits a segment / makes a corner [m] (thesis: 0.1).
   double d_thr_iepf = 0.1;
+  // [m/m] ... or this times the range if more: range noise grows with the range (5 mm +
+  // 0.3 % in our labelled scans: 3 sigma is 0.1 m at 10 m), and at 10-15 m a fixed 0.1 m
+  // split walls at noise into short segments whose direction is noise.
+  double d_thr_iepf_per_m = 0.01;
   // eq. 3.5 / 3.12: altitude tolerance for a window to be in the scan plane [m]; covers
   // altitude error and the scan plane's tilt over the detection distance.
   double h_tol = 0.5;
