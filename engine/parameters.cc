@@ -92,8 +92,8 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                     "in that wall.",
                 "The reveal case above, when the proper pair is not available."}),
           Boolean("perpendicular_jambs", &P::perpendicular_jambs,
-                  {"", "A jump edge ending a wall at right angles to the pair, the wall in front of the window line, is "
-                       "aligned too.",
+                  {"", "From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window "
+                       "line, is aligned too.",
                    "From inside a jamb is the end of its reveal, at a building's corner the end of the side wall: "
                    "`max_misalignment` refused every such pair. Ours: see "
                    "[algorithms](algorithms.md#measured-on-labelled-scans)."}),

@@ -268,8 +268,8 @@ bool LidarWindowDetector::MaybeBeyondBlackRange(const EdgeCandidate& a, const Ed
          double(gap.beams_finite) / gap.beams < params_.f_min_finite;
 }
 
-double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
-                                             const EdgeCandidate& b) const {
+double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b,
+                                             bool inside) const {
   // A window lies in its wall: of the pairs describing one window, prefer the one whose
   // line runs along the walls its edges end. Seen obliquely through a thick wall, the far
   // edge may also be found at the inner end of the reveal; that pair can match the width
@@ -279,11 +279,13 @@ double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
   const Eigen::Vector2d line = (b.point - a.point).normalized();
   auto sine = [&](const Eigen::Vector2d& wall) { return std::abs(line.x() * wall.y() - line.y() * wall.x()); };
   double misalignment = 0.0;
-  // A jump edge may also end a wall perpendicular to the pair, running from the window
-  // line towards the sensor: from inside, a jamb is the end of its reveal (the inner pier
-  // before it is often a few centimetres, within d_thr_iepf of the reveal's line), and at
-  // a building's corner the end of the side wall. A perpendicular wall behind the line
-  // is no jamb (a pillar's face beside the facade's edge made a "window" across the gap).
+  // From inside, a jump edge may also end a wall perpendicular to the pair, running from
+  // the window line towards the sensor: the jamb is then the end of its reveal (the inner
+  // pier before it is often a few centimetres, within d_thr_iepf of the reveal's line),
+  // or at a building's corner the end of the side wall. From outside the near reveal is
+  // hidden and the far one ends at a corner with the facade: a jump edge ending a
+  // perpendicular wall there is the far reveal's inner end (a pair cutting across the
+  // wall: the MBZIRC facade's estimate turned 4.6 deg) or a pillar's face.
   Eigen::Vector2d normal(-line.y(), line.x());
   if (normal.dot(a.point) < 0.0) normal = -normal;
   const double c = normal.dot(a.point);
@@ -291,7 +293,7 @@ double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a,
     if (e->wall_direction.squaredNorm() == 0.0) continue;
     double m = sine(e->wall_direction);
     if (e->other_wall_direction.squaredNorm() > 0.0) m = std::min(m, sine(e->other_wall_direction));
-    if (e->kind != EdgeKind::kCorner && params_.perpendicular_jambs) {
+    if (inside && e->kind != EdgeKind::kCorner && params_.perpendicular_jambs) {
       // The wall lies before a start edge (lower bearings) and after an end edge.
       const double to_wall = e->kind == EdgeKind::kStartEdge ? -1.0 : 1.0;
       const Eigen::Vector2d middle = e->point + to_wall * 0.5 * e->segment_length * e->wall_direction;
@@ -377,7 +379,7 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       det.apriori_index = match;
       det.z = apriori[match].altitude;
       det.altitude_ambiguous = ambiguous;
-      const double misalignment = WallMisalignment(a, b);
+      const double misalignment = WallMisalignment(a, b, ctx.inside);
       if (misalignment > std::sin(params_.max_misalignment)) continue;
       if (dark && !VerifiedOpen(det, ctx)) {
         dark_gaps_.push_back(det);

@@ -69,8 +69,8 @@ struct LidarDetectorParams {
   // [rad] pairs whose line turns more than this from the wall of either edge are not a
   // window in that wall (e.g. the far edge found at the inner end of a reveal).
   double max_misalignment = DegToRad(30.0);
-  // A jump edge ending a wall at right angles to the pair is aligned too (a reveal's end
-  // seen from inside, a side wall's end at a corner).
+  // From inside, a jump edge ending a wall at right angles to the pair is aligned too (a
+  // reveal's end, a side wall's end at a corner).
   bool perpendicular_jambs = true;
   // [m] edges whose beams fall further apart than this on their wall (far away or at
   // grazing incidence) are too coarse to place a window: such pairs are not reported.
@@ -175,7 +175,7 @@ class LidarWindowDetector {
   bool MaybeBeyondBlackRange(const EdgeCandidate& a, const EdgeCandidate& b, const Gap& gap,
                              const LidarScanContext& ctx) const;
   // sin of the largest angle between the pair's line and the walls its edges end.
-  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b) const;
+  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b, bool inside) const;
   // A dark gap at a centre a scan seeing black found open (ctx.verified_open).
   bool VerifiedOpen(const LidarWindowDetection& det, const LidarScanContext& ctx) const;
   // Appends the best-scored pair of each window to `out`, dropping the pairs near it.
