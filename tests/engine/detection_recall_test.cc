@@ -76,8 +76,11 @@ std::map<std::string, Cell> Measure(Cell* all) {
           const bool can_see = !(mode == ScanMode::kSensitivity && ls.sunlit) &&
                                !(inside && mode == ScanMode::kStability) &&
                                !(inside && ls.range > det.params().black_range);
+          // Each window is counted within the envelope only (incidence up to 70 deg,
+          // range up to 15 m): a neighbour of a target seen at 65 deg is often at 75-80.
           auto seen = [&](const testing::TruthOpening& o) {
-            return can_see && o.edges_visible && (!ctx.black_invisible || o.seen_behind >= 0.5);
+            return can_see && o.edges_visible && (!ctx.black_invisible || o.seen_behind >= 0.5) &&
+                   o.incidence <= DegToRad(70.0) + 1e-9 && o.range <= 15.0 + 1e-9;
           };
           for (const auto& o : ls.openings) {
             if (o.state != OpeningState::kOpen || !seen(o)) continue;

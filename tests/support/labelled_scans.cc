@@ -255,6 +255,9 @@ LabelledScan GenerateLabelledScan(std::uint64_t seed, ScanCategory cat, ScanMode
     t.state = o.state;
     t.target = o.target;
     const double yface = inside ? f.t : 0.0;
+    const Eigen::Vector2d to_centre = Eigen::Vector2d(0.5 * (o.x0 + o.x1), yface) - p;
+    t.range = to_centre.norm();
+    t.incidence = std::acos(std::min(1.0, std::abs(to_centre.y()) / std::max(t.range, 1e-9)));
     t.edges_visible = true;
     for (double x : {o.x0, o.x1}) {
       const Eigen::Vector2d jamb = world({x, yface});

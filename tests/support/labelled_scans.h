@@ -53,6 +53,8 @@ struct TruthOpening {
   // shows of the room (or, from inside, of anything out there). A mode blind to black
   // can tell an open window from a black cover only by these returns.
   double seen_behind = 0.0;
+  double range = 0.0;      // [m] sensor to the opening's centre on the face seen
+  double incidence = 0.0;  // [rad] between that line and the facade's normal
 };
 
 struct LabelledScan {
