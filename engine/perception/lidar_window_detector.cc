@@ -263,8 +263,10 @@ bool LidarWindowDetector::MaybeBeyondBlackRange(const EdgeCandidate& a, const Ed
                                                 const LidarScanContext& ctx) const {
   // Inside, the indoor mode sees black only to black_range: a gap reaching beyond it with
   // (almost) no return between its edges may be a black cover as well as an open window.
+  // The cover lies behind the edges, as deep as the wall (max_reveal_depth): a cover
+  // 10.1 m away between jambs at 9.8-9.9 m returned nothing and was a window.
   return ctx.inside && !ctx.black_invisible &&
-         std::max(a.range, b.range) > params_.black_range &&
+         std::max(a.range, b.range) + params_.max_reveal_depth > params_.black_range &&
          double(gap.beams_finite) / gap.beams < params_.f_min_finite;
 }
 

@@ -80,8 +80,17 @@ void SuccessiveEdgeFollowing(const PreparedScan& scan, double d_thr, bool sub_be
     }
   };
 
+  // One beam without a return between two returns on one surface (within d_thr) is a
+  // dropout, not a gap: the neighbour beyond it stands in. A single dropped beam on a
+  // pier cut it into two short walls whose directions were noise; no window is one beam
+  // wide (a 1 m window at 15 m spans 11 beams of 0.3375 deg).
+  auto beyond_dropout = [&](int i, int nb, int step) {
+    if (nb < 0 || scan.HasReturn(nb) || !scan.HasReturn(i)) return nb;
+    const int far = step > 0 ? scan.Next(nb) : scan.Prev(nb);
+    return far >= 0 && far != i && scan.HasReturn(far) && std::abs(d[far] - d[i]) < d_thr ? far : nb;
+  };
   for (int i = 0; i < n; ++i) {
-    const int prev = scan.Prev(i), next = scan.Next(i);
+    const int prev = beyond_dropout(i, scan.Prev(i), -1), next = beyond_dropout(i, scan.Next(i), 1);
     if (prev < 0 || next < 0) continue;  // the ends of an open scan have one neighbour only
     const double di = d[i], dp = d[prev], dn = d[next];
     // With di = +inf both tests are false (inf - inf is NaN), so beams without return
