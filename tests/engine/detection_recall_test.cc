@@ -3,9 +3,9 @@
 // open windows with both jambs visible, by category, mode and viewpoint; precision; and
 // detections on covered or closed windows. Prints the table docs/algorithms.md quotes.
 //
-// The floors asserted here are today's figures less a margin, so a change that makes
-// detection worse fails; the targets (98 % clean, 80 % in each hard category,
-// 99 % precision) are printed beside them, not yet all met (see docs/algorithms.md).
+// Asserted: the targets (98 % clean, 80 % in each hard category, 99 % precision,
+// no detection on a covered or closed window), met since 2026-12-25, with today's
+// figures less a margin where they are higher (see docs/algorithms.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -133,19 +133,30 @@ TEST(DetectionRecall, ByCategoryModeAndViewpoint) {
               "%d on covered/closed (targets: clean 98 %%, hard categories 80 %%, precision 99 %%, 0)\n",
               all.scans, all.windows, 100.0 * all.Recall(), all.detections, 100.0 * precision, all.on_closed);
   EXPECT_GE(all.scans, 2000);
-  // Floors: today's figures less a margin (see the header).
-  auto recall = [&](const char* cat, const char* mode, const char* view) {
-    return cells.at(std::string(cat) + " | " + mode + " | " + view).Recall();
-  };
-  EXPECT_GE(recall("clean", "stability", "outside"), 0.89);
-  EXPECT_GE(recall("clean", "sensitivity", "outside"), 0.88);
-  EXPECT_GE(recall("clean", "sensitivity", "inside"), 0.75);
-  EXPECT_GE(recall("corner", "stability", "outside"), 0.83);
-  EXPECT_GE(recall("beside wall/pillar", "stability", "outside"), 0.87);
-  EXPECT_GE(recall("incidence 60-70 deg", "stability", "outside"), 0.74);
-  EXPECT_GE(recall("range 10-15 m", "stability", "outside"), 0.44);
-  EXPECT_GE(precision, 0.94);
-  EXPECT_LE(all.on_closed, 50);
+  // The targets, met since 2026-12-25 (docs/algorithms.md), and today's figures
+  // less a margin: clean >= 98 % over its rows and >= 96 % in each; every hard category
+  // >= 85 % (target 80 %) in each row where the mode can tell (>= 20 windows); precision
+  // >= 99 %; no detection on a covered or closed window.
+  Cell clean;
+  for (const auto& [key, c] : cells) {
+    const bool is_clean = key.rfind("clean |", 0) == 0;
+    const bool hard = key.rfind("corner |", 0) == 0 || key.rfind("beside wall/pillar |", 0) == 0 ||
+                      key.rfind("incidence 60-70 deg |", 0) == 0 || key.rfind("range 10-15 m |", 0) == 0;
+    if (is_clean) {
+      clean.windows += c.windows;
+      clean.found += c.found;
+      if (c.windows >= 20) {
+        EXPECT_GE(c.Recall(), 0.96) << key;
+      }
+    }
+    if (hard && c.windows >= 20) {
+      EXPECT_GE(c.Recall(), 0.85) << key;
+    }
+  }
+  EXPECT_GE(clean.Recall(), 0.98);
+  EXPECT_GE(precision, 0.99);
+  EXPECT_EQ(all.on_closed, 0);
+  EXPECT_GE(all.Recall(), 0.95);
 }
 
 // The generator itself: deterministic, labelled as it says.
