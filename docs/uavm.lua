@@ -422,6 +422,8 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field f_max? number [0, 1], default 0.2. Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
 ---@field d_beyond_outside? number [m] [0, 10], default 0.2. A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
 ---@field d_empty? number [m] [0, 20], default 1. Free space required behind a window seen from inside. (eq. 3.14)
+---@field max_reveal_depth? number [m] [0, 10], default 0.6. Returns less than this behind the window line, at a jamb (within `reveal_tolerance` plus the edge's beam spacing along the line), are the jamb's reveal and left out of the fraction. (SPACE_IS_EMPTY)
+---@field reveal_tolerance? number [m] [0, 1], default 0.05. How far from a jamb along the window line (plus the edge's beam spacing on its wall), and in front of the line, a return still counts as the reveal. (SPACE_IS_EMPTY)
 ---@field black_range? number [m] (0, 100], default 10. From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
 ---@field l_min? integer [beams] [1, 1000], default 8. One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
 ---@field l_min_length? number [m] [0, 100], default 0.25. ... or a wall segment at least this long in metres (and of at least 3 beams). (Alg. 4 line 5)
@@ -431,6 +433,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_duplicate? number [m] [0, 10], default 0.3. Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
 ---@field alignment_weight? number [m] [0, 100], default 0.5. Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
 ---@field max_misalignment? number [rad] [0, π/2], default 0.5235987755982988. Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+---@field perpendicular_jambs? boolean default true. From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
 ---@field max_edge_spacing? number [m] (0, 10], default 0.2. Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
 ---@field d_verified? number [m] [0, 10], default 0.5. A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
 ---@field max_beams? integer [beams] [16, 1048576], default 16384. A scan with more beams is a corrupt message and is refused.

@@ -20,6 +20,8 @@ return {
       f_max = 0.2,  -- [0, 1] Largest fraction of beams between the edges that do not go beyond the window. (eq. 3.11)
       d_beyond_outside = 0.2,  -- [m] [0, 10] A beam counts as through the window when it reaches this far behind the window line. (SPACE_IS_EMPTY)
       d_empty = 1,  -- [m] [0, 20] Free space required behind a window seen from inside. (eq. 3.14)
+      max_reveal_depth = 0.6,  -- [m] [0, 10] Returns less than this behind the window line, at a jamb (within `reveal_tolerance` plus the edge's beam spacing along the line), are the jamb's reveal and left out of the fraction. (SPACE_IS_EMPTY)
+      reveal_tolerance = 0.05,  -- [m] [0, 1] How far from a jamb along the window line (plus the edge's beam spacing on its wall), and in front of the line, a return still counts as the reveal. (SPACE_IS_EMPTY)
       black_range = 10,  -- [m] (0, 100] From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its beams returning, is not reported. (Alg. 4)
       l_min = 8,  -- [beams] [1, 1000] One edge must end a wall segment at least this long (in measurements, as in the thesis). (Alg. 4 line 5)
       l_min_length = 0.25,  -- [m] [0, 100] ... or a wall segment at least this long in metres (and of at least 3 beams). (Alg. 4 line 5)
@@ -29,6 +31,7 @@ return {
       d_duplicate = 0.3,  -- [m] [0, 10] Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
       alignment_weight = 0.5,  -- [m] [0, 100] Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
       max_misalignment = 0.5235987755982988,  -- [rad] = 30° [0, π/2] Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+      perpendicular_jambs = true,  -- From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
       max_edge_spacing = 0.2,  -- [m] (0, 10] Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
       d_verified = 0.5,  -- [m] [0, 10] A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
       max_beams = 16384,  -- [beams] [16, 1048576] A scan with more beams is a corrupt message and is refused.
