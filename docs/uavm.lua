@@ -414,6 +414,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_thr_sef? number [m] (0, 5], default 0.3. Range jump between neighbouring beams that separates segments. (Alg. 1, eq. 3.3–3.4)
 ---@field sub_beam_edges? boolean default true. Move a jump edge along its wall half a beam towards the gap, the expected position of the true edge.
 ---@field d_thr_iepf? number [m] (0, 2], default 0.1. Distance from the chord that splits a segment and makes a corner. (Alg. 2)
+---@field d_thr_iepf_per_m? number [m/m] [0, 1], default 0.01. The split threshold is max(`d_thr_iepf`, this × the range). (Alg. 2)
 ---@field h_tol? number [m] (0, 10], default 0.5. Altitude tolerance for a window to be in the scan plane. (eq. 3.5, 3.12)
 ---@field alpha? number [0, 10], default 0.5. Weight of the distance-to-centre term against the distance-to-corner term. (eq. 3.6)
 ---@field d_cor_max? number [m] (0, 10], default 0.6. Largest distance between an estimate's corner and the edge linked to it. (eq. 3.7)

@@ -25,6 +25,11 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                    "Halves the quantisation error (3 cm → 1.5 cm at 5 m, 0.3375°). Not in the thesis."}),
           Real("d_thr_iepf", &P::d_thr_iepf, "m", OpenClosed(0, 2),
                {"Alg. 2", "Distance from the chord that splits a segment and makes a corner.", ""}),
+          Real("d_thr_iepf_per_m", &P::d_thr_iepf_per_m, "m/m", Closed(0, 1),
+               {"Alg. 2", "The split threshold is max(`d_thr_iepf`, this × the range).",
+                "Range noise grows with the range (5 mm + 0.3 % in our labelled scans: 3 σ is 0.1 m at 10 m); at "
+                "10–15 m a fixed 0.1 m split walls at noise into short segments whose direction was noise. Below "
+                "10 m the thesis' threshold. Ours: see [algorithms](algorithms.md#measured-on-labelled-scans)."}),
           Real("h_tol", &P::h_tol, "m", OpenClosed(0, 10),
                {"eq. 3.5, 3.12", "Altitude tolerance for a window to be in the scan plane.",
                 "Altitude error plus the scan plane's rise at 10 m for a 2° tilt (0.35 m)."}),

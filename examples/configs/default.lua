@@ -12,6 +12,7 @@ return {
       d_thr_sef = 0.3,  -- [m] (0, 5] Range jump between neighbouring beams that separates segments. (Alg. 1, eq. 3.3–3.4)
       sub_beam_edges = true,  -- Move a jump edge along its wall half a beam towards the gap, the expected position of the true edge.
       d_thr_iepf = 0.1,  -- [m] (0, 2] Distance from the chord that splits a segment and makes a corner. (Alg. 2)
+      d_thr_iepf_per_m = 0.01,  -- [m/m] [0, 1] The split threshold is max(`d_thr_iepf`, this × the range). (Alg. 2)
       h_tol = 0.5,  -- [m] (0, 10] Altitude tolerance for a window to be in the scan plane. (eq. 3.5, 3.12)
       alpha = 0.5,  -- [0, 10] Weight of the distance-to-centre term against the distance-to-corner term. (eq. 3.6)
       d_cor_max = 0.6,  -- [m] (0, 10] Largest distance between an estimate's corner and the edge linked to it. (eq. 3.7)
