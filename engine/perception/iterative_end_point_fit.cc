@@ -199,12 +199,15 @@ void AssignSegmentLengths(const PreparedScan& scan, const std::vector<ScanSegmen
   }
   // The wall's direction: the line fitted to all of its returns, oriented first to last.
   // The end points alone made a short far wall's direction noise: a mixed pixel at the
-  // jump (10 cm at 9.8 m) turned an 8-beam pier 23 deg off the facade.
+  // jump (10 cm at 9.8 m) turned an 8-beam pier 23 deg off the facade. A long wall's end
+  // points are far enough apart (the fit over hundreds of beams per candidate doubled the
+  // detector's time on a 1067-beam scan).
+  constexpr int kFitBeams = 40;
   auto direction = [&](const ScanSegment& s) -> Eigen::Vector2d {
     const Eigen::Vector2d d = scan.points[s.last(n)] - scan.points[s.first];
     if (!d.allFinite() || d.norm() <= 1e-6) return Eigen::Vector2d::Zero();
     Eigen::Vector2d p, fitted;
-    if (s.count >= 3 && FitLine(scan, s, -1, &p, &fitted) && fitted.allFinite())
+    if (s.count >= 3 && s.count <= kFitBeams && FitLine(scan, s, -1, &p, &fitted) && fitted.allFinite())
       return fitted.dot(d) >= 0.0 ? fitted : Eigen::Vector2d(-fitted);
     return d.normalized();
   };

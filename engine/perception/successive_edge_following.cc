@@ -85,13 +85,16 @@ void SuccessiveEdgeFollowing(const PreparedScan& scan, double d_thr, bool sub_be
   // pier cut it into two short walls whose directions were noise; no window is one beam
   // wide (a 1 m window at 15 m spans 11 beams of 0.3375 deg).
   auto beyond_dropout = [&](int i, int nb, int step) {
-    if (nb < 0 || scan.HasReturn(nb) || !scan.HasReturn(i)) return nb;
     const int far = step > 0 ? scan.Next(nb) : scan.Prev(nb);
     return far >= 0 && far != i && scan.HasReturn(far) && std::abs(d[far] - d[i]) < d_thr ? far : nb;
   };
   for (int i = 0; i < n; ++i) {
-    const int prev = beyond_dropout(i, scan.Prev(i), -1), next = beyond_dropout(i, scan.Next(i), 1);
+    // Beams without return are never edges (below, inf - inf is NaN and both tests fail).
+    if (!scan.HasReturn(i)) continue;
+    int prev = scan.Prev(i), next = scan.Next(i);
     if (prev < 0 || next < 0) continue;  // the ends of an open scan have one neighbour only
+    if (!scan.HasReturn(prev)) prev = beyond_dropout(i, prev, -1);
+    if (!scan.HasReturn(next)) next = beyond_dropout(i, next, 1);
     const double di = d[i], dp = d[prev], dn = d[next];
     // With di = +inf both tests are false (inf - inf is NaN), so beams without return
     // are never edges; a return next to "no return" is an edge.
