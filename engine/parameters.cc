@@ -25,6 +25,11 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                    "Halves the quantisation error (3 cm → 1.5 cm at 5 m, 0.3375°). Not in the thesis."}),
           Real("d_thr_iepf", &P::d_thr_iepf, "m", OpenClosed(0, 2),
                {"Alg. 2", "Distance from the chord that splits a segment and makes a corner.", ""}),
+          Real("d_thr_iepf_per_m", &P::d_thr_iepf_per_m, "m/m", Closed(0, 1),
+               {"Alg. 2", "The split threshold is max(`d_thr_iepf`, this × the range).",
+                "Range noise grows with the range (5 mm + 0.3 % in our labelled scans: 3 σ is 0.1 m at 10 m); at "
+                "10–15 m a fixed 0.1 m split walls at noise into short segments whose direction was noise. Below "
+                "10 m the thesis' threshold. Ours: see [algorithms](algorithms.md#measured-on-labelled-scans)."}),
           Real("h_tol", &P::h_tol, "m", OpenClosed(0, 10),
                {"eq. 3.5, 3.12", "Altitude tolerance for a window to be in the scan plane.",
                 "Altitude error plus the scan plane's rise at 10 m for a 2° tilt (0.35 m)."}),
@@ -44,6 +49,16 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                 "Above range noise, below a window reveal's depth of view. See [algorithms](algorithms.md#space_is_empty)."}),
           Real("d_empty", &P::d_empty, "m", Closed(0, 20),
                {"eq. 3.14", "Free space required behind a window seen from inside.", ""}),
+          Real("max_reveal_depth", &P::max_reveal_depth, "m", Closed(0, 10),
+               {"SPACE_IS_EMPTY", "Returns less than this behind the window line, at a jamb (within `reveal_tolerance` plus "
+                                  "the edge's beam spacing along the line), are the jamb's reveal and left out of the "
+                                  "fraction.",
+                "Walls are 0.1–0.5 m thick. Seen obliquely the far reveal fills part of the view through the opening "
+                "(from inside at 60–70°, a third of it). Ours: see [algorithms](algorithms.md#measured-on-labelled-scans)."}),
+          Real("reveal_tolerance", &P::reveal_tolerance, "m", Closed(0, 1),
+               {"SPACE_IS_EMPTY", "How far from a jamb along the window line (plus the edge's beam spacing on its wall), and "
+                                  "in front of the line, a return still counts as the reveal.",
+                "Range noise and the edge's quantisation."}),
           Real("black_range", &P::black_range, "m", OpenClosed(0, 100),
                {"Alg. 4", "From inside, a pair whose far edge is farther than this, with fewer than `f_min_finite` of its "
                           "beams returning, is not reported.",
@@ -81,6 +96,12 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                {"", "Standalone pairs whose line turns more than this from the wall either edge ends are not a window "
                     "in that wall.",
                 "The reveal case above, when the proper pair is not available."}),
+          Boolean("perpendicular_jambs", &P::perpendicular_jambs,
+                  {"", "From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window "
+                       "line, is aligned too.",
+                   "From inside a jamb is the end of its reveal, at a building's corner the end of the side wall: "
+                   "`max_misalignment` refused every such pair. Ours: see "
+                   "[algorithms](algorithms.md#measured-on-labelled-scans)."}),
           Real("max_edge_spacing", &P::max_edge_spacing, "m", OpenClosed(0, 10),
                {"", "Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.",
                 "At 0.54°: 21 m face-on, or 9 m at 60° incidence. The edge is too coarse to place a window, and such "

@@ -28,6 +28,10 @@ struct LidarDetectorParams {
   bool sub_beam_edges = true;
   // Alg. 2: distance from the chord that splits a segment / makes a corner [m] (thesis: 0.1).
   double d_thr_iepf = 0.1;
+  // [m/m] ... or this times the range if more: range noise grows with the range (5 mm +
+  // 0.3 % in our labelled scans: 3 sigma is 0.1 m at 10 m), and at 10-15 m a fixed 0.1 m
+  // split walls at noise into short segments whose direction is noise.
+  double d_thr_iepf_per_m = 0.01;
   // eq. 3.5 / 3.12: altitude tolerance for a window to be in the scan plane [m]; covers
   // altitude error and the scan plane's tilt over the detection distance.
   double h_tol = 0.5;
@@ -42,6 +46,12 @@ struct LidarDetectorParams {
   double f_max = 0.2;             // max fraction of beams between the edges not beyond the window
   double d_beyond_outside = 0.2;  // [m] a beam counts as through the window when it goes this far behind it
   double d_empty = 1.0;           // [m] eq. 3.14: free space required behind a window seen from inside
+  // [m] returns less than this behind the window line and within reveal_tolerance of a
+  // jamb (along the line) are the jamb's reveal: left out of SPACE_IS_EMPTY. Walls are
+  // 0.1-0.5 m thick.
+  double max_reveal_depth = 0.6;
+  // [m] of the jamb along the line (plus its beams' spacing on the wall), and in front of it
+  double reveal_tolerance = 0.05;
   // [m] the indoor (sensitivity) mode's range on dark and black surfaces: from inside,
   // farther gaps without a single return are not reported (a cover may be beyond reach).
   double black_range = 10.0;
@@ -59,6 +69,9 @@ struct LidarDetectorParams {
   // [rad] pairs whose line turns more than this from the wall of either edge are not a
   // window in that wall (e.g. the far edge found at the inner end of a reveal).
   double max_misalignment = DegToRad(30.0);
+  // From inside, a jump edge ending a wall at right angles to the pair is aligned too (a
+  // reveal's end, a side wall's end at a corner).
+  bool perpendicular_jambs = true;
   // [m] edges whose beams fall further apart than this on their wall (far away or at
   // grazing incidence) are too coarse to place a window: such pairs are not reported.
   double max_edge_spacing = 0.2;
@@ -140,6 +153,8 @@ class LidarWindowDetector {
   // every gap to its end made one scan take a quarter of a second).
   Gap MeasureGap(const EdgeCandidate& a, const EdgeCandidate& b, double margin) const;
   bool SpaceIsEmpty(const Gap& gap) const;
+  // [m] the spacing of the edge's beams on its wall: how well the edge is placed.
+  double EdgeSpacing(const EdgeCandidate& e) const;
   LidarWindowDetection MakeDetection(const EdgeCandidate& a, const EdgeCandidate& b,
                                      const LidarScanContext& ctx) const;
 
@@ -160,7 +175,7 @@ class LidarWindowDetector {
   bool MaybeBeyondBlackRange(const EdgeCandidate& a, const EdgeCandidate& b, const Gap& gap,
                              const LidarScanContext& ctx) const;
   // sin of the largest angle between the pair's line and the walls its edges end.
-  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b) const;
+  double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b, bool inside) const;
   // A dark gap at a centre a scan seeing black found open (ctx.verified_open).
   bool VerifiedOpen(const LidarWindowDetection& det, const LidarScanContext& ctx) const;
   // Appends the best-scored pair of each window to `out`, dropping the pairs near it.

@@ -3,9 +3,9 @@
 // open windows with both jambs visible, by category, mode and viewpoint; precision; and
 // detections on covered or closed windows. Prints the table docs/algorithms.md quotes.
 //
-// The floors asserted here are today's figures less a margin, so a change that makes
-// detection worse fails; the targets (98 % clean, 80 % in each hard category,
-// 99 % precision) are printed beside them, not yet all met (see docs/algorithms.md).
+// Asserted: the targets (98 % clean, 80 % in each hard category, 99 % precision,
+// no detection on a covered or closed window), met since 2026-12-25, with today's
+// figures less a margin where they are higher (see docs/algorithms.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "engine/engine_pipeline.h"
 #include "engine/perception/lidar_window_detector.h"
 #include "tests/support/labelled_scans.h"
 
@@ -56,10 +57,11 @@ std::map<std::string, Cell> Measure(Cell* all) {
           if (!ls.valid) continue;
           ++cell.scans;
           if (!det.ProcessScan(ls.scan)) continue;
-          LidarScanContext ctx;
-          ctx.uav = ls.uav;
-          ctx.inside = inside;
-          ctx.black_invisible = mode == ScanMode::kStability;
+          // The context the engine gives the detector in flight (EnginePipeline::OnScan):
+          // outside, even the sensitivity mode's "no return" is no look at empty space
+          // (sunlit surfaces blind it, black is seen only to black_range).
+          const LidarScanContext ctx =
+              FlightScanContext(ls.uav, inside, std::nullopt, mode == ScanMode::kSensitivity, nullptr);
           out.clear();
           det.DetectStandalone({{ls.window_width, 1.4, 1.5}}, ctx, &out);
           // Where the mode cannot tell an open window from a black cover or see the facade
@@ -67,11 +69,21 @@ std::map<std::string, Cell> Measure(Cell* all) {
           // the sun the sensitivity mode sees no facade; inside, looking out into open air,
           // the stability mode gets no return from an opening or a cover alike, and the
           // sensitivity mode beyond black_range neither.
+          // And where "no return" is no look at empty space (ctx.black_invisible: the
+          // stability mode, or any mode outside), only the returns from behind an opening
+          // tell it from a black cover: a window onto a room beyond the sensor's reach is
+          // a dark gap to any algorithm (a majority of its beams must show the room).
           const bool can_see = !(mode == ScanMode::kSensitivity && ls.sunlit) &&
                                !(inside && mode == ScanMode::kStability) &&
                                !(inside && ls.range > det.params().black_range);
+          // Each window is counted within the envelope only (incidence up to 70 deg,
+          // range up to 15 m): a neighbour of a target seen at 65 deg is often at 75-80.
+          auto seen = [&](const testing::TruthOpening& o) {
+            return can_see && o.edges_visible && (!ctx.black_invisible || o.seen_behind >= 0.5) &&
+                   o.incidence <= DegToRad(70.0) + 1e-9 && o.range <= 15.0 + 1e-9;
+          };
           for (const auto& o : ls.openings) {
-            if (o.state != OpeningState::kOpen || !o.edges_visible || !can_see) continue;
+            if (o.state != OpeningState::kOpen || !seen(o)) continue;
             ++cell.windows;
             bool found = false;
             for (const auto& d : out) found = found || Describes(d, o, 0.5);
@@ -89,6 +101,9 @@ std::map<std::string, Cell> Measure(Cell* all) {
             }
             cell.correct += open ? 1 : 0;
             cell.on_closed += (closed && !open) ? 1 : 0;
+            if (!open && std::getenv("UAVM_DETECTION_MISSES"))
+              std::printf("false: %s seed %d w %.2f range %.2f inc %.1f%s\n", key.c_str(), s, ls.window_width,
+                          ls.range, ls.incidence * 57.2958, closed ? " (on a covered/closed window)" : "");
           }
         }
         all->scans += cell.scans;
@@ -118,19 +133,30 @@ TEST(DetectionRecall, ByCategoryModeAndViewpoint) {
               "%d on covered/closed (targets: clean 98 %%, hard categories 80 %%, precision 99 %%, 0)\n",
               all.scans, all.windows, 100.0 * all.Recall(), all.detections, 100.0 * precision, all.on_closed);
   EXPECT_GE(all.scans, 2000);
-  // Floors: today's figures less a margin (see the header).
-  auto recall = [&](const char* cat, const char* mode, const char* view) {
-    return cells.at(std::string(cat) + " | " + mode + " | " + view).Recall();
-  };
-  EXPECT_GE(recall("clean", "stability", "outside"), 0.89);
-  EXPECT_GE(recall("clean", "sensitivity", "outside"), 0.88);
-  EXPECT_GE(recall("clean", "sensitivity", "inside"), 0.75);
-  EXPECT_GE(recall("corner", "stability", "outside"), 0.83);
-  EXPECT_GE(recall("beside wall/pillar", "stability", "outside"), 0.87);
-  EXPECT_GE(recall("incidence 60-70 deg", "stability", "outside"), 0.74);
-  EXPECT_GE(recall("range 10-15 m", "stability", "outside"), 0.44);
-  EXPECT_GE(precision, 0.94);
-  EXPECT_LE(all.on_closed, 50);
+  // The targets, met since 2026-12-25 (docs/algorithms.md), and today's figures
+  // less a margin: clean >= 98 % over its rows and >= 96 % in each; every hard category
+  // >= 85 % (target 80 %) in each row where the mode can tell (>= 20 windows); precision
+  // >= 99 %; no detection on a covered or closed window.
+  Cell clean;
+  for (const auto& [key, c] : cells) {
+    const bool is_clean = key.rfind("clean |", 0) == 0;
+    const bool hard = key.rfind("corner |", 0) == 0 || key.rfind("beside wall/pillar |", 0) == 0 ||
+                      key.rfind("incidence 60-70 deg |", 0) == 0 || key.rfind("range 10-15 m |", 0) == 0;
+    if (is_clean) {
+      clean.windows += c.windows;
+      clean.found += c.found;
+      if (c.windows >= 20) {
+        EXPECT_GE(c.Recall(), 0.96) << key;
+      }
+    }
+    if (hard && c.windows >= 20) {
+      EXPECT_GE(c.Recall(), 0.85) << key;
+    }
+  }
+  EXPECT_GE(clean.Recall(), 0.98);
+  EXPECT_GE(precision, 0.99);
+  EXPECT_EQ(all.on_closed, 0);
+  EXPECT_GE(all.Recall(), 0.95);
 }
 
 // The generator itself: deterministic, labelled as it says.
