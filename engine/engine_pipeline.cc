@@ -119,11 +119,14 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
       FlightScanContext(pose, inside, building_direction, sees_black, &dark_gaps_.verified_open());
   linkable_.clear();
   for (const WindowEstimate& e : estimator_.estimates()) linkable_.push_back({e.id, e.Geometry()});
+  // A scan that sees black tells a cover across an estimate from an opening (the
+  // command check refuses lines through what it found closed): in every mode, in and out.
+  if (sees_black) dark_gaps_.LookAtEstimates(lidar_.scan(), pose, lidar_.params().black_range, linkable_);
   if (UsesApriori(estimator_.mode())) {
     if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
     FilterDetections(pose, inside, sees_black, true);
-    dark_gaps_.AddCandidates(gaps_);
+    dark_gaps_.AddCandidates(gaps_, &estimator_.apriori());
   } else {
     lidar_.LinkToEstimates(linkable_, ctx, &lidar_dets_);
     FilterDetections(pose, inside, sees_black, false);

@@ -127,6 +127,17 @@ const ParamStruct<DarkGapParams>& Description<DarkGapParams>() {
                   {"", "Dark gaps waiting for a look (fixed storage).", ""}),
           Integer("max_verified", &P::max_verified, "", Closed(1, 1024),
                   {"", "Gaps verified open that are remembered (fixed storage).", ""}),
+          Real("d_at_line", &P::d_at_line, "m", Closed(0, 5),
+               {"", "A return this close to an opening's line (either side) is a surface in the opening.",
+                "A cover sits in the wall's middle plane, up to ~0.25 m behind the face; the rest is the "
+                "localisation's drift between the estimate and the look. A room returns metres behind the line."}),
+          Real("min_closed_fraction", &P::min_closed_fraction, "", Closed(0, 1),
+               {"", "Of the beams crossing an opening, this many must return at its line to close it.",
+                "Positive evidence only: a beam without return (a sunlit room, beyond reach) never closes an opening; "
+                "the returns must also spread over half its width (not a jamb or a frame). A closed opening is one the "
+                "command check refuses lines through."}),
+          Integer("max_closed", &P::max_closed, "", Closed(1, 1024),
+                  {"", "Openings found closed that are remembered (fixed storage; the oldest goes first).", ""}),
       },
       {}};
   return d;
@@ -440,6 +451,12 @@ const ParamStruct<BumperParams>& Description<BumperParams>() {
                   {"", "The returns of this many latest scans are checked.",
                    "A thin obstacle (a mullion, one or two beams) is missed by some scans; a UAV stopped by one scan "
                    "must not fly on at the next that misses it. 3 scans: a quarter of a second at 13 Hz."}),
+          Integer("max_age_scans", &P::max_age_scans, "scans", Closed(1, 10000),
+                  {"", "A scan's returns are checked until this many scans (of either LiDAR mode) came after it.",
+                   "The bumper keeps the latest `scans_kept` of each mode: the stability mode cannot see black covers, "
+                   "the sensitivity mode outside is blinded by sunlit surfaces, so each mode's latest scans stand for "
+                   "what the other cannot see after a switch. 40 scans: 3 s at 13 Hz; older, and the pose they were "
+                   "put in the world with has drifted."}),
       },
       {}};
   return d;

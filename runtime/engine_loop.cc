@@ -15,14 +15,7 @@ EngineLoop::EngineLoop(const EngineLoopConfig& config)
                         ? std::make_unique<DepthWorker>(&pipeline_)
                         : nullptr),
       host_(std::make_unique<lua::MissionHost>(config.mission, config.library_dirs, config.sandbox)),
-      bumper_(config.bumper),
-      sensitivity_bumper_(config.bumper) {}
-
-namespace {
-// Scans a sensitivity-mode scan stays in the bumper after the mode switched back (3 s at
-// the RPLIDAR's 13 Hz): longer, and the pose it was put in the world with has drifted.
-constexpr std::uint64_t kSensitivityScanAge = 40;
-}  // namespace
+      bumper_(config.bumper) {}
 
 double EngineLoop::OnRangefinders(double lower, double upper, double roll, double pitch) {
   const double out = pipeline_.OnRangefinders(lower, upper, roll, pitch);
@@ -76,13 +69,7 @@ void EngineLoop::OnScan(const LaserScan& scan, const Pose& pose, bool sensitivit
   pipeline_.OnScan(scan, pose, inside_, std::nullopt, sensitivity);
   scan_pose_ = pose;
   ++scans_;
-  if (pipeline_.lidar().scan().size() > 0) {
-    bumper_.SetScan(pipeline_.lidar().scan(), pose);
-    if (sensitivity) {
-      sensitivity_bumper_.SetScan(pipeline_.lidar().scan(), pose);
-      sensitivity_scan_ = scans_;
-    }
-  }
+  if (pipeline_.lidar().scan().size() > 0) bumper_.SetScan(pipeline_.lidar().scan(), pose, sensitivity);
 }
 
 void EngineLoop::OnDepthFrame(const DepthImage& image, const CameraIntrinsics& k, const CameraPose& camera) {
@@ -248,6 +235,7 @@ void EngineLoop::Check(const Eigen::Vector3d& uav_position, double t) {
   CommandSurroundings around = around_;
   if (!inside_) around.ceiling_z = std::nan("");  // outside, the upper rangefinder sees sky and eaves
   if (command_.landing && std::isfinite(around.below_z)) around.ground_z = around.below_z;
+  around.closed = &pipeline_.dark_gaps().closed();
   const std::string why = CheckTrajectory(command_.trajectory, uav_position, config_.limits, around);
   if (!why.empty()) {
     ++stats_.commands_refused;
@@ -259,7 +247,7 @@ void EngineLoop::Check(const Eigen::Vector3d& uav_position, double t) {
     return;
   }
   if (!config_.bumper_enabled) return;
-  const BumperResult cut = CutWithBumpers(uav_position);
+  const BumperResult cut = bumper_.Cut(uav_position, &command_.trajectory);
   if (cut.first_violation < 0) return;
   ++stats_.trajectories_cut;
   if (stats_.trajectories_cut <= 20 || stats_.trajectories_cut % 500 == 0)
@@ -268,14 +256,6 @@ void EngineLoop::Check(const Eigen::Vector3d& uav_position, double t) {
   if (cut.kept == 0) {
     command_.kind = MissionCommand::Kind::kHover;
   }
-}
-
-BumperResult EngineLoop::CutWithBumpers(const Eigen::Vector3d& uav_position) {
-  BumperResult cut = bumper_.Cut(uav_position, &command_.trajectory);
-  const bool recent = sensitivity_scan_ > 0 && sensitivity_scan_ != scans_ && scans_ - sensitivity_scan_ <= kSensitivityScanAge;
-  if (!recent || cut.kept == 0) return cut;
-  const BumperResult dark = sensitivity_bumper_.Cut(uav_position, &command_.trajectory);
-  return dark.first_violation >= 0 ? dark : cut;
 }
 
 }  // namespace uavm::runtime

@@ -126,16 +126,11 @@ class EngineLoop {
   void OperatorTick(const TickInput& uav);
   void LandTick(const TickInput& uav, const char* why);
   void FailFast(double t);
-  // Cuts with the bumpers: the latest scan, and the latest sensitivity-mode scan while it is
-  // recent (the stability mode cannot see black covers). The first violation, or -1.
-  BumperResult CutWithBumpers(const Eigen::Vector3d& uav_position);
   EngineLoopConfig config_;
   EnginePipeline pipeline_;
   std::unique_ptr<DepthWorker> depth_worker_;  // when config_.depth_worker and a depth mode
   std::unique_ptr<lua::MissionHost> host_;
-  Bumper bumper_;
-  Bumper sensitivity_bumper_;            // the latest scan that sees black
-  std::uint64_t sensitivity_scan_ = 0;   // its number (scans_), 0 before the first
+  Bumper bumper_;                        // the latest scans of both LiDAR modes
   CommandSurroundings around_;           // ground and ceiling as the rangefinders last saw them
   double range_up_ = std::numeric_limits<double>::quiet_NaN();  // ctx.range_up
   bool have_uav_ = false;                // a pose is known (Start or a tick)

@@ -791,3 +791,9 @@ if(UAVM_BUILD_TESTS)
   target_link_libraries(uavm_fuzz_regression_lua_tests PRIVATE uavm_lua PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_fuzz_regression_lua_tests DISCOVERY_TIMEOUT 60)
 endif()
+# hardening-3: openings found closed (a surface across a dark gap or an estimate, seen by a
+# scan that sees black) refused by the command check; the bumper's one memory of both
+# LiDAR modes' latest scans.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_engine_tests PRIVATE engine/closed_opening_test.cc)
+endif()

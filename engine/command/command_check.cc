@@ -6,6 +6,20 @@
 
 namespace uavm {
 
+bool CrossesOpening(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const ClosedOpening& c, Eigen::Vector3d* at) {
+  // The step a -> b and the opening's line e1 -> e2 in the plane: a + s (b - a) = e1 + u (e2 - e1).
+  const Eigen::Vector2d d = (b - a).head<2>(), e = c.e2 - c.e1, w = c.e1 - a.head<2>();
+  const double den = d.x() * e.y() - d.y() * e.x();
+  if (!(std::abs(den) > 1e-12)) return false;  // parallel (or a vertical step): no crossing
+  const double s = (w.x() * e.y() - w.y() * e.x()) / den;
+  const double u = (w.x() * d.y() - w.y() * d.x()) / den;
+  if (!(s >= 0.0 && s <= 1.0 && u >= 0.0 && u <= 1.0)) return false;
+  const Eigen::Vector3d p = a + s * (b - a);
+  if (!(p.z() >= c.z_min && p.z() <= c.z_max)) return false;
+  if (at) *at = p;
+  return true;
+}
+
 std::string CheckTrajectory(const TrajectoryReference& ref, const Eigen::Vector3d& uav, const CommandLimits& limits,
                             const CommandSurroundings& around) {
   std::ostringstream why;
@@ -54,6 +68,22 @@ std::string CheckTrajectory(const TrajectoryReference& ref, const Eigen::Vector3
     if (i > 0 && step / ref.dt > limits.v_max + 1e-9) {
       why << "points " << i << " to " << i + 1 << " need " << step / ref.dt << " m/s (limit " << limits.v_max << " m/s)";
       return why.str();
+    }
+    if (around.closed) {
+      for (const ClosedOpening& c : *around.closed) {
+        Eigen::Vector3d at;
+        if (!CrossesOpening(prev, q, c, &at)) continue;
+        if (i == 0)
+          why << "the step from the UAV to point 1";
+        else
+          why << "points " << i << " to " << i + 1;
+        why << " cross an opening known to be closed at (" << at.x() << ", " << at.y() << ", " << at.z() << ")";
+        if (c.estimate_id >= 0)
+          why << " (estimate " << c.estimate_id << ": a surface across it in a scan that sees black)";
+        else
+          why << " (a dark gap: a surface across it in a scan that sees black)";
+        return why.str();
+      }
     }
     prev = q;
   }

@@ -7,17 +7,19 @@
 // becomes a hover in the same tick; the reason is kept for the mission status and the
 // report.
 //
-// Not checked here (yet): a trajectory into an opening known to be closed. The estimator
-// keeps no "covered" state and the dark-gap verifier counts the gaps it refused but keeps
-// no positions for them, so there is nothing to check against; the bumper fed by the
-// latest sensitivity-mode scan (runtime/engine_loop.cc) is what stops a line into a black
-// cover the stability mode cannot see.
+// And no step (from the UAV to the first point, or between points) may cross an opening
+// known to be closed (CommandSurroundings::closed: a surface across a dark gap or a window
+// estimate, seen by a scan that sees black; DarkGapVerifier::closed). The bumper, fed by
+// the latest scans of both LiDAR modes, stops what the scans see now; this remembers what
+// the sensitivity mode saw once, for as long as the engine runs.
 #pragma once
 
 #include <Eigen/Core>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "engine/common/window_geometry.h"
 #include "engine/planning/trajectory.h"
 
 namespace uavm {
@@ -44,7 +46,13 @@ struct CommandSurroundings {
   double below_radius = 0.3;
   // [m, world z] the ceiling above the UAV (the upper rangefinder, inside only).
   double ceiling_z = std::numeric_limits<double>::quiet_NaN();
+  // Openings known to be closed (not owned; null: none known).
+  const std::vector<ClosedOpening>* closed = nullptr;
 };
+
+// Whether the step a -> b crosses the closed opening's rectangle (`at`: where).
+bool CrossesOpening(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const ClosedOpening& c,
+                    Eigen::Vector3d* at = nullptr);
 
 // Empty when the trajectory may be flown; otherwise why not.
 std::string CheckTrajectory(const TrajectoryReference& ref, const Eigen::Vector3d& uav, const CommandLimits& limits,

@@ -25,6 +25,16 @@ struct WindowGeometry {
   Eigen::Vector2d RightEdge2D() const { return center.head<2>() - 0.5 * width * Left2D(); }
 };
 
+// An opening a scan found closed (a surface across it: a black cover seen by the LiDAR's
+// sensitivity mode): the vertical rectangle from e1 to e2 [m, world xy] between z_min
+// and z_max [m]. The command check refuses trajectories that cross it.
+struct ClosedOpening {
+  Eigen::Vector2d e1 = Eigen::Vector2d::Zero();
+  Eigen::Vector2d e2 = Eigen::Vector2d::Zero();
+  double z_min = 0.0, z_max = 0.0;
+  int estimate_id = -1;  // the window estimate it is; -1 for a dark gap (no estimate)
+};
+
 // What is known of a building's windows before flight (thesis 3.2.3): sizes and the
 // altitude of their centres, in the frame the UAV altitude is estimated in.
 struct AprioriWindow {

@@ -14,6 +14,15 @@
 //
 // The mission provides the sensitivity scans: enter_explore_exit.lua switches the LiDAR's
 // mode briefly now and then while it searches a facade (param dark_check).
+//
+// The same looks also find openings closed: where the beams crossing a dark gap, or any
+// window estimate whose height the scan plane crosses, return at its line and across its
+// width, a surface fills it (a cover). Such openings are remembered with their plane and
+// extent (closed()); the command check refuses trajectories through them
+// (CommandSurroundings::closed), so a line into a cover is refused even after the
+// sensitivity scans that saw it left the bumper. Only positive evidence closes: a beam
+// without return says nothing (sunlit, or out of reach); a later look that finds the
+// opening open forgets it.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,7 +30,9 @@
 #include <vector>
 
 #include "engine/common/pose.h"
+#include "engine/common/window_geometry.h"
 #include "engine/perception/laser_scan.h"
+#include "engine/perception/lidar_window_detector.h"
 #include "engine/perception/window_detections.h"
 
 namespace uavm {
@@ -47,6 +58,13 @@ struct DarkGapParams {
   double min_open_fraction = 0.3;
   int max_pending = 16;
   int max_verified = 16;
+  // [m] a return this close to an opening's line (either side) is a surface in it: a cover
+  // in the wall's middle plane plus the localisation's drift since the opening was seen.
+  double d_at_line = 0.5;
+  // Of the crossing beams, this many must return at the line (and spread over half the
+  // opening's width) for it to be closed.
+  double min_closed_fraction = 0.8;
+  int max_closed = 16;
 };
 
 struct DarkGapStats {
@@ -55,6 +73,7 @@ struct DarkGapStats {
   std::uint64_t refused = 0;    // looked at, and closed
   std::uint64_t out_of_reach = 0;  // beams crossing a gap beyond black_range (no verdict from them)
   std::uint64_t occluded = 0;      // beams returning short of a gap's line (no verdict from them)
+  std::uint64_t closed = 0;        // looks that found a surface across an opening
 };
 
 class DarkGapVerifier {
@@ -62,19 +81,27 @@ class DarkGapVerifier {
   explicit DarkGapVerifier(const DarkGapParams& params = {});
 
   // Dark gaps from a stability-mode scan (LidarWindowDetector::dark_gaps()).
-  void AddCandidates(const std::vector<LidarWindowDetection>& gaps);
+  // `apriori`: the windows whose widths Alg. 4 matched (their heights are the gaps' extent).
+  void AddCandidates(const std::vector<LidarWindowDetection>& gaps,
+                     const std::vector<AprioriWindow>* apriori = nullptr);
   // A scan that sees black and through smoke (sensitivity mode), taken outside at `pose`.
   // Only beams that could have seen a cover in the gap give a verdict: those that reach
   // the gap's line (no return short of it) within `black_range` of the sensor (the
   // sensitivity mode's range on black, LidarDetectorParams::black_range). A gap farther
   // away, or hidden behind something nearer, is neither verified nor refused.
   void Look(const PreparedScan& scan, const Pose& pose, double black_range);
+  // The same scan looks at the estimates whose height its plane crosses: a surface across
+  // one closes it (closed()), an open look forgets that. Any place, any estimation mode.
+  void LookAtEstimates(const PreparedScan& scan, const Pose& pose, double black_range,
+                       const std::vector<EstimateForLinking>& estimates);
   // Called once per scan of either mode: ages the pending gaps.
   void NextScan();
 
   // Centres of the gaps verified open: x, y [m, world] and the window altitude z [m].
   const std::vector<Eigen::Vector3d>& verified_open() const { return verified_; }
   int pending() const { return static_cast<int>(pending_.size()); }
+  // Openings found closed (dark gaps and estimates), the latest look's edges.
+  const std::vector<ClosedOpening>& closed() const { return closed_; }
   const DarkGapStats& stats() const { return stats_; }
   void Reset();
 
@@ -82,11 +109,27 @@ class DarkGapVerifier {
   struct Pending {
     Eigen::Vector2d e1, e2;
     double z, scan_z;  // the window's altitude (a-priori) and the plane it was seen in
+    double height;     // [m] the a-priori window's (its extent when found closed)
     int age;
   };
+  // What the beams of one scan crossing the line e1-e2 say.
+  struct Beams {
+    double length = 0.0;
+    int crossing = 0;  // within reach, not hidden
+    int open = 0;      // of those, returning from well behind the line
+    int at_line = 0;   // returning at the line, between the jambs
+    double u_min = 1e300, u_max = -1e300;  // [m] along the line, where those returned
+  };
+  Beams LookThrough(const PreparedScan& scan, const Pose& pose, const Eigen::Vector2d& e1, const Eigen::Vector2d& e2,
+                    double black_range);
+  bool IsOpen(const Beams& b) const;
+  bool IsClosed(const Beams& b) const;
+  void RememberClosed(const ClosedOpening& c);
+  void ForgetClosed(const Eigen::Vector2d& centre, double z);
   DarkGapParams params_;
   std::vector<Pending> pending_;
   std::vector<Eigen::Vector3d> verified_;
+  std::vector<ClosedOpening> closed_;
   DarkGapStats stats_;
 };
 
