@@ -136,6 +136,11 @@ const ParamStruct<DarkGapParams>& Description<DarkGapParams>() {
                 "Positive evidence only: a beam without return (a sunlit room, beyond reach) never closes an opening; "
                 "the returns must also spread over half its width (not a jamb or a frame). A closed opening is one the "
                 "command check refuses lines through."}),
+          Real("closed_plane_margin", &P::closed_plane_margin, "m", Closed(0, 5),
+               {"", "A return at an opening's line counts as a surface only where the tilted scan plane crosses it this far "
+                    "from the sill and the lintel (the tilt taken either way).",
+                "A tilted UAV's scan through an open window grazes the sill or the lintel inside the wall's thickness, "
+                "at the line, across the whole width (7° of roll made the window flown in by look closed from 6 m)."}),
           Integer("max_closed", &P::max_closed, "", Closed(1, 1024),
                   {"", "Openings found closed that are remembered (fixed storage; the oldest goes first).", ""}),
       },

@@ -53,7 +53,7 @@ void DarkGapVerifier::NextScan() {
 
 DarkGapVerifier::Beams DarkGapVerifier::LookThrough(const PreparedScan& scan, const Pose& pose,
                                                     const Eigen::Vector2d& e1, const Eigen::Vector2d& e2,
-                                                    double black_range) {
+                                                    double z_min, double z_max, double black_range) {
   Beams b;
   const Eigen::Vector2d o = pose.position.head<2>();
   const Eigen::Vector2d along = e2 - e1;
@@ -74,6 +74,10 @@ DarkGapVerifier::Beams DarkGapVerifier::LookThrough(const PreparedScan& scan, co
   const double first_d = std::floor(WrapAngle(from - scan.angle_min) / scan.angle_increment) - 1;
   const double count_d = std::ceil(std::abs(span) / scan.angle_increment) + 3;
   if (!std::isfinite(first_d) || !std::isfinite(count_d) || std::abs(first_d) > 1e6 || count_d > 1e6) return b;
+  // The scan plane tilts with the UAV: a beam's height where it crosses the line is
+  // z + s (kx cos b + ky sin b) for its body bearing b (as in the bumper). A tilted plane
+  // crossing the line near the sill or the lintel returns from them, across the opening.
+  const double kx = -std::sin(pose.pitch), ky = std::cos(pose.pitch) * std::sin(pose.roll);
   const int first = static_cast<int>(first_d);
   const int count = static_cast<int>(count_d);
   for (int j = 0; j < count; ++j) {
@@ -108,7 +112,13 @@ DarkGapVerifier::Beams DarkGapVerifier::LookThrough(const PreparedScan& scan, co
     if (scan.HasReturn(i) && depth > params_.d_behind) ++b.open;
     // A surface in the opening: a return at the line, and between the jambs there too
     // (a beam through an open window at a slant returns from its reveal, at a jamb).
-    if (scan.HasReturn(i) && std::abs(depth) <= params_.d_at_line) {
+    // Either way the tilt may go (the attitude at the scan's time is not exact), and clear
+    // of the sill and the lintel by closed_plane_margin: a beam grazing them inside the
+    // wall's thickness returns at the line too.
+    const double dz = std::abs(s * (kx * std::cos(scan.Bearing(i)) + ky * std::sin(scan.Bearing(i))));
+    const bool within = pose.position.z() - dz >= z_min + params_.closed_plane_margin &&
+                        pose.position.z() + dz <= z_max - params_.closed_plane_margin;
+    if (scan.HasReturn(i) && std::abs(depth) <= params_.d_at_line && within) {
       const double u_hit = t.dot(hit - e1);
       if (u_hit >= params_.edge_margin && u_hit <= b.length - params_.edge_margin) {
         ++b.at_line;
@@ -166,7 +176,7 @@ void DarkGapVerifier::Look(const PreparedScan& scan, const Pose& pose, double bl
       ++k;
       continue;
     }
-    const Beams b = LookThrough(scan, pose, g.e1, g.e2, black_range);
+    const Beams b = LookThrough(scan, pose, g.e1, g.e2, g.z - 0.5 * g.height, g.z + 0.5 * g.height, black_range);
     if (b.crossing < params_.min_beams) {
       ++k;
       continue;
@@ -195,7 +205,8 @@ void DarkGapVerifier::LookAtEstimates(const PreparedScan& scan, const Pose& pose
     if (!g.center.allFinite() || !std::isfinite(g.yaw) || !(g.width > 0.0) || !(g.height > 0.0)) continue;
     // The scan plane must cross the opening, clear of its sill and lintel.
     if (!(std::abs(z - g.center.z()) <= 0.5 * g.height - params_.edge_margin)) continue;
-    const Beams b = LookThrough(scan, pose, g.LeftEdge2D(), g.RightEdge2D(), black_range);
+    const Beams b = LookThrough(scan, pose, g.LeftEdge2D(), g.RightEdge2D(), g.center.z() - 0.5 * g.height,
+                                g.center.z() + 0.5 * g.height, black_range);
     if (IsOpen(b)) {
       ForgetClosed(g.center.head<2>(), g.center.z());
     } else if (IsClosed(b)) {

@@ -64,6 +64,9 @@ struct DarkGapParams {
   // Of the crossing beams, this many must return at the line (and spread over half the
   // opening's width) for it to be closed.
   double min_closed_fraction = 0.8;
+  // [m] the tilted scan plane must cross the opening this far from its sill and lintel
+  // (the tilt taken either way) for a return at the line to count as a surface.
+  double closed_plane_margin = 0.3;
   int max_closed = 16;
 };
 
@@ -117,11 +120,13 @@ class DarkGapVerifier {
     double length = 0.0;
     int crossing = 0;  // within reach, not hidden
     int open = 0;      // of those, returning from well behind the line
-    int at_line = 0;   // returning at the line, between the jambs
+    int at_line = 0;   // returning at the line, between the jambs, sill and lintel
     double u_min = 1e300, u_max = -1e300;  // [m] along the line, where those returned
   };
+  // Returns at the line count as a surface only where the (tilted) scan plane crosses it
+  // between z_min and z_max.
   Beams LookThrough(const PreparedScan& scan, const Pose& pose, const Eigen::Vector2d& e1, const Eigen::Vector2d& e2,
-                    double black_range);
+                    double z_min, double z_max, double black_range);
   bool IsOpen(const Beams& b) const;
   bool IsClosed(const Beams& b) const;
   void RememberClosed(const ClosedOpening& c);

@@ -11,6 +11,7 @@
 
 #include "drivers/synthetic/planar_scene.h"
 #include "engine/command/command_check.h"
+#include "engine/common/angles.h"
 #include "runtime/engine_loop.h"
 
 namespace uavm {
@@ -174,6 +175,49 @@ TEST(CommandAttack, ALandingIsCheckedAgainstTheGroundTheRangefinderSees) {
   // The same descent as a line (to 0.35 m over the rangefinder's ground, z = -0.05) is refused.
   EXPECT_EQ(first_tick("cmd:line({ x = 0, y = 0, z = -0.05 }, { speed = 0.3 })", &why), MissionCommand::Kind::kHover);
   EXPECT_NE(why.find("below the ground"), std::string::npos) << why;
+}
+
+// hardening-3: a black cover the stability mode cannot see, in a facade 3 m ahead, the
+// a-priori window's size. The stability scans find a dark gap there (Alg. 4 refuses it:
+// no return); one sensitivity scan sees the cover across it, and the opening is
+// remembered closed. Long after that scan has left the bumper (45 stability scans), a
+// line through the cover is refused by the command check, naming why; the UAV hovers.
+TEST(CommandAttack, ALineThroughAnOpeningSeenClosedIsRefused) {
+  MissionFile m("return { tick = function(ctx, cmd) cmd:line({ x = 0, y = 5, z = 2 }, { speed = 1 }) end }");
+  std::vector<synthetic::PlanarSegment> facade;
+  synthetic::AddWall(&facade, {-6, 3}, {6, 3}, {{5.0, 7.0, true}});
+  Pose pose;
+  pose.position = {0, 0, 2};
+  pose.yaw = kPi / 2;
+  const LaserScan sensitive = synthetic::CastPlanarScan(facade, pose, synthetic::PlanarScannerModel::Sensitivity());
+  const LaserScan stable = synthetic::CastPlanarScan(facade, pose, synthetic::PlanarScannerModel::Stability());
+  auto fly = [&](bool look_in_sensitivity, std::string* refusal, std::size_t* closed) {
+    runtime::EngineLoopConfig c;
+    c.mission = m.path;
+    c.mode = EstimationMode::kLidarApriori;
+    c.apriori = {{2.0, 2.0, 2.0}};
+    runtime::EngineLoop loop(c);
+    std::string error;
+    EXPECT_TRUE(loop.Start(At(0, 0, 2, 0), &error)) << error;
+    loop.OnScan(stable, pose, false);
+    if (look_in_sensitivity) loop.OnScan(sensitive, pose, true);
+    for (int k = 0; k < 45; ++k) loop.OnScan(stable, pose, false);
+    runtime::TickInput in = At(0, 0, 2, 0.02);
+    in.pose.yaw = pose.yaw;
+    const MissionCommand::Kind kind = loop.Tick(in).kind;
+    *refusal = loop.stats().last_refusal;
+    *closed = loop.pipeline().dark_gaps().closed().size();
+    EXPECT_EQ(loop.stats().trajectories_cut, 0);  // nothing in the scans the bumper keeps
+    return kind;
+  };
+  std::string why;
+  std::size_t closed = 0;
+  EXPECT_EQ(fly(false, &why, &closed), MissionCommand::Kind::kTrajectory) << why;  // flown into the cover
+  EXPECT_EQ(closed, 0u);
+  EXPECT_EQ(fly(true, &why, &closed), MissionCommand::Kind::kHover);
+  EXPECT_EQ(closed, 1u);
+  EXPECT_NE(why.find("cross an opening known to be closed"), std::string::npos) << why;
+  EXPECT_NE(why.find("a dark gap"), std::string::npos) << why;
 }
 
 }  // namespace
