@@ -797,3 +797,15 @@ endif()
 if(UAVM_BUILD_TESTS)
   target_sources(uavm_engine_tests PRIVATE engine/closed_opening_test.cc)
 endif()
+if(UAVM_BUILD_TESTS)
+  # A mission ordering a line through a window it looked at once in the sensitivity mode
+  # and found covered (tests/attacks/line_through_cover.lua): refused, the UAV hovers in
+  # front of it, no collision (before: flown into the cover, 1 collision).
+  foreach(seed 1 2)
+    uavm_mission_test(attack_line_through_a_covered_window_seed${seed}
+      ARGS ${PROJECT_SOURCE_DIR}/tests/attacks/line_through_cover.lua --world ${PROJECT_SOURCE_DIR}/examples/worlds/mbzirc_building.lua
+           --seed ${seed} --time-limit 60 --quiet
+      CHECKS -DEXPECT_SUCCESS=true "-DEXPECT_MESSAGE=held in front of the covered window" -DEXPECT_PASSAGES=0)
+    set_tests_properties(mission_attack_line_through_a_covered_window_seed${seed} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
