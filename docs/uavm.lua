@@ -493,6 +493,10 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field min_open_fraction? number [0, 1], default 0.3. Of the crossing beams, this many must return from behind.
 ---@field max_pending? integer [1, 1024], default 16. Dark gaps waiting for a look (fixed storage).
 ---@field max_verified? integer [1, 1024], default 16. Gaps verified open that are remembered (fixed storage).
+---@field d_at_line? number [m] [0, 5], default 0.5. A return this close to an opening's line (either side) is a surface in the opening.
+---@field min_closed_fraction? number [0, 1], default 0.8. Of the beams crossing an opening, this many must return at its line to close it.
+---@field closed_plane_margin? number [m] [0, 5], default 0.3. A return at an opening's line counts as a surface only where the tilted scan plane crosses it this far from the sill and the lintel (the tilt taken either way).
+---@field max_closed? integer [1, 1024], default 16. Openings found closed that are remembered (fixed storage; the oldest goes first).
 
 ---@class uavm.AltitudeFilterParams
 ---@field k_edge? integer [samples] [1, 101], default 5. Edge median filter window. (eq. 4.29)
@@ -520,6 +524,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field radius? number [m] [0, 10], default 0.6. From the UAV's centre to a return.
 ---@field vertical_band? number [m] [0, 100], default 0.5. Only points within this of the scan's height are checked.
 ---@field scans_kept? integer [scans] [1, 100], default 3. The returns of this many latest scans are checked.
+---@field max_age_scans? integer [scans] [1, 10000], default 40. A scan's returns are checked until this many scans (of either LiDAR mode) came after it.
 
 ---@class uavm.CommandLimits
 ---@field v_max? number [m/s] (0, 50], default 2. Largest speed between consecutive points of a trajectory, and from the UAV to the first.

@@ -82,6 +82,11 @@ int StatusL(lua_State* L) {
   lua_setfield(L, -2, "commands_refused");
   lua_pushinteger(L, loop->stats().trajectories_cut);
   lua_setfield(L, -2, "trajectories_cut");
+  // Why the command check refused the last command it refused (as on stderr).
+  if (!loop->stats().last_refusal.empty()) {
+    lua_pushstring(L, loop->stats().last_refusal.c_str());
+    lua_setfield(L, -2, "last_refusal");
+  }
   lua_pushinteger(L, static_cast<lua_Integer>(loop->pipeline().estimator().estimates().size()));
   lua_setfield(L, -2, "windows");
   lua_pushinteger(L, loop->pipeline().estimator().best_id());
@@ -119,7 +124,7 @@ const char* kHelp =
     "mission      the mission table\n"
     "reload()     reload the mission file now\n"
     "request(...) mission.request(...), e.g. request(\"fly_through\", 3), request(\"cancel\")\n"
-    "status()     time, state, errors, reloads, refused and cut commands\n"
+    "status()     time, state, errors, reloads, refused (and why) and cut commands\n"
     "errors()     the last mission errors with tracebacks\n"
     "log([n])     the last n lines of cmd:log\n"
     "uavm.*       the uavm library; sim.* the simulator's test API (in the simulator)\n";

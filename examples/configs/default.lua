@@ -91,6 +91,10 @@ return {
       min_open_fraction = 0.3,  -- [0, 1] Of the crossing beams, this many must return from behind.
       max_pending = 16,  -- [1, 1024] Dark gaps waiting for a look (fixed storage).
       max_verified = 16,  -- [1, 1024] Gaps verified open that are remembered (fixed storage).
+      d_at_line = 0.5,  -- [m] [0, 5] A return this close to an opening's line (either side) is a surface in the opening.
+      min_closed_fraction = 0.8,  -- [0, 1] Of the beams crossing an opening, this many must return at its line to close it.
+      closed_plane_margin = 0.3,  -- [m] [0, 5] A return at an opening's line counts as a surface only where the tilted scan plane crosses it this far from the sill and the lintel (the tilt taken either way).
+      max_closed = 16,  -- [1, 1024] Openings found closed that are remembered (fixed storage; the oldest goes first).
     },
     altitude = {  -- AltitudeFilterParams
       k_edge = 5,  -- [samples] [1, 101] Edge median filter window. (eq. 4.29)
@@ -119,6 +123,7 @@ return {
     radius = 0.6,  -- [m] [0, 10] From the UAV's centre to a return.
     vertical_band = 0.5,  -- [m] [0, 100] Only points within this of the scan's height are checked.
     scans_kept = 3,  -- [scans] [1, 100] The returns of this many latest scans are checked.
+    max_age_scans = 40,  -- [scans] [1, 10000] A scan's returns are checked until this many scans (of either LiDAR mode) came after it.
   },
   limits = {  -- CommandLimits
     v_max = 2,  -- [m/s] (0, 50] Largest speed between consecutive points of a trajectory, and from the UAV to the first.
