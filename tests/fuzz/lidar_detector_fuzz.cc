@@ -5,7 +5,9 @@
 // scans through EnginePipeline::OnScan and its estimator ticks. The pose, estimates and
 // a-priori windows are finite and bounded (the engine validates them before they get
 // here); the scan is anything a driver could hand in. Invariants: a refused scan leaves no
-// candidates; every detection is finite; the estimates the pipeline keeps are finite.
+// candidates; every detection is finite; the estimates the pipeline keeps are finite; the
+// openings its scans that see black found closed are finite rectangles, and the command
+// check takes a line through each.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -13,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "engine/command/command_check.h"
 #include "engine/engine_pipeline.h"
 #include "engine/perception/lidar_window_detector.h"
 #include "tests/fuzz/fuzz_input.h"
@@ -94,6 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   LidarWindowDetector detector;
   std::vector<Eigen::Vector3d> verified;
   double t = 0.0;
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();  // the UAV at the last scan
   for (int round = 0; round < 3 && in.remaining_bytes() > 0; ++round) {
     const Pose pose = ReadPose(in);
     LidarScanContext ctx;
@@ -119,7 +123,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     CheckDetections(pipeline.last_lidar_detections());
     t += 0.1;
     pipeline.Tick(t, pose.position);
+    last = pose.position;
   }
   for (const WindowEstimate& e : pipeline.estimator().estimates()) Check(e.x.allFinite());
+  // Openings the scans that see black found closed: finite rectangles, bounded storage;
+  // the command check takes them (a line from the last pose through each one's centre).
+  const std::vector<ClosedOpening>& closed = pipeline.dark_gaps().closed();
+  Check(static_cast<int>(closed.size()) <= DarkGapParams{}.max_closed);  // the pipeline's defaults
+  CommandSurroundings around;
+  around.closed = &closed;
+  for (const ClosedOpening& c : closed) {
+    Check(c.e1.allFinite() && c.e2.allFinite() && std::isfinite(c.z_min) && std::isfinite(c.z_max) && c.z_min <= c.z_max);
+    const Eigen::Vector2d mid = 0.5 * (c.e1 + c.e2);
+    const Eigen::Vector3d from = last, to(mid.x(), mid.y(), 0.5 * (c.z_min + c.z_max));
+    TrajectoryReference line;
+    line.dt = 0.2;
+    line.Push({from.x(), from.y(), from.z(), 0.0});
+    line.Push({to.x(), to.y(), to.z(), 0.0});
+    line.Push({2 * to.x() - from.x(), 2 * to.y() - from.y(), 2 * to.z() - from.z(), 0.0});
+    (void)CheckTrajectory(line, from, CommandLimits{}, around);
+  }
   return 0;
 }
