@@ -310,6 +310,12 @@ void MissionHost::UpdateContext(const MissionInput& in) {
     }
     const int w = lua_gettop(L);
     SetEstimateFields(L, w, e);
+    bool closed = false;
+    if (in.closed)
+      for (const ClosedOpening& c : *in.closed) closed = closed || c.estimate_id == e.id;
+    lua_pushstring(L, "closed");
+    lua_pushboolean(L, closed);
+    lua_rawset(L, w);
     if (e.id == in.best_id) {
       lua_pushvalue(L, w);
       RawSetField(L, ctx, "best");

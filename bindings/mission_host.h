@@ -35,6 +35,9 @@ struct MissionInput {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   const std::vector<WindowEstimate>* windows = nullptr;
   int best_id = -1;
+  // Openings a scan that sees black found closed (ctx.windows[i].closed for the estimates
+  // among them); null for none.
+  const std::vector<ClosedOpening>* closed = nullptr;
   double altitude = 0.0;
   double range_down = 0.0;  // [m] the lower rangefinder, unfiltered, NaN: none
   double range_up = std::numeric_limits<double>::quiet_NaN();  // [m] the upper one, vertical, NaN: none (sky)

@@ -42,6 +42,7 @@ lua::MissionInput EngineLoop::Input(const TickInput& uav) const {
   in.velocity = uav.velocity;
   in.windows = &pipeline_.estimator().estimates();
   in.best_id = pipeline_.estimator().best_id();
+  in.closed = &pipeline_.dark_gaps().closed();
   in.altitude = uav.altitude;
   in.range_down = uav.range_down;
   in.range_up = range_up_;

@@ -220,5 +220,26 @@ TEST(CommandAttack, ALineThroughAnOpeningSeenClosedIsRefused) {
   EXPECT_NE(why.find("a dark gap"), std::string::npos) << why;
 }
 
+// ... and a mission sees which of its estimates are known closed (ctx.windows[i].closed).
+TEST(CommandAttack, AMissionSeesWhichEstimatesAreKnownClosed) {
+  MissionFile m(
+      "return { tick = function(ctx, cmd)\n"
+      "  cmd:finish(ctx.windows[1].closed == false and ctx.windows[2].closed == true, 'seen')\n"
+      "end }");
+  lua::MissionHost host(m.path);
+  std::vector<WindowEstimate> windows(2);
+  windows[0].id = 3;
+  windows[1].id = 4;
+  const std::vector<ClosedOpening> closed = {{{1, 5}, {-1, 5}, 1.0, 3.0, 4}};
+  lua::MissionInput in;
+  in.windows = &windows;
+  in.closed = &closed;
+  std::string error;
+  ASSERT_TRUE(host.Load({}, in, &error)) << error;
+  const MissionCommand c = host.Tick(in);
+  EXPECT_TRUE(c.finished);
+  EXPECT_TRUE(c.success) << host.last_error();
+}
+
 }  // namespace
 }  // namespace uavm
