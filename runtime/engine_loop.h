@@ -3,8 +3,9 @@
 // Sensor data goes into the loop as it arrives (EngineRunner hands over what a driver
 // brings); once every 20 ms the runner calls Tick with the UAV's state. The loop steps the
 // C++ pipeline (the estimator at its rate), runs the mission's Lua tick, checks its
-// command (finite, in the geofence, within the speed limit, first point near the UAV) and
-// cuts a trajectory short before a LiDAR return (Bumper). A refused command becomes a
+// command (finite, in the geofence, within the speed limit, first point near the UAV, no
+// step through an opening known to be closed) and cuts a trajectory short before a return
+// of the latest scans of either LiDAR mode (Bumper). A refused command becomes a
 // hover in the same tick. The returned command is what the driver must send; the loop
 // keeps no I/O.
 //
