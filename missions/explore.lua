@@ -137,12 +137,22 @@ local function log_map(cmd)
   if (map.width or 0) == 0 then return end
   cmd:log(string.format("map: %d x %d cells of %.2f m from (%.2f, %.2f), 2 cells a character, north up",
                         map.width, map.height, map.resolution, map.x0, map.y0))
+  -- Bytes, not substrings and patterns: a 190 x 190 map took more than the tick's 5 ms
+  -- CPU budget that way (the enter raised and ran again).
+  local occupied, free = ("#"):byte(), ("."):byte()
   for r = map.height - 1, 1, -2 do
     local row, below = map.rows[r + 1], map.rows[r]
     local out = {}
     for c = 1, map.width - 1, 2 do
-      local cells = row:sub(c, c + 1) .. below:sub(c, c + 1)
-      out[#out + 1] = cells:find("#") and "#" or (cells:find("%.") and "." or " ")
+      local a1, a2 = row:byte(c, c + 1)
+      local b1, b2 = below:byte(c, c + 1)
+      if a1 == occupied or a2 == occupied or b1 == occupied or b2 == occupied then
+        out[#out + 1] = "#"
+      elseif a1 == free or a2 == free or b1 == free or b2 == free then
+        out[#out + 1] = "."
+      else
+        out[#out + 1] = " "
+      end
     end
     cmd:log("map| " .. table.concat(out))
   end

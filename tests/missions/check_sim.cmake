@@ -10,13 +10,16 @@
 #                                  tick's command was a hover, the UAV stayed within MAX_DRIFT_M of
 #                                  where it was and was still (< 0.1 m/s) from 1 s after
 #   -DEXPECT_COLLISION=true -DMIN_TRAJECTORIES_CUT=1
-#   -DUNPLANNED_PASSAGES=w2_f0_1   windows the UAV may pass that it did not fly at (an excursion
+#   -DUNPLANNED_PASSAGES=w2_f0_1[,w1_f0_1]   windows the UAV may pass that it did not fly at (an excursion
 #                                  through an opening the map did not know, flown back)
 #   -DMAX_FALSE_SAFE=0             SAFE estimates not within 0.5 m of an open window (checked
 #                                  when given; 0 for the shipped worlds since issue 11)
 # Or, for input that must be refused: -DEXPECT_EXIT=2 -DEXPECT_STDERR=regex (nothing else checked).
 cmake_minimum_required(VERSION 3.16)  # the policies of this CMake (IN_LIST, ...)
 string(REPLACE "|" ";" arg_list "${ARGS}")
+if(DEFINED UNPLANNED_PASSAGES)
+  string(REPLACE "," ";" UNPLANNED_PASSAGES "${UNPLANNED_PASSAGES}")
+endif()
 execute_process(COMMAND ${UAVM} ${arg_list} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(DEFINED EXPECT_EXIT)
   if(NOT rc STREQUAL "${EXPECT_EXIT}")
