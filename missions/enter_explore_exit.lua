@@ -678,16 +678,17 @@ local function clear_of_sills_and_lintels(z, openings)
   return true
 end
 
--- The rule's altitude, or the nearest to it clear of every known sill and lintel that
--- keeps to the rule's bounds (not below the passage's altitude, ceiling_margin below the
--- ceiling) and under the doorways (explore_height_max).
+-- The rule's altitude, or the nearest above it clear of every known sill and lintel that
+-- keeps ceiling_margin below the ceiling and the body under the doorways
+-- (explore_height_max).
 local function explore_altitude(ctx)
   local z = explore_altitude_rule(ctx)
   local openings = window_openings(ctx)
   if clear_of_sills_and_lintels(z, openings) then return z end
-  -- Never below the passage's altitude: the altitude filter's floor may be wrong just
-  -- inside (a UAV sent 0.9 m down by it flew into the floor slab).
-  local lowest = ctx.pose.z
+  -- Never below the rule's altitude: below it is the furniture (a UAV sent down to the
+  -- window's centre, clear of the sills, flew into a 0.78 m table), and the altitude
+  -- filter's floor may be wrong just inside (one sent 0.9 m down flew into the floor slab).
+  local lowest = z
   local highest = ctx.range_up == ctx.range_up and ctx.pose.z + ctx.range_up - P.ceiling_margin or math.huge
   if ctx.altitude == ctx.altitude then
     highest = math.min(highest, math.max(z, ctx.pose.z + P.explore_height_max - ctx.altitude))
