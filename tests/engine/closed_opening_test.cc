@@ -10,39 +10,15 @@
 #include "engine/common/angles.h"
 #include "engine/perception/dark_gap_verifier.h"
 #include "engine/planning/bumper.h"
+#include "tests/support/facade_scans.h"
 
 namespace uavm {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A full-circle scan from the origin of a facade y = 5: beams towards the opening
-// (x in [-1, 1]) return at y = `through` (the room behind, a cover at the line, or none);
-// the wall beside it returns at y = 5 when `wall` (else: a sunlit facade, no return).
-PreparedScan Facade(double through, bool wall = true) {
-  PreparedScan s;
-  const int n = 1067;
-  s.angle_min = -kPi;
-  s.angle_increment = kTwoPi / n;
-  s.circular = true;
-  for (int i = 0; i < n; ++i) {
-    const double a = s.Bearing(i);
-    double r = kInf;
-    if (std::sin(a) > 0.1) {
-      const double x = 5.0 * std::cos(a) / std::sin(a);
-      r = std::abs(x) < 1.0 ? through / std::sin(a) : wall ? 5.0 / std::sin(a) : kInf;
-    }
-    s.ranges.push_back(r);
-    s.points.push_back(std::isfinite(r) ? Eigen::Vector2d(r * std::cos(a), r * std::sin(a)) : Eigen::Vector2d::Zero());
-  }
-  return s;
-}
-
-Pose At(double z) {
-  Pose p;
-  p.position = {0, 0, z};
-  return p;
-}
+PreparedScan Facade(double through, bool wall = true) { return test::FacadeWithGap(through, wall); }
+Pose At(double z) { return test::AtAltitude(z); }
 
 // The dark gap Alg. 4 refused there, matched to an a-priori window 2 m x 2 m at z = 2.
 LidarWindowDetection Gap() {

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "engine/common/angles.h"
+#include "tests/support/facade_scans.h"
 
 namespace uavm {
 namespace {
@@ -23,31 +24,9 @@ LidarWindowDetection Gap(double z = 2.0) {
 }
 
 // A full-circle scan from the origin: beams towards the gap return at `through` (the room
-// behind, or the cover), others at the wall y = 5 (or none: a sunlit facade).
-PreparedScan Look(double through) {
-  PreparedScan s;
-  const int n = 1067;
-  s.angle_min = -kPi;
-  s.angle_increment = kTwoPi / n;
-  s.circular = true;
-  for (int i = 0; i < n; ++i) {
-    const double a = s.Bearing(i);
-    double r = std::numeric_limits<double>::infinity();
-    if (std::sin(a) > 0.1) {
-      const double x = 5.0 * std::cos(a) / std::sin(a);
-      r = std::abs(x) < 1.0 ? through / std::sin(a) : std::numeric_limits<double>::infinity();
-    }
-    s.ranges.push_back(r);
-    s.points.push_back(std::isfinite(r) ? Eigen::Vector2d(r * std::cos(a), r * std::sin(a)) : Eigen::Vector2d::Zero());
-  }
-  return s;
-}
-
-Pose At(double z) {
-  Pose p;
-  p.position = {0, 0, z};
-  return p;
-}
+// behind, or the cover), none elsewhere (a sunlit facade).
+PreparedScan Look(double through) { return test::FacadeWithGap(through, false); }
+Pose At(double z) { return test::AtAltitude(z); }
 
 TEST(DarkGapVerifier, AnOpenWindowOntoSmokeIsVerified) {
   DarkGapVerifier v;
