@@ -507,6 +507,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@class uavm.AltitudeFilterParams
 ---@field k_edge? integer [samples] [1, 101], default 5. Edge median filter window. (eq. 4.29)
 ---@field delta_edge? number [m] (0, 10], default 0.25. A reading further than this from the edge median is an edge. (eq. 4.29)
+---@field delta_step? number [m] (0, 10], default 0.1. A change from the previous reading larger than this is an edge too, whatever the edge median says. (Alg. 5 line 2 (ours))
 ---@field k_stable? integer [samples] [1, 101], default 15. Stable median filter window. (eq. 4.29)
 ---@field delta_stable? number [m] (0, 10], default 0.04. Readings this close to the stable median are stable. (eq. 4.29)
 ---@field d_off_max? number [m] (0, 10], default 0.15. Disagreement between the stable and edge offsets that re-anchors the offset. (Alg. 5 line 6)

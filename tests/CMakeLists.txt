@@ -690,7 +690,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -735,7 +735,16 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_no_open_2_searches_only_while_there_is_time_to_fly_home
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/no_open-2.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^search: no open window found .*no time left for another round")
-  foreach(t corner_17_flies_the_opening_common_to_the_windows_it_may_be:corner_17
+  # multi_floor 3: held by the bumper in a 1.32 m window's opening, straddling the sill, the
+  # lower rangefinder alternated between the ground, the sill and the floor inside; a reading
+  # back at the edge median's level was taken as flight and the altitude jumped 4.4 m (then
+  # the landing was refused and the UAV hit the walls leaving). A step larger than
+  # delta_step is an edge too.
+  uavm_mission_test(generated_multi_floor_3_holds_its_height_straddling_the_sill
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/multi_floor-3.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
+  foreach(t multi_floor_3_holds_its_height_straddling_the_sill:multi_floor_3
+            corner_17_flies_the_opening_common_to_the_windows_it_may_be:corner_17
             windy_84_explores_clear_of_sills_and_lintels:windy_84
             annex_62_keeps_off_the_entry_windows_lintel:annex_62
             no_open_2_searches_only_while_there_is_time_to_fly_home:no_open_2)

@@ -34,7 +34,15 @@ void AltitudeFilter::Reanchor(double r) {
 }
 
 double AltitudeFilter::LowerPath(double r) {
-  if (!edge_.Check(r, true) && have_prev_) {  // sharp edge detected
+  // Alg. 5 flags an edge against the edge window's median. A step from the previous
+  // reading larger than delta_step is an edge too, even where the median agrees: with the
+  // UAV straddling a sill the readings alternate between the ground, the sill and the floor
+  // inside, the median is one of those levels, and a reading that returned to it was taken
+  // as flight — the offset of the excursion stayed and the output jumped by metres (4.4 m
+  // in a generated two-storey building, then a collision).
+  const bool median_agrees = edge_.Check(r, true);
+  const bool step = have_prev_ && std::abs(r - r_prev_) > params_.delta_step;
+  if ((!median_agrees || step) && have_prev_) {  // sharp edge detected
     altitude_offset_ += r_prev_ - r;
     ++stats_.edges;
     exit_decay_ = false;  // an obstacle below: its offset is meant to stay

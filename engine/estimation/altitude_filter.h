@@ -17,6 +17,9 @@ namespace uavm {
 struct AltitudeFilterParams {
   int k_edge = 5;              // edge median filter window [samples]
   double delta_edge = 0.25;    // [m] a change larger than this is an edge, not flight
+  // [m] a step from the previous reading larger than this is an edge as well, whatever
+  // the edge median says (readings alternating between surfaces below: a sill straddled)
+  double delta_step = 0.1;
   int k_stable = 15;           // stable median filter window [samples]
   double delta_stable = 0.04;  // [m] readings within this of the median are stable
   double d_off_max = 0.15;     // [m] Alg. 5: stable vs edge offset disagreement that re-anchors

@@ -105,6 +105,7 @@ return {
     altitude = {  -- AltitudeFilterParams
       k_edge = 5,  -- [samples] [1, 101] Edge median filter window. (eq. 4.29)
       delta_edge = 0.25,  -- [m] (0, 10] A reading further than this from the edge median is an edge. (eq. 4.29)
+      delta_step = 0.1,  -- [m] (0, 10] A change from the previous reading larger than this is an edge too, whatever the edge median says. (Alg. 5 line 2 (ours))
       k_stable = 15,  -- [samples] [1, 101] Stable median filter window. (eq. 4.29)
       delta_stable = 0.04,  -- [m] (0, 10] Readings this close to the stable median are stable. (eq. 4.29)
       d_off_max = 0.15,  -- [m] (0, 10] Disagreement between the stable and edge offsets that re-anchors the offset. (Alg. 5 line 6)

@@ -132,5 +132,36 @@ TEST(AltitudeFilter, AnUpperReadingTheMedianRefusedIsNotDifferencedAgainst) {
   }
 }
 
+// Hovering in a window's opening, straddling the sill: the lower rangefinder's beam falls
+// now on the ground outside, now on the sill, now on the floor inside (and on a sill below),
+// in no order, and the upper one now on the lintel, now on the sky. The UAV does not move;
+// neither may the output, however the readings alternate.
+TEST(AltitudeFilter, ReadingsAlternatingBetweenSurfacesBelowDoNotMoveTheOutput) {
+  const double z = 5.2;                                 // above the ground outside
+  const double surfaces[] = {0.0, 0.0, 4.35, 3.5, 0.85, 3.2};  // ground, sill, floor inside, a sill below, a desk
+  for (bool inside : {false, true}) {
+    AltitudeFilter f;
+    double out = 0.0;
+    for (int i = 0; i < 100; ++i) out = f.Update(z, kNone, 0.0, 0.0);
+    ASSERT_NEAR(out, z, 1e-9);
+    f.SetInside(inside);
+    std::mt19937_64 rng(7);
+    std::uniform_int_distribution<int> pick(0, 5), run(1, 4);
+    // Each edge's offset carries the noise of two readings (Alg. 5 line 3), a random walk
+    // over the ~400 edges of this test: 0.3 m at the rangefinder's 1 cm, 0.06 m at 2 mm.
+    std::normal_distribution<double> noise(0.0, 0.002);
+    std::bernoulli_distribution lintel(0.5);
+    double worst = 0.0;
+    for (int i = 0; i < 1000;) {
+      const double below = surfaces[pick(rng)];
+      for (int n = run(rng); n > 0 && i < 1000; --n, ++i) {
+        out = f.Update(z - below + noise(rng), lintel(rng) ? 0.85 : kNone, 0.0, 0.0);
+        worst = std::max(worst, std::abs(out - z));
+      }
+    }
+    EXPECT_LT(worst, 0.15) << (inside ? "inside" : "outside");
+  }
+}
+
 }  // namespace
 }  // namespace uavm
