@@ -36,6 +36,11 @@ M.params = {
   -- passage starts, nor while it lasts (a mullion, bars, an obstacle close behind).
   corridor_half_width = 0.5,
   blocked_time = 1.0,  -- [s] a corridor blocked this long in front of the window: given up
+  -- [m] the nearest goal behind the window tried when something inside (furniture, a wall
+  -- of the room) blocks the corridor to d_beh: the goal comes nearer by 0.25 m steps, its
+  -- corridor checked `goal_margin` beyond it, down to this (the body well past the wall).
+  d_beh_min = 1.0,
+  goal_margin = 0.5,   -- [m]
   -- [s] outside, before the passage: a target without a detection for this long in the
   -- LiDAR's current mode is looked for in the other (see keep_seeing).
   mode_switch = 1.0,
@@ -111,6 +116,21 @@ local function corridor_clear(m, ctx, cmd, x, y, z)
     m.data.blocked_logged = true
   end
   return clear
+end
+
+-- The goal's depth behind the window: d_beh when the corridor to it is free, else the
+-- deepest of d_beh - 0.25, - 0.5, ... down to d_beh_min whose corridor is free to
+-- goal_margin beyond it (a cabinet or the room's far wall 2 m inside must not turn a
+-- passable window away); nil when none is.
+local function goal_depth(ctx, w, side, z)
+  local d = P.d_beh
+  while d >= P.d_beh_min - 1e-9 do
+    local margin = d < P.d_beh and P.goal_margin or 0.0
+    local gx, gy, gz = uavm.through_goal(w, side, d + margin, z)
+    if uavm.corridor_clear(ctx.pose, { x = gx, y = gy, z = gz }, P.corridor_half_width) then return d end
+    d = d - 0.25
+  end
+  return nil
 end
 
 local states = {}
@@ -224,8 +244,9 @@ states.fly_through = {
     -- A remembered window (no id) has no detections to wait for.
     -- The line through the window must be free before the passage starts.
     local side = uavm.window_side(w, ctx.pose)
-    local gx, gy, gz = uavm.through_goal(w, side, P.d_beh, ctx.pose.z)
-    if not corridor_clear(m, ctx, cmd, gx, gy, gz) then
+    local depth = goal_depth(ctx, w, side, ctx.pose.z)
+    local gx, gy, gz = uavm.through_goal(w, side, depth or P.d_beh, ctx.pose.z)
+    if not depth and not corridor_clear(m, ctx, cmd, gx, gy, gz) then
       m.data.blocked_since = m.data.blocked_since or ctx.t
       if ctx.t - m.data.blocked_since > P.blocked_time then
         return give_up(m, cmd, "passage blocked: a return inside the corridor through the window")
@@ -235,6 +256,10 @@ states.fly_through = {
     m.data.blocked_since = nil
     if w.id == nil or (w.updated > m.since and ctx.t - w.updated < P.fresh) then
       m.data.side = side
+      m.data.d_beh = depth
+      if depth < P.d_beh then
+        cmd:log(string.format("the corridor to %.2f m behind the window is blocked: the goal %.2f m behind", P.d_beh, depth))
+      end
       m.data.start_inside = ctx.inside
       m.data.inside_cmd = ctx.inside
       m.data.z0 = ctx.pose.z
@@ -264,9 +289,19 @@ states.in_progress = {
     if w ~= m.data.window then
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
     end
-    local x, y, z, h = uavm.through_goal(w, m.data.side, P.d_beh, m.data.z0)
-    -- Until the window is passed, every scan is checked against the corridor ahead.
-    if not m.data.passed and not corridor_clear(m, ctx, cmd, x, y, z) then
+    local x, y, z, h = uavm.through_goal(w, m.data.side, m.data.d_beh, m.data.z0)
+    -- Until the window is passed, every scan is checked against the corridor ahead (to the
+    -- margin beyond a goal brought nearer).
+    local cx, cy, cz = x, y, z
+    if m.data.d_beh < P.d_beh then cx, cy, cz = uavm.through_goal(w, m.data.side, m.data.d_beh + P.goal_margin, m.data.z0) end
+    if not m.data.passed and not corridor_clear(m, ctx, cmd, cx, cy, cz) then
+      -- Nearer, the scans see further inside: a goal brought nearer may still be free.
+      local depth = goal_depth(ctx, w, m.data.side, m.data.z0)
+      if depth and depth < m.data.d_beh then
+        cmd:log(string.format("in progress: the corridor is blocked further in: the goal %.2f m behind", depth))
+        m.data.d_beh = depth
+        return
+      end
       cmd:log("in progress: corridor blocked; escaping")
       cmd:hover()
       return "escaping"

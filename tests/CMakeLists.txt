@@ -690,7 +690,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -743,7 +743,13 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_multi_floor_3_holds_its_height_straddling_the_sill
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/multi_floor-3.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
+  # interior 52: the only open window (2.5 m) given up twice, "passage blocked", for a
+  # return 2 m inside and 0.48 m from the line; the goal behind comes nearer.
+  uavm_mission_test(generated_interior_52_brings_the_goal_behind_the_window_nearer
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/interior-52.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
   foreach(t multi_floor_3_holds_its_height_straddling_the_sill:multi_floor_3
+            interior_52_brings_the_goal_behind_the_window_nearer:interior_52
             corner_17_flies_the_opening_common_to_the_windows_it_may_be:corner_17
             windy_84_explores_clear_of_sills_and_lintels:windy_84
             annex_62_keeps_off_the_entry_windows_lintel:annex_62
