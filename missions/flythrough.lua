@@ -77,6 +77,18 @@ local function find(ctx, target)
   return nil
 end
 
+-- The estimate `w` with its normal turned to agree with the yaw the passage started on.
+-- A window's normal has no preferred sign: standing in the opening, the UAV's scans of both
+-- sides made a new estimate of the same window facing the other way, and the goal behind
+-- it (d_beh along the normal, on the far side) flipped back into the room
+-- (generated multi_floor 28: out through the window, back in, and held inside).
+local function aligned(w, yaw0)
+  if not yaw0 or math.abs(uavm.angle_diff(w.yaw, yaw0)) <= math.pi / 2 then return w end
+  local yaw = w.yaw + math.pi
+  if yaw > math.pi then yaw = yaw - 2 * math.pi end
+  return { x = w.x, y = w.y, z = w.z, yaw = yaw, width = w.width, height = w.height, id = w.id, updated = w.updated }
+end
+
 local function reached(ctx, x, y, z, heading, planar)
   local d = planar and uavm.distance(ctx.pose, { x = x, y = y, z = z }, "xy")
                     or uavm.distance(ctx.pose, { x = x, y = y, z = z })
@@ -265,6 +277,7 @@ states.fly_through = {
       m.data.z0 = ctx.pose.z
       m.data.start_side = side_of(w, ctx.pose)
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
+      m.data.yaw0 = w.yaw
       m.data.passed = false
       m.data.attempts = (m.data.attempts or 0) + 1
       if w.id then cmd:use_window(w.id) end
@@ -286,6 +299,7 @@ states.in_progress = {
       if not m.data.passed then cmd:log("in progress: estimate lost before the window; escaping"); return "escaping" end
       w = m.data.window
     end
+    w = aligned(w, m.data.yaw0)
     if w ~= m.data.window then
       m.data.window = { x = w.x, y = w.y, z = w.z, yaw = w.yaw, width = w.width, height = w.height }
     end

@@ -690,7 +690,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52 multi_floor:28)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -748,7 +748,13 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_interior_52_brings_the_goal_behind_the_window_nearer
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/interior-52.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  # multi_floor 28: in the opening on the way out, a new estimate of the window facing the
+  # other way took the goal behind it back into the room; the passage keeps its normal.
+  uavm_mission_test(generated_multi_floor_28_keeps_the_windows_normal_through_the_passage
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/multi_floor-28.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
   foreach(t multi_floor_3_holds_its_height_straddling_the_sill:multi_floor_3
+            multi_floor_28_keeps_the_windows_normal_through_the_passage:multi_floor_28
             interior_52_brings_the_goal_behind_the_window_nearer:interior_52
             corner_17_flies_the_opening_common_to_the_windows_it_may_be:corner_17
             windy_84_explores_clear_of_sills_and_lintels:windy_84
