@@ -308,6 +308,7 @@ void PushLidarDetection(lua_State* L, const LidarWindowDetection& d) {
   SetNumber(L, t, "yaw", m.phi);
   SetNumber(L, t, "width", m.w);
   SetNumber(L, t, "scan_z", d.scan_z);
+  SetNumber(L, t, "plane_z", d.plane_z);
   lua_pushinteger(L, d.estimate_id);
   lua_setfield(L, t, "estimate_id");
   lua_pushinteger(L, d.apriori_index + 1);  // Lua index into apriori, 0 = none
@@ -602,6 +603,7 @@ int EstimatorAddL(lua_State* L) {
       d.e2 = {NumberField(L, t, "x2", 2), NumberField(L, t, "y2", 2)};
       d.z = NumberField(L, t, "z", 2);
       d.scan_z = NumberField(L, t, "scan_z", 2, d.z);
+      d.plane_z = NumberField(L, t, "plane_z", 2, d.scan_z);
       d.estimate_id = static_cast<int>(NumberField(L, t, "estimate_id", 2, -1.0));
       d.apriori_index = static_cast<int>(NumberField(L, t, "apriori", 2, 0.0)) - 1;
       d.edge_var1 = NumberField(L, t, "edge_var1", 2, 0.0);
@@ -783,6 +785,12 @@ void SetEstimateFields(lua_State* L, int w, const WindowEstimate& e) {
   lua_pushstring(L, "safe");
   lua_pushboolean(L, e.safe);
   lua_rawset(L, w);
+  // nil unless several a-priori windows share the estimate (WindowEstimate::probe_lo).
+  for (const auto& [key, v] : {std::pair<const char*, double>{"probe_lo", e.probe_lo}, {"probe_hi", e.probe_hi}}) {
+    lua_pushstring(L, key);
+    if (std::isfinite(v)) lua_pushnumber(L, v); else lua_pushnil(L);
+    lua_rawset(L, w);
+  }
 }
 
 void DefineClass(lua_State* L, const char* meta, const luaL_Reg* methods, lua_CFunction gc, lua_CFunction tostring,

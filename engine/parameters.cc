@@ -293,6 +293,12 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                     "filtered width (and whose opening one of its scan planes crossed).",
                 "The filtered width is within a few centimetres of the truth (a corner's wide first pair included); "
                 "windows whose widths differ by less cannot be told apart by the LiDAR."}),
+          Real("probe_altitude_tol", &P::probe_altitude_tol, "m", Closed(0, 5),
+               {"", "Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori "
+                    "window's opening rule that window out of an estimate's candidates.",
+                "The altitude's error (~0.1 m) and the plane's height at the window with a margin: a plane between "
+                "one window's lintel and another's that still saw the opening tells them apart (the probe, "
+                "`probe_lo`/`probe_hi` in ctx.windows)."}),
           Integer("min_lidar_detections", &P::min_lidar_detections, "", Closed(1, 100000),
                   {"3.3.2", "In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe.",
                    "The thesis asks for one; a stray pair linked once by Alg. 3 to an estimate the depth camera started "

@@ -100,6 +100,18 @@ M.params = {
   -- facade hides the walls beside the window as well as the window, so the outdoor mode
   -- sees no gap of a window's width to ask for a look (false: only while ctx.dark_gaps > 0).
   dark_look_always = true,
+  -- A window that several a-priori types of its width may be (ctx.windows[i].probe_lo,
+  -- probe_hi: their openings share too little height to be passable whichever it is) is
+  -- probed: from d_probe in front, the UAV climbs to probe_margin under the highest lintel
+  -- and descends to probe_margin over the lowest sill at v_probe, scanning; a plane that
+  -- sees the opening where one type has wall tells them apart. At most probe_tries per
+  -- window, each for at most probe_time.
+  d_probe = 2.5,           -- [m]
+  v_probe = 0.2,           -- [m/s]
+  probe_margin = 0.08,     -- [m]
+  probe_z_min = 0.6,       -- [m] never lower
+  probe_time = 45.0,       -- [s]
+  probe_tries = 2,
 }
 
 local P = {}
@@ -173,6 +185,8 @@ end
 
 -- Windows a flythrough gave up on: { x, y, z, tries, why }.
 local doubtful = {}
+-- Windows probed for their type: { x, y, z, tries }.
+local probed = {}
 
 -- Every window the estimator offered while the UAV was outside: all in the outer walls
 -- (the search faces the facades), covered ones too. Inside they become walls of the
@@ -286,6 +300,27 @@ local function candidate(ctx)
   return best
 end
 
+-- How often the window near `w` was probed.
+local function probes_of(w)
+  for _, p in ipairs(probed) do
+    if uavm.distance(p, w, "xy") < 1.0 then return p end
+  end
+  return nil
+end
+
+-- The nearest estimate to probe (see d_probe), nil when none.
+local function probe_target(ctx)
+  local best, best_d = nil, math.huge
+  for _, w in ipairs(ctx.windows) do
+    local p = probes_of(w)
+    if w.probe_lo and not w.closed and not given_up(w) and (not p or p.tries < P.probe_tries) then
+      local d = uavm.distance(ctx.pose, w)
+      if d < best_d then best, best_d = w, d end
+    end
+  end
+  return best
+end
+
 -- Leaves the mission with a failure after flying home (and landing): `why` names the
 -- phase and the cause.
 local function fail_home(m, cmd, why)
@@ -353,6 +388,11 @@ states.search = {
       flythrough.request("fly_through", b.id)
       return "enter"
     end
+    local pw = probe_target(ctx)
+    if pw then
+      m.data.probe_id = pw.id
+      return "probe"
+    end
     if P.search_x then
       cmd:line({ x = P.search_x, y = P.search_y, z = P.search_z or ctx.pose.z },
                { speed = P.v_search, heading = P.search_heading or ctx.pose.yaw })
@@ -410,6 +450,63 @@ states.search = {
     end
     if not x then cmd:hover(); return end
     cmd:line({ x = x, y = y, z = m.data.altitudes[m.data.level] }, { speed = P.v_search, heading = heading })
+  end,
+}
+
+-- Telling the a-priori types a window may be apart (see d_probe): in front of it, up to
+-- under the highest lintel, down to over the lowest sill, scanning; back to the search as
+-- soon as the estimate is safe (the search then takes it), lost, or the sweep is done.
+states.probe = {
+  enter = function(m, ctx, cmd)
+    cmd:lidar_mode("stability")
+    m.data.probe_phase = "front"
+    local w
+    for _, e in ipairs(ctx.windows) do if e.id == m.data.probe_id then w = e end end
+    if w then
+      local p = probes_of(w)
+      if not p then p = { x = w.x, y = w.y, z = w.z, tries = 0 }; probed[#probed + 1] = p end
+      p.tries = p.tries + 1
+      cmd:log(string.format("window %d may be any of the a-priori windows of its width between %.2f and %.2f m: "
+                            .. "probing from %.1f m in front", w.id, w.probe_lo, w.probe_hi, P.d_probe))
+    end
+  end,
+  tick = function(m, ctx, cmd)
+    local w
+    for _, e in ipairs(ctx.windows) do if e.id == m.data.probe_id then w = e end end
+    if not w then cmd:log("probe: estimate lost; searching on"); return "search" end
+    if w.safe then
+      cmd:log(string.format("probe: window %d is the one %.2f m high at %.2f m", w.id, w.height, w.z))
+      return "search"
+    end
+    if ctx.t > P.max_time - time_home(ctx) or m:age(ctx) > P.probe_time then
+      cmd:log("probe: not told apart in time; searching on")
+      return "search"
+    end
+    local lo, hi = w.probe_lo, w.probe_hi
+    if not lo then  -- told apart, not yet judged: in front, at its altitude
+      lo, hi = w.z, w.z
+    end
+    local x, y, _, heading = uavm.approach_goal(w, ctx.pose, P.d_probe)
+    local z_hi = math.max(P.probe_z_min, hi - P.probe_margin)
+    local z_lo = math.max(P.probe_z_min, lo + P.probe_margin)
+    local phase = m.data.probe_phase
+    if phase == "front" then
+      cmd:line({ x = x, y = y, z = ctx.pose.z }, { speed = P.v_search, heading = heading })
+      if uavm.distance(ctx.pose, { x = x, y = y, z = ctx.pose.z }) < 0.3 then m.data.probe_phase = "up" end
+    elseif phase == "up" or phase == "down" then
+      local z = phase == "up" and z_hi or z_lo
+      cmd:line({ x = x, y = y, z = z }, { speed = P.v_probe, heading = heading })
+      if math.abs(ctx.pose.z - z) < 0.05 then
+        m.data.probe_phase = phase == "up" and "down" or "settle"
+        m.data.settle_t = ctx.t
+      end
+    else  -- the last scans at the bottom, and the estimator's step after them
+      cmd:line({ x = x, y = y, z = z_lo }, { speed = P.v_probe, heading = heading })
+      if ctx.t - m.data.settle_t > 1.0 then
+        cmd:log(string.format("probe: window %d not told apart; searching on", w.id))
+        return "search"
+      end
+    end
   end,
 }
 

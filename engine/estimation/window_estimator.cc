@@ -286,6 +286,7 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   if (!CreateTrack(x0, false, t)) return false;
   tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
   tracks_.back().planes_crossed = PlanesCrossed(d);
+  RuleOut(tracks_.back(), d);
   tracks_.back().first_match = d.apriori_index;
   CommonAprioriOpening(tracks_.back());
   return true;
@@ -301,6 +302,26 @@ std::uint32_t WindowEstimator::PlanesCrossed(const LidarWindowDetection& d) cons
     if (std::abs(d.scan_z - a.altitude) < 0.5 * a.height + params_.apriori_altitude_tol) crossed |= 1u << k;
   }
   return crossed;
+}
+
+// The a-priori windows whose openings reach to within probe_altitude_tol of the height the
+// pair's tilted plane had at the window: the others would have shown the plane a wall.
+std::uint32_t WindowEstimator::PlanesWithin(const LidarWindowDetection& d) const {
+  if (!std::isfinite(d.plane_z)) return ~0u;
+  std::uint32_t within = 0;
+  const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
+  for (int k = 0; k < n; ++k) {
+    const AprioriWindow& a = apriori_[k];
+    if (std::abs(d.plane_z - a.altitude) <= 0.5 * a.height + params_.probe_altitude_tol) within |= 1u << k;
+  }
+  return within;
+}
+
+void WindowEstimator::RuleOut(Track& tr, const LidarWindowDetection& d) const {
+  const std::uint32_t within = PlanesWithin(d);
+  const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
+  for (int k = 0; k < n; ++k)
+    if (!(within & (1u << k)) && tr.ruled_out[k] < 255) ++tr.ruled_out[k];
 }
 
 // A LiDAR-only estimate's altitude and height, after every step: the a-priori windows of
@@ -319,7 +340,14 @@ void WindowEstimator::CommonAprioriOpening(Track& tr) const {
   for (int k = 0; k < n; ++k)
     if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < params_.apriori_width_tol)
       candidates |= 1u << k;
+  // Those a plane ruled out are not it (a plane between one's lintel and another's saw
+  // the window), unless that leaves none: then the planes disagree and all stay.
+  std::uint32_t standing = 0;
+  for (int k = 0; k < n; ++k)
+    if (tr.ruled_out[k] < kRuledOut) standing |= 1u << k;
+  if (candidates & standing) candidates &= standing;
   if (candidates == 0 && tr.first_match >= 0 && tr.first_match < n) candidates = 1u << tr.first_match;
+  tr.estimate.probe_lo = tr.estimate.probe_hi = std::numeric_limits<double>::quiet_NaN();
   if (candidates == 0) return;
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
@@ -330,7 +358,19 @@ void WindowEstimator::CommonAprioriOpening(Track& tr) const {
   tr.filter.Assign(kCz, 0.5 * (lo + hi));
   tr.filter.Assign(kHeight, std::max(0.0, hi - lo));
   // Marked safe before a pair revealed the other window: no longer known passable.
-  if (!(hi - lo >= params_.min_safe_height)) tr.estimate.safe = false;
+  if (!(hi - lo >= params_.min_safe_height)) {
+    tr.estimate.safe = false;
+    if (candidates & (candidates - 1)) {  // several: the band a probe may scan from
+      double band_lo = std::numeric_limits<double>::infinity(), band_hi = -band_lo;
+      for (int k = 0; k < n; ++k) {
+        if (!(candidates & (1u << k))) continue;
+        band_lo = std::min(band_lo, apriori_[k].altitude - 0.5 * apriori_[k].height);
+        band_hi = std::max(band_hi, apriori_[k].altitude + 0.5 * apriori_[k].height);
+      }
+      tr.estimate.probe_lo = band_lo;
+      tr.estimate.probe_hi = band_hi;
+    }
+  }
 }
 
 // One estimator step (3.3): predict every filter (eq. 3.18-3.19), link the queued
@@ -415,7 +455,10 @@ void WindowEstimator::LinkLidarDetections(double t) {
       if (!created) ++stats_.lidar_unlinked;
       continue;
     }
-    if (UsesApriori(mode_)) tracks_[k].planes_crossed |= PlanesCrossed(d);
+    if (UsesApriori(mode_)) {
+      tracks_[k].planes_crossed |= PlanesCrossed(d);
+      RuleOut(tracks_[k], d);
+    }
     Pending p;
     p.track = k;
     p.depth = false;
@@ -501,6 +544,10 @@ void WindowEstimator::FilterTracks(int existing, double t) {
           tr.filter.x()[kWidth] >= params_.min_safe_width && tr.filter.x()[kHeight] >= params_.min_safe_height;
       if (converged && seen_by_lidar && passable) {
         e.safe = true;
+      } else if (std::isfinite(e.probe_lo)) {
+        // Several a-priori windows it may be: kept, not safe, until scans from a probing
+        // altitude tell which (or it is lost); discarded, it came back at the next pair
+        // with nothing of what its planes had ruled out.
       } else {
         discard = true;
         ++stats_.discarded_unsafe;

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,6 +78,10 @@ struct WindowEstimatorParams {
   // still pass the 0.45 m body with margins.
   double min_safe_height = 0.75;
   double apriori_width_tol = 0.1;  // [m]
+  // [m] A pair whose scan plane lay, at the window, further than this outside an a-priori
+  // window's opening rules that window out: its plane would have met the wall above or
+  // below it. The altitude's error and the plane's at the window, with a margin.
+  double probe_altitude_tol = 0.2;
   // In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by k_safe to be
   // marked safe (the thesis: one). A stray pair linked once by Alg. 3 is no confirmation.
   // In every mode one of them must have been taken from outside the building: from
@@ -103,6 +108,12 @@ struct WindowEstimate {
   int lidar_detections_outside = 0;  // of those, taken from outside the building
   int steps_without_detection = 0;
   double last_correction_time = 0.0;  // [s] time of the last step that corrected it
+  // [m] A LiDAR-only estimate that several a-priori windows of its width may be, sharing
+  // too little height to be passable whichever it is: the band of altitudes from the
+  // lowest of their sills to the highest of their lintels. Scans from altitudes in it
+  // where only some of them are open tell them apart (probe_altitude_tol). NaN otherwise.
+  double probe_lo = std::numeric_limits<double>::quiet_NaN();
+  double probe_hi = std::numeric_limits<double>::quiet_NaN();
 
   WindowGeometry Geometry() const {
     WindowGeometry g;
@@ -168,6 +179,10 @@ class WindowEstimator {
     // apriori_, the first 32) whose openings the scan planes of its LiDAR pairs crossed,
     // and the one the first pair matched.
     std::uint32_t planes_crossed = 0;
+    // For each a-priori window, the pairs whose plane ruled it out (probe_altitude_tol);
+    // kRuledOut of them rule it out (one pair alone may be a stray: a wrong altitude is a
+    // lintel flown into).
+    std::array<std::uint8_t, 32> ruled_out{};
     int first_match = -1;
     bool altitude_measured = false;
   };
@@ -193,6 +208,9 @@ class WindowEstimator {
   bool CreateTrack(const WindowState& x0, bool depth, double t);
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
   std::uint32_t PlanesCrossed(const LidarWindowDetection& d) const;
+  std::uint32_t PlanesWithin(const LidarWindowDetection& d) const;
+  void RuleOut(Track& tr, const LidarWindowDetection& d) const;
+  static constexpr int kRuledOut = 3;
   void CommonAprioriOpening(Track& tr) const;
   void SelectBest(const Eigen::Vector3d& uav);
 

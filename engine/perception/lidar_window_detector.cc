@@ -155,6 +155,10 @@ LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
   det.beam1 = e1.beam;
   det.beam2 = e2.beam;
   det.scan_z = ctx.uav.position.z();
+  // The body point (x forward, y left) on the tilted plane, in world z (ZYX angles).
+  const Eigen::Vector2d c = 0.5 * (e1.point + e2.point);
+  det.plane_z = ctx.uav.position.z() - std::sin(ctx.uav.pitch) * c.x() +
+                std::cos(ctx.uav.pitch) * std::sin(ctx.uav.roll) * c.y();
   det.inside = ctx.inside;
   return det;
 }

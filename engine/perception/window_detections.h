@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace uavm {
 
@@ -24,6 +25,10 @@ struct LidarWindowDetection {
   Eigen::Vector2d e2 = Eigen::Vector2d::Zero();
   double z = 0.0;            // [m] altitude of the window centre it matched (estimate or a-priori)
   double scan_z = 0.0;       // [m] altitude of the scan plane
+  // [m] height of the scan plane, tilted with the UAV's roll and pitch, at the pair's
+  // centre: where the window was seen, which the UAV's own altitude is not at range.
+  // NaN: not known (such a pair rules no a-priori window out).
+  double plane_z = std::numeric_limits<double>::quiet_NaN();
   int estimate_id = -1;      // Alg. 3: the estimate these edges were linked to; -1 for Alg. 4
   int apriori_index = -1;    // Alg. 4: index of the a-priori window whose width matched
   int beam1 = -1, beam2 = -1;

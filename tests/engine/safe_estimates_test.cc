@@ -331,7 +331,10 @@ TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesIsNev
     }
     EXPECT_EQ(est.Best(), nullptr);
   }
-  EXPECT_TRUE(est.estimates().empty());  // judged at k_safe: not passable
+  // Judged at k_safe: not passable, kept for a probe of which it is (never safe meanwhile).
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_FALSE(est.estimates()[0].safe);
+  EXPECT_TRUE(std::isfinite(est.estimates()[0].probe_lo));
   // With one a-priori window, or from a plane only one of them fits, the pair is sure.
   for (const auto& [apriori, z] : {std::pair{std::vector<AprioriWindow>{two[0]}, 1.2}, std::pair{two, 0.2}}) {
     ctx.uav = At(o, z);

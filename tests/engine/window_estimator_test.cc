@@ -300,8 +300,58 @@ TEST(WindowEstimator, TwoFittingAprioriWindowsSharingTooLittleHeightAreNotSafe) 
     }
     EXPECT_EQ(est.best_id(), -1);
   }
-  EXPECT_TRUE(est.estimates().empty());  // judged at k_safe: not passable
-  EXPECT_EQ(est.stats().discarded_unsafe, 1u);
+  // Judged at k_safe, not passable, but kept: scans from where only one of them is open
+  // may yet tell which it is; the band to probe is from the lower sill to the upper lintel.
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_EQ(est.stats().discarded_unsafe, 0u);
+  EXPECT_NEAR(est.estimates()[0].probe_lo, 1.4, 1e-9);
+  EXPECT_NEAR(est.estimates()[0].probe_hi, 3.1, 1e-9);
+}
+
+// The probe: planes above the lower window's lintel (2.4 m) by more than
+// probe_altitude_tol that still see the opening rule the lower window out; the estimate is
+// then the upper one, whole, and safe. One such pair alone (a stray) rules nothing out.
+TEST(WindowEstimator, PlanesThatSawTheOpeningWhereOneWindowHasWallRuleItOut) {
+  const std::vector<AprioriWindow> apriori = {{2.0, 1.0, 2.6}, {2.0, 1.0, 1.9}};
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, apriori);
+  WindowGeometry g = Truth();
+  g.center.z() = 2.25;
+  int k = 0;
+  auto pair_at = [&](double plane_z) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = d.plane_z = plane_z;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k++);
+  };
+  for (int i = 0; i <= p.k_safe + 1; ++i) pair_at(2.25);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  ASSERT_TRUE(std::isfinite(est.estimates()[0].probe_lo));
+  pair_at(2.4 + p.probe_altitude_tol + 0.05);  // one stray
+  for (int i = 0; i < 3; ++i) pair_at(2.25);
+  EXPECT_NEAR(est.estimates()[0].x[kHeight], 0.3, 1e-9);
+  EXPECT_FALSE(est.estimates()[0].safe);
+  pair_at(2.4 + p.probe_altitude_tol + 0.05);  // the second and third: ruled out
+  pair_at(2.4 + p.probe_altitude_tol + 0.1);
+  for (int i = 0; i < 3; ++i) pair_at(2.7);
+  ASSERT_EQ(est.estimates().size(), 1u);
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_NEAR(e.x[kCz], 2.6, 1e-9);
+  EXPECT_NEAR(e.x[kHeight], 1.0, 1e-9);
+  EXPECT_FALSE(std::isfinite(e.probe_lo));
+  EXPECT_TRUE(e.safe);
+  // A plane within probe_altitude_tol of a window's lintel rules nothing out.
+  WindowEstimator near(EstimationMode::kLidarApriori, p, apriori);
+  for (int i = 0; i <= p.k_safe + 6; ++i) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = 2.25;
+    d.plane_z = i <= p.k_safe ? 2.25 : 2.4 + p.probe_altitude_tol - 0.02;
+    near.AddLidarDetection(d);
+    near.Step(kUav, 0.05 * i);
+  }
+  ASSERT_EQ(near.estimates().size(), 1u);
+  EXPECT_NEAR(near.estimates()[0].x[kHeight], 0.3, 1e-9);
+  EXPECT_FALSE(near.estimates()[0].safe);
 }
 
 TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
