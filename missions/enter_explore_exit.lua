@@ -582,14 +582,30 @@ local function leave(cmd, how)
 end
 
 -- A full turn at the room's centre (rooms too small to follow the walls in).
+local explore_altitude  -- below (the exploring altitude clear of sills and lintels)
+
 states.explore_turn = {
   enter = function(m, ctx, cmd)
     local _, centre = room_extent(ctx)
     m.data.centre = centre or { x = ctx.pose.x, y = ctx.pose.y }
     m.data.turned, m.data.last_yaw = 0, ctx.pose.yaw
+    -- Up to the exploring altitude where the UAV came in, before crossing the room: the
+    -- passage's altitude is a low window's, and furniture stands below the rule's altitude
+    -- (through a 0.85 m window, on to the centre at that height, into a 0.72 m table).
+    m.data.turn_z = math.max(ctx.pose.z, explore_altitude(ctx))
+    m.data.climb_from = { x = ctx.pose.x, y = ctx.pose.y }
+    if m.data.turn_z > ctx.pose.z + 0.05 then
+      cmd:log(string.format("turning at %.2f m, %.2f m above the floor", m.data.turn_z,
+                            ctx.altitude + m.data.turn_z - ctx.pose.z))
+    end
   end,
   tick = function(m, ctx, cmd)
-    local c = { x = m.data.centre.x, y = m.data.centre.y, z = ctx.pose.z }
+    if not m.data.climbed then
+      cmd:line({ x = m.data.climb_from.x, y = m.data.climb_from.y, z = m.data.turn_z }, { speed = P.v_wall, heading = ctx.pose.yaw })
+      if math.abs(ctx.pose.z - m.data.turn_z) < 0.1 or m:age(ctx) > 15 then m.data.climbed = true end
+      return
+    end
+    local c = { x = m.data.centre.x, y = m.data.centre.y, z = m.data.turn_z }
     if not m.data.at_centre then
       cmd:line(c, { speed = P.v_wall, heading = ctx.pose.yaw })
       -- The bumper may hold the UAV short of the centre (furniture there): turn where it is.
@@ -778,7 +794,7 @@ end
 -- The rule's altitude, or the nearest above it clear of every known sill and lintel that
 -- keeps ceiling_margin below the ceiling and the body under the doorways
 -- (explore_height_max).
-local function explore_altitude(ctx)
+function explore_altitude(ctx)
   local z = explore_altitude_rule(ctx)
   local openings = window_openings(ctx)
   if clear_of_sills_and_lintels(z, openings) then return z end

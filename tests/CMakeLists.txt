@@ -690,7 +690,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52 multi_floor:28 windy:38)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52 multi_floor:28 windy:38 interior:42)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -759,7 +759,13 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_windy_38_probes_which_of_two_windows_it_is
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/windy-38.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
+  # interior 42: in through a 0.85 m window into a room explored by turning, on to its
+  # centre at the window's height, into a 0.72 m table. It climbs first.
+  uavm_mission_test(generated_interior_42_climbs_before_turning_in_a_narrow_room
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/interior-42.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
   foreach(t multi_floor_3_holds_its_height_straddling_the_sill:multi_floor_3
+            interior_42_climbs_before_turning_in_a_narrow_room:interior_42
             windy_38_probes_which_of_two_windows_it_is:windy_38
             multi_floor_28_keeps_the_windows_normal_through_the_passage:multi_floor_28
             interior_52_brings_the_goal_behind_the_window_nearer:interior_52
