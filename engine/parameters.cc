@@ -293,6 +293,12 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                     "filtered width (and whose opening one of its scan planes crossed).",
                 "The filtered width is within a few centimetres of the truth (a corner's wide first pair included); "
                 "windows whose widths differ by less cannot be told apart by the LiDAR."}),
+          Real("narrowed_margin", &P::narrowed_margin, "m", Closed(0, 5),
+               {"", "A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no "
+                    "longer safe (kept, and safe again once passable).",
+                "The depth camera, looking into a smoke-filled room, shrank the university's 1 m window to its top "
+                "0.39 m; flown at that centre, the UAV hit the lintel. The margin is the edges' noise: a 1.31 m "
+                "window measured 1.29 m in its opening."}),
           Real("probe_altitude_tol", &P::probe_altitude_tol, "m", Closed(0, 5),
                {"", "Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori "
                     "window's opening rule that window out of an estimate's candidates.",

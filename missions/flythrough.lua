@@ -195,11 +195,19 @@ local function keep_seeing(m, ctx, cmd, w)
   end
 end
 
+-- A live estimate the flythrough was asked for by id that is no longer SAFE: it narrowed
+-- below what the UAV passes (WindowEstimatorParams::min_safe_height, min_safe_width).
+-- A remembered window (the way out) is flown as remembered.
+local function no_longer_safe(m, w)
+  return type(m.data.target) ~= "table" and w.id ~= nil and w.safe == false
+end
+
 -- To the point in front of the window, facing its centre, at `speed`; the goal, or nil
 -- when the estimate is lost.
 local function to_front(m, ctx, cmd, speed, state)
   local w = find(ctx, m.data.target)
   if not w then cmd:log(state .. ": estimate lost"); return nil end
+  if no_longer_safe(m, w) then return nil, false, true end
   keep_seeing(m, ctx, cmd, w)
   local x, y, z, h = uavm.approach_goal(w, ctx.pose, m.data.d_front or P.d_front)
   cmd:line({ x = x, y = y, z = z }, { speed = speed, face = w })
@@ -214,7 +222,8 @@ states.approaching = {
     m.data.nearest, m.data.nearer_at, m.data.d_front = math.huge, ctx.t, P.d_front
   end,
   tick = function(m, ctx, cmd)
-    local w, there = to_front(m, ctx, cmd, P.v_appr, "approaching")
+    local w, there, unsafe = to_front(m, ctx, cmd, P.v_appr, "approaching")
+    if unsafe then return give_up(m, cmd, "the window's estimate is no longer passable (it narrowed)") end
     if not w then return give_up(m, cmd, "estimate lost while approaching") end
     if there then return "hover" end
     local x, y, z = uavm.approach_goal(w, ctx.pose, m.data.d_front)
@@ -237,7 +246,8 @@ states.approaching = {
 -- Hovering in front for a minimal time.
 states.hover = {
   tick = function(m, ctx, cmd)
-    local w, there = to_front(m, ctx, cmd, P.v_hover, "hover")
+    local w, there, unsafe = to_front(m, ctx, cmd, P.v_hover, "hover")
+    if unsafe then return give_up(m, cmd, "the window's estimate is no longer passable (it narrowed)") end
     if not w then return give_up(m, cmd, "estimate lost while hovering in front") end
     if m:age(ctx) >= P.hover_time and there then return "fly_through" end
     if m:age(ctx) > P.max_hover then return give_up(m, cmd, "could not settle in front of the window") end
@@ -249,6 +259,7 @@ states.fly_through = {
   tick = function(m, ctx, cmd)
     local w = find(ctx, m.data.target)
     if not w then return give_up(m, cmd, "estimate lost before the passage") end
+    if no_longer_safe(m, w) then return give_up(m, cmd, "the window's estimate is no longer passable (it narrowed)") end
     if m:age(ctx) > P.max_hover then return give_up(m, cmd, "no fresh detection of the window in front of it") end
     keep_seeing(m, ctx, cmd, w)
     local x, y, z = uavm.approach_goal(w, ctx.pose, m.data.d_front or P.d_front)
@@ -298,6 +309,9 @@ states.in_progress = {
       -- otherwise escape back to the hover point.
       if not m.data.passed then cmd:log("in progress: estimate lost before the window; escaping"); return "escaping" end
       w = m.data.window
+    elseif not m.data.passed and no_longer_safe(m, w) then
+      cmd:log("in progress: the window's estimate is no longer passable (it narrowed); escaping")
+      return "escaping"
     end
     w = aligned(w, m.data.yaw0)
     if w ~= m.data.window then

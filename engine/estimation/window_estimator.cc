@@ -529,6 +529,18 @@ void WindowEstimator::FilterTracks(int existing, double t) {
       ++e.steps_without_detection;
     }
     bool discard = false;
+    // Narrowed below what the UAV passes since it was marked: no longer safe (the depth
+    // camera, looking into a smoke-filled room, shrank the university's window to 0.39 m
+    // at the lintel; flown at that centre, the UAV hit the lintel). Kept while it may
+    // widen again, not discarded as one that never was.
+    // Hysteresis (narrowed_margin): a 1.31 m window measured 1.29 m in the opening is the
+    // noise of its edges, and the passage must not turn back for it.
+    const bool passable_now = tr.filter.x()[kWidth] >= params_.min_safe_width - params_.narrowed_margin &&
+                              tr.filter.x()[kHeight] >= params_.min_safe_height - params_.narrowed_margin;
+    if (e.safe && !passable_now) {
+      e.safe = false;
+      tr.once_safe = true;
+    }
     // Seen only from inside: a window or an interior doorway; not judged until the LiDAR
     // sees it from outside (min_lidar_detections), lost as any other after n_lost_max.
     const bool judged = e.lidar_detections_outside > 0 || !(e.lidar_detections > 0);
@@ -544,10 +556,10 @@ void WindowEstimator::FilterTracks(int existing, double t) {
           tr.filter.x()[kWidth] >= params_.min_safe_width && tr.filter.x()[kHeight] >= params_.min_safe_height;
       if (converged && seen_by_lidar && passable) {
         e.safe = true;
-      } else if (std::isfinite(e.probe_lo)) {
+      } else if (std::isfinite(e.probe_lo) || tr.once_safe) {
         // Several a-priori windows it may be: kept, not safe, until scans from a probing
         // altitude tell which (or it is lost); discarded, it came back at the next pair
-        // with nothing of what its planes had ruled out.
+        // with nothing of what its planes had ruled out. Or it was safe and narrowed.
       } else {
         discard = true;
         ++stats_.discarded_unsafe;

@@ -78,6 +78,9 @@ struct WindowEstimatorParams {
   // still pass the 0.45 m body with margins.
   double min_safe_height = 0.75;
   double apriori_width_tol = 0.1;  // [m]
+  // [m] A safe estimate that narrows more than this below min_safe_width or
+  // min_safe_height is no longer safe (kept, judged again as it widens).
+  double narrowed_margin = 0.1;
   // [m] A pair whose scan plane lay, at the window, further than this outside an a-priori
   // window's opening rules that window out: its plane would have met the wall above or
   // below it. The altitude's error and the plane's at the window, with a margin.
@@ -185,6 +188,7 @@ class WindowEstimator {
     std::array<std::uint8_t, 32> ruled_out{};
     int first_match = -1;
     bool altitude_measured = false;
+    bool once_safe = false;  // marked safe once, then narrowed below passable
   };
   struct Pending {
     int track = -1;

@@ -308,6 +308,45 @@ TEST(WindowEstimator, TwoFittingAprioriWindowsSharingTooLittleHeightAreNotSafe) 
   EXPECT_NEAR(est.estimates()[0].probe_hi, 3.1, 1e-9);
 }
 
+// Marked safe, then measured narrower than the UAV passes (the depth camera looking into a
+// smoke-filled room shrank a window to its top 0.39 m): no longer safe, not the best, and
+// kept, not discarded as unsafe, so that it can widen again.
+TEST(WindowEstimator, ASafeEstimateThatNarrowsBelowPassableIsNoLongerSafe) {
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, kApriori);
+  int k = 0;
+  for (; k <= p.k_safe + 2; ++k) {
+    est.AddLidarDetection(Lidar(Truth()));
+    est.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  ASSERT_TRUE(est.estimates()[0].safe);
+  WindowGeometry narrow = Truth();
+  narrow.width = 1.0;
+  bool lost_safe = false;
+  for (int i = 0; i < 200 && !lost_safe; ++i, ++k) {
+    est.AddLidarDetection(Lidar(narrow));
+    est.Step(kUav, 0.05 * k);
+    ASSERT_EQ(est.estimates().size(), 1u) << i;
+    const WindowEstimate& e = est.estimates()[0];
+    if (e.x[kWidth] < p.min_safe_width - p.narrowed_margin) {
+      EXPECT_FALSE(e.safe) << i;
+      EXPECT_EQ(est.best_id(), -1);
+      lost_safe = true;
+    } else {
+      EXPECT_TRUE(e.safe) << i;
+    }
+  }
+  EXPECT_TRUE(lost_safe);
+  EXPECT_EQ(est.stats().discarded_unsafe, 0u);
+  for (int i = 0; i < 400; ++i, ++k) {  // wide again: safe again
+    est.AddLidarDetection(Lidar(Truth()));
+    est.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(est.estimates().size(), 1u);
+  EXPECT_TRUE(est.estimates()[0].safe);
+}
+
 // The probe: planes above the lower window's lintel (2.4 m) by more than
 // probe_altitude_tol that still see the opening rule the lower window out; the estimate is
 // then the upper one, whole, and safe. One such pair alone (a stray) rules nothing out.
