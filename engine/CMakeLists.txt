@@ -4,6 +4,8 @@ add_library(uavm_engine STATIC
   perception/successive_edge_following.cc
   perception/iterative_end_point_fit.cc
   perception/lidar_window_detector.cc
+  perception/sunlit_openings.cc
+  perception/facade_lines.cc
   perception/depth_window_detector.cc
   perception/dark_gap_verifier.cc
   perception/opening_check.cc

@@ -101,6 +101,7 @@ EnginePipeline::EnginePipeline(EstimationMode mode, std::vector<AprioriWindow> a
       depth_(params.depth),
       estimator_(mode, params.estimator, std::move(apriori)),
       dark_gaps_(params.dark_gaps),
+      facade_(params.lidar.facade),
       altitude_(params.altitude),
       opening_(params.opening) {
   lidar_dets_.reserve(32);
@@ -114,7 +115,10 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
                             std::optional<double> building_direction, bool sees_black) {
   lidar_dets_.clear();
   dark_gaps_.NextScan();
+  facade_.NextScan();
   if (!lidar_.ProcessScan(scan)) return;
+  // The facade as the outdoor mode sees it (the indoor mode is blind to it in the sun).
+  if (!inside && !sees_black) facade_.AddScan(lidar_.scan(), lidar_.segments(), pose);
   const LidarScanContext ctx =
       FlightScanContext(pose, inside, building_direction, sees_black, &dark_gaps_.verified_open());
   linkable_.clear();
@@ -125,6 +129,7 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
   if (UsesApriori(estimator_.mode())) {
     if (!inside && sees_black) dark_gaps_.Look(lidar_.scan(), pose, lidar_.params().black_range);
     lidar_.DetectStandalone(estimator_.apriori(), ctx, &lidar_dets_);
+    if (!inside && sees_black) lidar_.DetectInSunlitFacade(estimator_.apriori(), ctx, facade_.lines(), &lidar_dets_);
     FilterDetections(pose, inside, sees_black, true);
     dark_gaps_.AddCandidates(gaps_, &estimator_.apriori());
   } else {

@@ -60,7 +60,8 @@ class EnginePipeline {
   // A scan in the UAV frame (RPLIDAR convention already applied), taken at `pose`.
   // `sees_black`: taken in the LiDAR's sensitivity (indoor) mode, which sees black covers
   // and through smoke; outside, such scans look at the dark gaps of the stability-mode
-  // scans (DarkGapVerifier).
+  // scans (DarkGapVerifier), and find openings in the sunlit facade lines the
+  // stability-mode scans saw (FacadeLines, LidarWindowDetector::DetectInSunlitFacade).
   void OnScan(const LaserScan& scan, const Pose& pose, bool inside, std::optional<double> building_direction,
               bool sees_black = false);
   // A depth frame; ignored in lidar+apriori mode. Detection then estimator, in one call.
@@ -86,6 +87,8 @@ class EnginePipeline {
   WindowEstimator& estimator() { return estimator_; }
   const LidarWindowDetector& lidar() const { return lidar_; }
   const DarkGapVerifier& dark_gaps() const { return dark_gaps_; }
+  // The outdoor mode's wall lines outside, for the indoor mode's scans in the sun.
+  const FacadeLines& facade_lines() const { return facade_; }
   const OpeningCheckStats& opening_stats() const { return opening_stats_; }
   // Detections and dark gaps dropped because they were seen through a nearer opening
   // from outside.
@@ -103,6 +106,7 @@ class EnginePipeline {
   DepthWindowDetector depth_;
   WindowEstimator estimator_;
   DarkGapVerifier dark_gaps_;
+  FacadeLines facade_;
   AltitudeFilter altitude_;
   std::vector<LidarWindowDetection> lidar_dets_;
   std::vector<DepthWindowDetection> depth_dets_;

@@ -14,6 +14,7 @@
 #include "engine/common/pose.h"
 #include "engine/common/window_geometry.h"
 #include "engine/perception/edge_candidates.h"
+#include "engine/perception/facade_lines.h"
 #include "engine/perception/laser_scan.h"
 #include "engine/perception/window_detections.h"
 
@@ -79,6 +80,32 @@ struct LidarDetectorParams {
   // centres move with the edges' quantisation and the localisation's drift between scans).
   double d_verified = 0.5;
 
+  // Openings in a sunlit facade, seen in the indoor (sensitivity) mode outside
+  // (DetectInSunlitFacade): the mode is blind to the sunlit wall, so the opening is a run
+  // of returns from behind the facade line (the outdoor mode's, FacadeLines) between
+  // beams without return.
+  bool sun_openings = true;
+  // [m] a return this far behind the facade line (perpendicular) comes from the room:
+  // deeper than any reveal, shutter or cover in the wall (walls 0.1-0.5 m thick).
+  double sun_d_through = 0.6;
+  // [m] a return this far in front of the facade line is something before the wall (an
+  // obstacle, smoke): the opening's extent is not known there.
+  double sun_d_front = 0.3;
+  // [beams] the run must be bounded by this many beams without return on each side (the
+  // sunlit wall); fewer inside it are dropouts.
+  int sun_min_silent = 3;
+  // Least fraction of the run's returns that come from the room (the rest: its reveals).
+  double sun_f_through = 0.5;
+  // [m] an opening may lie this far along the facade line beyond the wall the outdoor
+  // mode saw (a smoke plume before the facade hides 2-6 m of it).
+  double sun_reach = 6.0;
+  // [rad] beams meeting the facade line at more than this incidence are not used.
+  double sun_max_incidence = DegToRad(70.0);
+  // [m] the UAV must be at least this far in front of the facade line.
+  double sun_min_distance = 0.5;
+  // The facade lines those openings are put on (the engine pipeline's FacadeLines).
+  FacadeLinesParams facade;
+
   ScanLimits limits;
 };
 
@@ -128,6 +155,19 @@ class LidarWindowDetector {
   // Alg. 4: pairs of candidates matching an a-priori window width. Appends to `out`.
   void DetectStandalone(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
                         std::vector<LidarWindowDetection>* out);
+
+  // Outside, in a scan of the indoor (sensitivity) mode in the sun: openings in the facade
+  // lines the outdoor mode saw (`facade`), as Alg. 4 pairs. The mode returns nothing from
+  // sunlit surfaces (the facade's wall), so an opening is a run of beams returning from
+  // behind a facade line — from the room, sun_d_through deep, and from its shaded
+  // reveals — bounded on both sides by sun_min_silent beams without return (the wall);
+  // its edges are where the bounding beams meet the line. Width (eq. 3.13) and altitude
+  // (eq. 3.12) must match an a-priori window; line 8's field of view, line 12's side of
+  // the building and max_edge_spacing apply; beyond black_range nothing is reported. A
+  // black cover or a shutter in the opening returns at the line (or nothing), never from
+  // the room. Appends to `out`, skipping windows already there (d_duplicate).
+  void DetectInSunlitFacade(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
+                            const std::vector<FacadeLine>& facade, std::vector<LidarWindowDetection>* out);
 
   // Pairs of the last DetectStandalone that passed every test but f_min_finite (and were
   // not verified open): black covers, or windows onto smoke the scan could not see through.
@@ -198,6 +238,12 @@ class LidarWindowDetector {
   std::vector<Scored> standalone_;
   std::vector<int> long_walls_;  // candidates ending a long enough wall (Alg. 4 line 5), in order
   std::vector<LidarWindowDetection> dark_gaps_;
+  // DetectInSunlitFacade: what each beam sees of one facade line.
+  enum class SunBeam : std::uint8_t { kOff, kSilent, kThrough, kAtLine, kFront };
+  std::vector<SunBeam> sun_beams_;
+  // One facade line's openings (DetectInSunlitFacade).
+  void SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
+                            const FacadeLine& line, std::vector<LidarWindowDetection>* out);
   LidarDetectorStats stats_;
 };
 

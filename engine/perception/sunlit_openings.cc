@@ -1,0 +1,157 @@
+// sunlit_openings.cc — Windows in a sunlit facade, from the indoor mode's room returns
+// and the outdoor mode's facade line (LidarWindowDetector::DetectInSunlitFacade).
+//
+// Outside in the sun the indoor (sensitivity) mode returns nothing from the sunlit wall,
+// and a smoke plume before the facade hides the wall from the outdoor (stability) mode:
+// neither sees both jambs of a window. But the indoor mode sees the room through the
+// opening (under a roof, in the shade) and the reveals the lintel shades, and the outdoor
+// mode sees the wall beside the plume, whose line runs on behind it. Where the beams that
+// see the room give way to beams without return is a jamb's outer edge — the ray grazing
+// it, or the end of the reveal visible beyond it, both on the facade line.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "engine/perception/lidar_window_detector.h"
+
+namespace uavm {
+
+void LidarWindowDetector::DetectInSunlitFacade(const std::vector<AprioriWindow>& apriori,
+                                               const LidarScanContext& ctx, const std::vector<FacadeLine>& facade,
+                                               std::vector<LidarWindowDetection>* out) {
+  if (!params_.sun_openings || scan_.size() == 0 || !ctx.uav.IsFinite() || apriori.empty() || ctx.inside) return;
+  sun_beams_.resize(static_cast<std::size_t>(scan_.size()));
+  for (const FacadeLine& line : facade) SunlitOpeningsOnLine(apriori, ctx, line, out);
+}
+
+void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori,
+                                               const LidarScanContext& ctx, const FacadeLine& line,
+                                               std::vector<LidarWindowDetection>* out) {
+  const double u_z = ctx.uav.position.z();
+  if (!line.confirmed || !(std::abs(line.z - u_z) < params_.h_tol)) return;
+  const Eigen::Vector2d o = ctx.uav.position.head<2>();
+  const Eigen::Vector2d inward = -line.outward;
+  // The UAV on the side of the wall the outdoor mode saw it from, in front of it.
+  const double d0 = inward.dot(line.point - o);
+  if (!(d0 > params_.sun_min_distance)) return;
+  const int n = scan_.size();
+  const double cos_max = std::cos(params_.sun_max_incidence);
+  const double inc = scan_.angle_increment;
+  // World bearing of a beam, and where a ray of bearing b meets the line.
+  auto ray = [&](double b) { return Eigen::Vector2d(std::cos(ctx.uav.yaw + b), std::sin(ctx.uav.yaw + b)); };
+  int off_beam = -1;
+  for (int i = 0; i < n; ++i) {
+    SunBeam st = SunBeam::kOff;
+    const Eigen::Vector2d u = ray(scan_.Bearing(i));
+    const double c = u.dot(inward);
+    if (c > cos_max) {
+      const double t = d0 / c;  // range to the line
+      const double s = line.direction.dot(o + t * u - line.point);
+      if (t <= params_.black_range && s > -params_.sun_reach && s < line.length + params_.sun_reach) {
+        if (!scan_.HasReturn(i)) {
+          st = SunBeam::kSilent;
+        } else {
+          const double depth = scan_.ranges[static_cast<std::size_t>(i)] * c - d0;  // perpendicular, behind the line
+          st = depth >= params_.sun_d_through ? SunBeam::kThrough
+               : depth >= -params_.sun_d_front ? SunBeam::kAtLine
+                                                : SunBeam::kFront;
+        }
+      }
+    }
+    if (st == SunBeam::kOff && off_beam < 0) off_beam = i;
+    sun_beams_[static_cast<std::size_t>(i)] = st;
+  }
+  // The beams that meet the line span less than half a turn: walk from one that does not,
+  // so that a run never wraps round the walk's ends (an open scan starts at its first beam).
+  if (off_beam < 0) return;
+  const int start = scan_.circular ? off_beam : 0;
+  const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
+
+  int silent = 0;  // beams without return just walked
+  bool open = false, bounded_before = false;
+  int first = 0, last = 0, through = 0, at_line = 0, front = 0;
+  auto close_run = [&](bool bounded_after) {
+    open = false;
+    if (!bounded_before || !bounded_after || front > 0) return;
+    if (!(through >= 3 && through >= params_.sun_f_through * (through + at_line))) return;
+    // The jambs: half a beam beyond the run's end beams, on the line.
+    const int i1 = (start + first) % n, i2 = (start + last) % n;
+    const double b1 = scan_.Bearing(start + first) - 0.5 * inc;
+    const double b2 = scan_.Bearing(start + last) + 0.5 * inc;
+    const Eigen::Vector2d u1 = ray(b1), u2 = ray(b2);
+    const double c1 = u1.dot(inward), c2 = u2.dot(inward);
+    if (!(c1 > cos_max && c2 > cos_max)) return;
+    const double t1 = d0 / c1, t2 = d0 / c2;
+    if (t1 > params_.black_range || t2 > params_.black_range) return;
+    const Eigen::Vector2d p1 = o + t1 * u1, p2 = o + t2 * u2;
+    // Beam spacing on the wall at each jamb: r dtheta over the sine between beam and wall.
+    const double s1 = t1 * inc / c1, s2 = t2 * inc / c2;
+    double match_err = 0.0;
+    bool ambiguous = false;
+    const int match = MatchApriori(apriori, u_z, (p1 - p2).norm(), &match_err, &ambiguous);
+    if (match < 0) return;
+    if ((last - first + 2) * inc + 1e-9 < params_.fov_min) return;  // line 8
+    const Eigen::Vector2d mid = 0.5 * (p1 + p2);
+    if (ctx.building_direction) {  // line 12
+      const Eigen::Vector2d bd(std::cos(*ctx.building_direction), std::sin(*ctx.building_direction));
+      if ((mid - o).dot(bd) < 0.0) return;
+    }
+    LidarWindowDetection det;
+    // e1, e2 ordered so that (e1 - e2) turned by +90 deg points away from the UAV.
+    const Eigen::Vector2d d = p1 - p2;
+    const bool p1_first = Eigen::Vector2d(-d.y(), d.x()).dot(mid - o) > 0.0;
+    det.e1 = p1_first ? p1 : p2;
+    det.e2 = p1_first ? p2 : p1;
+    det.beam1 = p1_first ? i1 : i2;
+    det.beam2 = p1_first ? i2 : i1;
+    det.edge_var1 = (p1_first ? s1 * s1 : s2 * s2) / 12.0;
+    det.edge_var2 = (p1_first ? s2 * s2 : s1 * s1) / 12.0;
+    if (det.edge_var1 > var_max || det.edge_var2 > var_max) return;
+    det.scan_z = u_z;
+    det.inside = false;
+    det.apriori_index = match;
+    det.z = apriori[static_cast<std::size_t>(match)].altitude;
+    det.altitude_ambiguous = ambiguous;
+    for (const LidarWindowDetection& e : *out)
+      if ((0.5 * (e.e1 + e.e2) - mid).norm() < params_.d_duplicate) return;
+    if (std::getenv("UAVM_SUN_DEBUG")) {
+      std::string states;
+      for (int j = std::max(0, first - 8); j <= std::min(n - 1, last + 8); ++j)
+        states += ".osTAF"[static_cast<int>(sun_beams_[static_cast<std::size_t>((start + j) % n)])];
+      std::fprintf(stderr, "SUN uav (%.2f %.2f %.2f) line (%.2f %.2f)+%.2f*(%.2f %.2f) d0 %.2f e1 (%.2f %.2f) e2 (%.2f %.2f) w %.2f thr %d at %d %s\n",
+                   o.x(), o.y(), u_z, line.point.x(), line.point.y(), line.length, line.direction.x(), line.direction.y(), d0,
+                   det.e1.x(), det.e1.y(), det.e2.x(), det.e2.y(), (p1 - p2).norm(), through, at_line, states.c_str());
+    }
+    out->push_back(det);
+  };
+  for (int j = 0; j < n; ++j) {
+    const SunBeam st = sun_beams_[static_cast<std::size_t>((start + j) % n)];
+    if (st == SunBeam::kOff) {
+      if (open) close_run(false);  // the line's view ends: the jamb is not known
+      silent = 0;
+      bounded_before = false;
+      continue;
+    }
+    if (st == SunBeam::kSilent) {
+      ++silent;
+      if (open && silent >= params_.sun_min_silent) close_run(true);
+      continue;
+    }
+    if (!open) {
+      open = true;
+      bounded_before = silent >= params_.sun_min_silent;
+      first = j;
+      through = at_line = front = 0;
+    }
+    last = j;
+    silent = 0;
+    if (st == SunBeam::kThrough) ++through;
+    else if (st == SunBeam::kAtLine) ++at_line;
+    else ++front;
+  }
+  if (open) close_run(false);
+}
+
+}  // namespace uavm
