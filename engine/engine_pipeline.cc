@@ -115,7 +115,7 @@ void EnginePipeline::OnScan(const LaserScan& scan, const Pose& pose, bool inside
                             std::optional<double> building_direction, bool sees_black) {
   lidar_dets_.clear();
   dark_gaps_.NextScan();
-  facade_.NextScan();
+  if (!inside && !sees_black) facade_.NextScan();
   if (!lidar_.ProcessScan(scan)) return;
   // The facade as the outdoor mode sees it (the indoor mode is blind to it in the sun).
   if (!inside && !sees_black) facade_.AddScan(lidar_.scan(), lidar_.segments(), pose);

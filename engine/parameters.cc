@@ -135,6 +135,26 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                 "The envelope of the detector (incidence ≤ 70°)."}),
           Real("sun_min_distance", &P::sun_min_distance, "m", Closed(0, 100),
                {"", "The UAV must be at least this far in front of a facade line to use it.", ""}),
+          Integer("sun_min_blind_beams", &P::sun_min_blind_beams, "beams", Closed(1, 100000),
+                  {"", "The scan must be blind to the facade line: at least this many of its beams meeting the line where "
+                       "the outdoor mode saw the wall return nothing ...",
+                   "A beam without return is a wall only where the mode is blinded by the sun: without sun (or in the "
+                   "shade) it sees the facade, and silence past a building's corner is open space (estimates 4–7 m from "
+                   "any window, sun off)."}),
+          Real("sun_max_face_fraction", &P::sun_max_face_fraction, "", Closed(0, 1),
+               {"", "... and at most this fraction of those without return or returning from the wall's face return "
+                    "from the face.",
+                "Shaded parts of a sunlit facade return; a facade in the shade returns nearly everywhere. Covers, "
+                "shutters and rooms are behind the face and count neither way."}),
+          Real("sun_blind_range", &P::sun_blind_range, "m", OpenClosed(0, 100),
+               {"", "Beams meeting the facade line farther than this are not counted for `sun_min_blind_beams`.",
+                "The indoor mode's range on white (25 m), with margin."}),
+          Real("sun_blind_incidence", &P::sun_blind_incidence, "rad", Closed(0, kPi / 2),
+               {"", "... nor those meeting it at a larger incidence.",
+                "The wall beside a plume is often seen at a slant from in front of the window."}),
+          Real("sun_face_tolerance", &P::sun_face_tolerance, "m/m", Closed(0, 10),
+               {"", "A return within this × (1 m + its range to the line) of the facade line is from the wall's face.",
+                "Range noise (1 cm, 0.3 %) and the line's error; a cover in the wall's middle plane is 5–25 cm behind."}),
           Nested("facade", &P::facade,
                  Real("min_length", &FacadeLinesParams::min_length, "m", Closed(0, 100),
                       {"", "A wall segment of the outdoor mode's scans outside this long is a facade line.",
@@ -144,7 +164,8 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                          {"", "... and has at least this many returns.", "A line fitted to fewer is noise."})),
           Nested("facade", &P::facade,
                  Integer("memory_scans", &FacadeLinesParams::memory_scans, "scans", Closed(1, 100000),
-                         {"", "A facade line not seen again for this many scans is forgotten.",
+                         {"", "A facade line not seen again for this many scans of the outdoor mode outside is forgotten (the indoor "
+                              "mode's scans do not count: nothing refreshes the lines while it looks).",
                           "10 s at 13 Hz: a look in the indoor mode lasts up to 4 s, and the UAV moves along the facade."})),
           Nested("facade", &P::facade,
                  Real("merge_angle", &FacadeLinesParams::merge_angle, "rad", Closed(0, kPi / 2),

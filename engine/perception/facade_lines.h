@@ -23,7 +23,7 @@ namespace uavm {
 struct FacadeLinesParams {
   double min_length = 1.0;       // [m] a wall segment this long is a facade's wall
   int min_beams = 8;             // [beams] ... of at least this many returns
-  int memory_scans = 130;        // [scans] a line not seen again for this long is forgotten
+  int memory_scans = 130;        // [scans] a line the outdoor mode's scans outside have not seen again for this long is forgotten
   double merge_angle = 0.05;     // [rad] segments this parallel ...
   double merge_offset = 0.15;    // [m] ... and this close to a line's are that wall
   double merge_dz = 0.3;         // [m] ... seen from this close in altitude
@@ -63,7 +63,9 @@ class FacadeLines {
  public:
   explicit FacadeLines(const FacadeLinesParams& params = {});
 
-  // One scan has passed (ages the lines, forgets old ones). Call once per scan.
+  // A scan of the outdoor mode outside has passed (ages the lines, forgets old ones).
+  // Only those count: while the indoor mode looks, or close to the facade in a plume,
+  // nothing refreshes the lines, and the walls stay where they were.
   void NextScan();
   // A scan of the outdoor mode, taken outside at `pose`, with its final IEPF segments.
   void AddScan(const PreparedScan& scan, const std::vector<ScanSegment>& leaves, const Pose& pose);

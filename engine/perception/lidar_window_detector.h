@@ -103,6 +103,16 @@ struct LidarDetectorParams {
   double sun_max_incidence = DegToRad(70.0);
   // [m] the UAV must be at least this far in front of the facade line.
   double sun_min_distance = 0.5;
+  // The mode must be blind to the facade line (BlindToFacade): of the beams meeting it
+  // where the outdoor mode saw the wall — within sun_blind_range, at incidences up to
+  // sun_blind_incidence — at least sun_min_blind_beams return nothing, and at most
+  // sun_max_face_fraction of those that do not or that return from the wall's face
+  // (within sun_face_tolerance x (1 m + range) of the line) return from the face.
+  int sun_min_blind_beams = 10;
+  double sun_max_face_fraction = 0.25;
+  double sun_blind_range = 20.0;                 // [m]
+  double sun_blind_incidence = DegToRad(80.0);   // [rad]
+  double sun_face_tolerance = 0.01;              // [m/m]
   // The facade lines those openings are put on (the engine pipeline's FacadeLines).
   FacadeLinesParams facade;
 
@@ -241,6 +251,8 @@ class LidarWindowDetector {
   // DetectInSunlitFacade: what each beam sees of one facade line.
   enum class SunBeam : std::uint8_t { kOff, kSilent, kThrough, kAtLine, kFront };
   std::vector<SunBeam> sun_beams_;
+  // The scan is blind to `line` where the outdoor mode saw it (sun_beams_ classified on it).
+  bool BlindToFacade(const LidarScanContext& ctx, const FacadeLine& line, double d0) const;
   // One facade line's openings (DetectInSunlitFacade).
   void SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
                             const FacadeLine& line, std::vector<LidarWindowDetection>* out);

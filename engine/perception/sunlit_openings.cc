@@ -26,6 +26,37 @@ void LidarWindowDetector::DetectInSunlitFacade(const std::vector<AprioriWindow>&
   for (const FacadeLine& line : facade) SunlitOpeningsOnLine(apriori, ctx, line, out);
 }
 
+bool LidarWindowDetector::BlindToFacade(const LidarScanContext& ctx, const FacadeLine& line, double d0) const {
+  // Of the beams meeting the line where the outdoor mode saw the wall (at any range the
+  // mode sees white at, up to grazing incidence): those returning nothing, and those
+  // returning from the wall's face. Deeper returns (recesses, windows) and those in front
+  // (something before the wall) say nothing about the wall.
+  const Eigen::Vector2d o = ctx.uav.position.head<2>();
+  const Eigen::Vector2d inward = -line.outward;
+  const double cos_max = std::cos(params_.sun_blind_incidence);
+  int silent = 0, face = 0;
+  for (int i = 0; i < scan_.size(); ++i) {
+    const double b = ctx.uav.yaw + scan_.Bearing(i);
+    const Eigen::Vector2d u(std::cos(b), std::sin(b));
+    const double c = u.dot(inward);
+    if (!(c > cos_max)) continue;
+    const double t = d0 / c;
+    if (t > params_.sun_blind_range) continue;
+    const double s = line.direction.dot(o + t * u - line.point);
+    if (s < 0.0 || s > line.length) continue;
+    if (!scan_.HasReturn(i)) {
+      ++silent;
+      continue;
+    }
+    const double depth = scan_.ranges[static_cast<std::size_t>(i)] * c - d0;
+    if (std::abs(depth) < params_.sun_face_tolerance * (1.0 + t)) ++face;
+  }
+  if (std::getenv("UAVM_SUN_DEBUG"))
+    std::fprintf(stderr, "BLIND uav (%.2f %.2f) line (%.2f %.2f)+%.2f*(%.2f %.2f) silent %d face %d\n", o.x(), o.y(),
+                 line.point.x(), line.point.y(), line.length, line.direction.x(), line.direction.y(), silent, face);
+  return silent >= params_.sun_min_blind_beams && face <= params_.sun_max_face_fraction * (silent + face);
+}
+
 void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori,
                                                const LidarScanContext& ctx, const FacadeLine& line,
                                                std::vector<LidarWindowDetection>* out) {
@@ -63,6 +94,11 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
     if (st == SunBeam::kOff && off_beam < 0) off_beam = i;
     sun_beams_[static_cast<std::size_t>(i)] = st;
   }
+  // Silence says "a wall" only where the mode is blind to this facade: where the outdoor
+  // mode saw the wall (the line's seen extent), the beams must return nothing, or this
+  // is no sunlit wall (in the shade, or without sun, the indoor mode sees the facade, and
+  // a beam without return looks past a corner into open space).
+  if (!BlindToFacade(ctx, line, d0)) return;
   // The beams that meet the line span less than half a turn: walk from one that does not,
   // so that a run never wraps round the walk's ends (an open scan starts at its first beam).
   if (off_beam < 0) return;
