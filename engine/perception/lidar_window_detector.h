@@ -251,11 +251,22 @@ class LidarWindowDetector {
   // DetectInSunlitFacade: what each beam sees of one facade line.
   enum class SunBeam : std::uint8_t { kOff, kSilent, kThrough, kAtLine, kFront };
   std::vector<SunBeam> sun_beams_;
+  struct SunRun {  // consecutive beams with a return along a facade line (walk order)
+    int first = 0, last = 0;
+    int through = 0, at_line = 0, front = 0;  // of its beams: from the room, at the line, before it
+    bool bounded_before = false, bounded_after = false;  // by sun_min_silent beams without return
+  };
+  std::vector<SunRun> sun_runs_;
   // The scan is blind to `line` where the outdoor mode saw it (sun_beams_ classified on it).
   bool BlindToFacade(const LidarScanContext& ctx, const FacadeLine& line, double d0) const;
   // One facade line's openings (DetectInSunlitFacade).
   void SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori, const LidarScanContext& ctx,
-                            const FacadeLine& line, std::vector<LidarWindowDetection>* out);
+                            const FacadeLine& line, const std::vector<FacadeLine>& facade,
+                            std::vector<LidarWindowDetection>* out);
+  // A return (UAV frame) lies on a facade line other than `line`, at its face or in its
+  // recess (within sun_d_front in front, less than sun_d_through behind, along its extent).
+  bool OnAnotherWall(const Eigen::Vector3d& uav, const Eigen::Vector2d& point_body, double yaw, const FacadeLine& line,
+                     const std::vector<FacadeLine>& facade) const;
   LidarDetectorStats stats_;
 };
 

@@ -23,7 +23,7 @@ void LidarWindowDetector::DetectInSunlitFacade(const std::vector<AprioriWindow>&
                                                std::vector<LidarWindowDetection>* out) {
   if (!params_.sun_openings || scan_.size() == 0 || !ctx.uav.IsFinite() || apriori.empty() || ctx.inside) return;
   sun_beams_.resize(static_cast<std::size_t>(scan_.size()));
-  for (const FacadeLine& line : facade) SunlitOpeningsOnLine(apriori, ctx, line, out);
+  for (const FacadeLine& line : facade) SunlitOpeningsOnLine(apriori, ctx, line, facade, out);
 }
 
 bool LidarWindowDetector::BlindToFacade(const LidarScanContext& ctx, const FacadeLine& line, double d0) const {
@@ -57,8 +57,24 @@ bool LidarWindowDetector::BlindToFacade(const LidarScanContext& ctx, const Facad
   return silent >= params_.sun_min_blind_beams && face <= params_.sun_max_face_fraction * (silent + face);
 }
 
+bool LidarWindowDetector::OnAnotherWall(const Eigen::Vector3d& uav, const Eigen::Vector2d& point_body, double yaw,
+                                        const FacadeLine& line, const std::vector<FacadeLine>& facade) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d p(uav.x() + c * point_body.x() - s * point_body.y(),
+                          uav.y() + s * point_body.x() + c * point_body.y());
+  for (const FacadeLine& other : facade) {
+    if (&other == &line || !other.confirmed || !(std::abs(other.z - uav.z()) < params_.h_tol)) continue;
+    const double along = other.direction.dot(p - other.point);
+    if (along < -params_.sun_d_front || along > other.length + params_.sun_d_front) continue;
+    const double depth = -other.outward.dot(p - other.point);  // behind its face
+    if (depth >= -params_.sun_d_front && depth < params_.sun_d_through) return true;
+  }
+  return false;
+}
+
 void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>& apriori,
                                                const LidarScanContext& ctx, const FacadeLine& line,
+                                               const std::vector<FacadeLine>& facade,
                                                std::vector<LidarWindowDetection>* out) {
   const double u_z = ctx.uav.position.z();
   if (!line.confirmed || !(std::abs(line.z - u_z) < params_.h_tol)) return;
@@ -88,6 +104,12 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
           st = depth >= params_.sun_d_through ? SunBeam::kThrough
                : depth >= -params_.sun_d_front ? SunBeam::kAtLine
                                                 : SunBeam::kFront;
+          // A return on another wall the outdoor mode saw (its face, or a cover or shutter
+          // in its recess) is no room: beyond a building's corner, the facade line runs
+          // on past the side wall's covered windows.
+          if (st == SunBeam::kThrough && OnAnotherWall(ctx.uav.position, scan_.points[static_cast<std::size_t>(i)],
+                                                       ctx.uav.yaw, line, facade))
+            st = SunBeam::kAtLine;
         }
       }
     }
@@ -104,35 +126,71 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
   if (off_beam < 0) return;
   const int start = scan_.circular ? off_beam : 0;
   const double var_max = params_.max_edge_spacing * params_.max_edge_spacing / 12.0;
+  double widest = 0.0;
+  for (const AprioriWindow& w : apriori) widest = std::max(widest, w.width);
+  auto at = [&](int j) { return sun_beams_[static_cast<std::size_t>((start + j) % n)]; };
 
+  // The runs of beams with a return along the line (walk order), and whether beams
+  // without return (sun_min_silent at least: the sunlit wall) bound them.
+  sun_runs_.clear();
   int silent = 0;  // beams without return just walked
-  bool open = false, bounded_before = false;
-  int first = 0, last = 0, through = 0, at_line = 0, front = 0;
+  bool open = false;
+  SunRun run;
   auto close_run = [&](bool bounded_after) {
     open = false;
-    if (!bounded_before || !bounded_after || front > 0) return;
-    if (!(through >= 3 && through >= params_.sun_f_through * (through + at_line))) return;
+    run.bounded_after = bounded_after;
+    sun_runs_.push_back(run);
+  };
+  for (int j = 0; j < n; ++j) {
+    const SunBeam st = at(j);
+    if (st == SunBeam::kOff) {
+      if (open) close_run(false);  // the line's view ends: the jamb is not known
+      silent = 0;
+      continue;
+    }
+    if (st == SunBeam::kSilent) {
+      ++silent;
+      if (open && silent >= params_.sun_min_silent) close_run(true);
+      continue;
+    }
+    if (!open) {
+      open = true;
+      run = SunRun{};
+      run.bounded_before = silent >= params_.sun_min_silent;
+      run.first = j;
+    }
+    run.last = j;
+    silent = 0;
+    if (st == SunBeam::kThrough) ++run.through;
+    else if (st == SunBeam::kAtLine) ++run.at_line;
+    else ++run.front;
+  }
+  if (open) close_run(false);
+
+  // An opening from the beams first..last (walk order) with these counts; true if reported.
+  auto opening = [&](int first, int last, int through, int at_line, int front) {
+    if (front > 0) return false;
+    if (!(through >= 3 && through >= params_.sun_f_through * (through + at_line))) return false;
     // The jambs: half a beam beyond the run's end beams, on the line.
     const int i1 = (start + first) % n, i2 = (start + last) % n;
-    const double b1 = scan_.Bearing(start + first) - 0.5 * inc;
-    const double b2 = scan_.Bearing(start + last) + 0.5 * inc;
-    const Eigen::Vector2d u1 = ray(b1), u2 = ray(b2);
+    const Eigen::Vector2d u1 = ray(scan_.Bearing(start + first) - 0.5 * inc);
+    const Eigen::Vector2d u2 = ray(scan_.Bearing(start + last) + 0.5 * inc);
     const double c1 = u1.dot(inward), c2 = u2.dot(inward);
-    if (!(c1 > cos_max && c2 > cos_max)) return;
+    if (!(c1 > cos_max && c2 > cos_max)) return false;
     const double t1 = d0 / c1, t2 = d0 / c2;
-    if (t1 > params_.black_range || t2 > params_.black_range) return;
+    if (t1 > params_.black_range || t2 > params_.black_range) return false;
     const Eigen::Vector2d p1 = o + t1 * u1, p2 = o + t2 * u2;
     // Beam spacing on the wall at each jamb: r dtheta over the sine between beam and wall.
     const double s1 = t1 * inc / c1, s2 = t2 * inc / c2;
     double match_err = 0.0;
     bool ambiguous = false;
     const int match = MatchApriori(apriori, u_z, (p1 - p2).norm(), &match_err, &ambiguous);
-    if (match < 0) return;
-    if ((last - first + 2) * inc + 1e-9 < params_.fov_min) return;  // line 8
+    if (match < 0) return false;
+    if ((last - first + 2) * inc + 1e-9 < params_.fov_min) return false;  // line 8
     const Eigen::Vector2d mid = 0.5 * (p1 + p2);
     if (ctx.building_direction) {  // line 12
       const Eigen::Vector2d bd(std::cos(*ctx.building_direction), std::sin(*ctx.building_direction));
-      if ((mid - o).dot(bd) < 0.0) return;
+      if ((mid - o).dot(bd) < 0.0) return false;
     }
     LidarWindowDetection det;
     // e1, e2 ordered so that (e1 - e2) turned by +90 deg points away from the UAV.
@@ -144,50 +202,53 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
     det.beam2 = p1_first ? i2 : i1;
     det.edge_var1 = (p1_first ? s1 * s1 : s2 * s2) / 12.0;
     det.edge_var2 = (p1_first ? s2 * s2 : s1 * s1) / 12.0;
-    if (det.edge_var1 > var_max || det.edge_var2 > var_max) return;
+    if (det.edge_var1 > var_max || det.edge_var2 > var_max) return false;
     det.scan_z = u_z;
     det.inside = false;
     det.apriori_index = match;
     det.z = apriori[static_cast<std::size_t>(match)].altitude;
     det.altitude_ambiguous = ambiguous;
     for (const LidarWindowDetection& e : *out)
-      if ((0.5 * (e.e1 + e.e2) - mid).norm() < params_.d_duplicate) return;
+      if ((0.5 * (e.e1 + e.e2) - mid).norm() < params_.d_duplicate) return false;
     if (std::getenv("UAVM_SUN_DEBUG")) {
       std::string states;
-      for (int j = std::max(0, first - 8); j <= std::min(n - 1, last + 8); ++j)
-        states += ".osTAF"[static_cast<int>(sun_beams_[static_cast<std::size_t>((start + j) % n)])];
+      for (int j = std::max(0, first - 8); j <= std::min(n - 1, last + 8); ++j) states += ".osTAF"[static_cast<int>(at(j))];
       std::fprintf(stderr, "SUN uav (%.2f %.2f %.2f) line (%.2f %.2f)+%.2f*(%.2f %.2f) d0 %.2f e1 (%.2f %.2f) e2 (%.2f %.2f) w %.2f thr %d at %d %s\n",
                    o.x(), o.y(), u_z, line.point.x(), line.point.y(), line.length, line.direction.x(), line.direction.y(), d0,
                    det.e1.x(), det.e1.y(), det.e2.x(), det.e2.y(), (p1 - p2).norm(), through, at_line, states.c_str());
     }
     out->push_back(det);
+    return true;
   };
-  for (int j = 0; j < n; ++j) {
-    const SunBeam st = sun_beams_[static_cast<std::size_t>((start + j) % n)];
-    if (st == SunBeam::kOff) {
-      if (open) close_run(false);  // the line's view ends: the jamb is not known
-      silent = 0;
-      bounded_before = false;
-      continue;
+
+  // An opening is a run bounded by silence, or consecutive runs whose silent gaps lie
+  // within the view of the room: a room's far side may return nothing too (a black cover
+  // beyond black_range, a window onto the sunlit outside), between room returns on both
+  // sides. A sunlit pier between two windows seen obliquely shows its reveal (a return at
+  // the line) beside the gap; a gap flanked by room returns is taken as the room's.
+  const std::size_t runs = sun_runs_.size();
+  for (std::size_t i = 0; i < runs; ++i) {
+    if (!sun_runs_[i].bounded_before) continue;
+    int through = 0, at_line = 0, front = 0;
+    for (std::size_t j = i; j < runs; ++j) {
+      const SunRun& r = sun_runs_[j];
+      if (j > i && !(sun_runs_[j - 1].bounded_after && at(sun_runs_[j - 1].last) == SunBeam::kThrough &&
+                     at(r.first) == SunBeam::kThrough))
+        break;
+      through += r.through;
+      at_line += r.at_line;
+      front += r.front;
+      // Wider than any a-priori window: no union of more runs fits.
+      const Eigen::Vector2d u1 = ray(scan_.Bearing(start + sun_runs_[i].first)), u2 = ray(scan_.Bearing(start + r.last));
+      const double c1 = u1.dot(inward), c2 = u2.dot(inward);
+      if (c1 > 0.0 && c2 > 0.0 && ((d0 / c1) * u1 - (d0 / c2) * u2).norm() > widest + params_.w_tol) break;
+      if (!r.bounded_after) continue;
+      if (opening(sun_runs_[i].first, r.last, through, at_line, front)) {
+        i = j;
+        break;
+      }
     }
-    if (st == SunBeam::kSilent) {
-      ++silent;
-      if (open && silent >= params_.sun_min_silent) close_run(true);
-      continue;
-    }
-    if (!open) {
-      open = true;
-      bounded_before = silent >= params_.sun_min_silent;
-      first = j;
-      through = at_line = front = 0;
-    }
-    last = j;
-    silent = 0;
-    if (st == SunBeam::kThrough) ++through;
-    else if (st == SunBeam::kAtLine) ++at_line;
-    else ++front;
   }
-  if (open) close_run(false);
 }
 
 }  // namespace uavm
