@@ -130,6 +130,11 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
           Real("sun_reach", &P::sun_reach, "m", Closed(0, 100),
                {"", "An opening may lie this far along a facade line beyond the wall the outdoor mode saw.",
                 "A smoke plume 2–6 m wide before the facade hides that much of the wall, more in its shadow."}),
+          Real("sun_corner_margin", &P::sun_corner_margin, "m", Closed(0, 100),
+               {"", "... but not past a corner: another facade line (turned more than `max_misalignment`) crossing the "
+                    "line within this of both lines' seen extents.",
+                "Past a building's corner the line runs on behind the side wall, whose covered and closed windows "
+                "(shaded, in their recesses) then looked like rooms 3–6 m from any window."}),
           Real("sun_max_incidence", &P::sun_max_incidence, "rad", Closed(0, kPi / 2),
                {"", "Beams meeting the facade line at a larger incidence are not used.",
                 "The envelope of the detector (incidence ≤ 70°)."}),

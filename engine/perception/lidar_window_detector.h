@@ -99,6 +99,9 @@ struct LidarDetectorParams {
   // [m] an opening may lie this far along the facade line beyond the wall the outdoor
   // mode saw (a smoke plume before the facade hides 2-6 m of it).
   double sun_reach = 6.0;
+  // [m] ... but not past a corner: another facade line crossing it within this of both
+  // lines' seen extents (of the line's, within it of an end).
+  double sun_corner_margin = 1.0;
   // [rad] beams meeting the facade line at more than this incidence are not used.
   double sun_max_incidence = DegToRad(70.0);
   // [m] the UAV must be at least this far in front of the facade line.

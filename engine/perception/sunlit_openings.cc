@@ -83,6 +83,20 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
   // The UAV on the side of the wall the outdoor mode saw it from, in front of it.
   const double d0 = inward.dot(line.point - o);
   if (!(d0 > params_.sun_min_distance)) return;
+  // How far along the line an opening may lie: sun_reach beyond the wall seen, but not
+  // past a corner — another wall the outdoor mode saw, crossing the line near its end.
+  double lo = -params_.sun_reach, hi = line.length + params_.sun_reach;
+  for (const FacadeLine& other : facade) {
+    if (&other == &line || !other.confirmed || !(std::abs(other.z - u_z) < params_.h_tol)) continue;
+    const double cross = line.direction.x() * other.direction.y() - line.direction.y() * other.direction.x();
+    if (std::abs(cross) < std::sin(params_.max_misalignment)) continue;  // parallel enough: no corner
+    const Eigen::Vector2d w = other.point - line.point;
+    const double s_x = (w.x() * other.direction.y() - w.y() * other.direction.x()) / cross;  // along line
+    const double t_x = (w.x() * line.direction.y() - w.y() * line.direction.x()) / cross;    // along other
+    if (t_x < -params_.sun_corner_margin || t_x > other.length + params_.sun_corner_margin) continue;
+    if (s_x >= line.length - params_.sun_corner_margin) hi = std::min(hi, s_x);
+    if (s_x <= params_.sun_corner_margin) lo = std::max(lo, s_x);
+  }
   const int n = scan_.size();
   const double cos_max = std::cos(params_.sun_max_incidence);
   const double inc = scan_.angle_increment;
@@ -96,7 +110,7 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
     if (c > cos_max) {
       const double t = d0 / c;  // range to the line
       const double s = line.direction.dot(o + t * u - line.point);
-      if (t <= params_.black_range && s > -params_.sun_reach && s < line.length + params_.sun_reach) {
+      if (t <= params_.black_range && s > lo && s < hi) {
         if (!scan_.HasReturn(i)) {
           st = SunBeam::kSilent;
         } else {
