@@ -855,3 +855,9 @@ if(UAVM_BUILD_TESTS)
     set_tests_properties(mission_attack_line_through_a_covered_window_seed${seed} PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+# smoke-sun (issue 12): a window behind a smoke plume on a sunlit facade, from the two LiDAR
+# modes together (FacadeLines + LidarWindowDetector::DetectInSunlitFacade), never a covered
+# or closed one.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_engine_tests PRIVATE engine/sunlit_openings_test.cc)
+endif()
