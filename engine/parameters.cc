@@ -205,6 +205,18 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                       {"", "A wall's returns lie this close to their fitted line (RMS).",
                        "Twice the range noise (1 cm): pieces bent at a recess or a corner (RMS 3-5 cm, turned 9° "
                        "from the facade) are no line to extend metres beyond them."})),
+          Nested("facade", &P::facade,
+                 Integer("through_beams", &FacadeLinesParams::through_beams, "beams", Closed(1, 10000),
+                         {"", "A facade line does not run on past the place where this many beams of one outdoor scan "
+                              "return from `through_depth` behind its extension ...",
+                          "Past a building's corner the outdoor mode sees the side wall behind the line's extension; "
+                          "behind a smoke plume it sees nothing (a few returns through thin smoke: more than one)."})),
+          Nested("facade", &P::facade,
+                 Real("through_depth", &FacadeLinesParams::through_depth, "m", Closed(0, 100),
+                      {"", "... this far behind it, perpendicular ...", "Deeper than a recess (as `sun_d_through`)."})),
+          Nested("facade", &P::facade,
+                 Real("reach", &FacadeLinesParams::reach, "m", Closed(0, 100),
+                      {"", "... within this past an end of the wall seen.", "`sun_reach`."})),
           Nested("limits", &P::limits,
                  Integer("max_beams", &ScanLimits::max_beams, "beams", Closed(16, 1 << 20),
                          {"", "A scan with more beams is a corrupt message and is refused.",

@@ -48,6 +48,38 @@ void FacadeLines::AddScan(const PreparedScan& scan, const std::vector<ScanSegmen
     }
     AddPiece(scan, piece_, pose);
   }
+  SeeThrough(scan, pose);
+}
+
+void FacadeLines::SeeThrough(const PreparedScan& scan, const Pose& pose) {
+  const Eigen::Vector2d o = pose.position.head<2>();
+  const int n = scan.size();
+  const int k = std::max(1, params_.through_beams);
+  for (FacadeLine& l : lines_) {
+    if (std::abs(l.z - pose.position.z()) > params_.merge_dz) continue;
+    const Eigen::Vector2d inward = -l.outward;
+    const double d0 = inward.dot(l.point - o);
+    if (!(d0 > 0.0)) continue;  // seen from behind: not the side the line was seen from
+    for (const bool after : {true, false}) {
+      past_.clear();
+      for (int i = 0; i < n; ++i) {
+        if (!scan.HasReturn(i)) continue;
+        const double b = pose.yaw + scan.Bearing(i);
+        const Eigen::Vector2d u(std::cos(b), std::sin(b));
+        const double c = u.dot(inward);
+        if (!(c > 0.1)) continue;
+        const double s = l.direction.dot(o + (d0 / c) * u - l.point);
+        const double beyond = after ? s - l.length : -s;  // past the end, along the line
+        if (beyond <= 0.0 || beyond > params_.reach) continue;
+        if (scan.ranges[static_cast<std::size_t>(i)] * c - d0 >= params_.through_depth) past_.push_back(beyond);
+      }
+      if (static_cast<int>(past_.size()) < k) continue;
+      std::nth_element(past_.begin(), past_.begin() + (k - 1), past_.end());
+      const double at = past_[static_cast<std::size_t>(k - 1)];
+      if (after) l.open_after = std::min(l.open_after, l.length + at);
+      else l.open_before = std::max(l.open_before, -at);
+    }
+  }
 }
 
 void FacadeLines::AddPiece(const PreparedScan& scan, const std::vector<int>& beams, const Pose& pose) {
@@ -132,6 +164,9 @@ void FacadeLines::Add(const FacadeLine& seen, const Eigen::Vector2d& uav) {
     merged.seen_from_max = std::max(l.seen_from_max + shift, s_now);
     merged.distance_min = std::min(l.distance_min + off, d_now);
     merged.distance_max = std::max(l.distance_max + off, d_now);
+    // The places seen through, on the merged line (and never inside its seen extent).
+    merged.open_before = std::min(0.0, std::max(l.open_before + shift, seen.open_before + (seen.point - merged.point).dot(dir)));
+    merged.open_after = std::max(merged.length, std::min(l.open_after + shift, seen.open_after + (seen.point - merged.point).dot(dir)));
     merged.confirmed = l.confirmed || merged.seen_from_max - merged.seen_from_min >= params_.confirm_travel ||
                        merged.distance_max - merged.distance_min >= params_.confirm_travel;
     l = merged;

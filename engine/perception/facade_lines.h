@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "engine/common/pose.h"
@@ -41,6 +42,12 @@ struct FacadeLinesParams {
   // [m] a wall's returns lie this close to its fitted line (RMS): a piece bent at a
   // recess or a corner within the IEPF threshold is no line to extend metres beyond it.
   double max_rms = 0.02;
+  // Seeing through a line's extension: at least `through_beams` beams of one scan,
+  // returning `through_depth` [m] or more behind it (perpendicular), within `reach` [m]
+  // past an end of its seen extent.
+  int through_beams = 3;
+  double through_depth = 0.6;
+  double reach = 6.0;
 };
 
 struct FacadeLine {
@@ -57,6 +64,12 @@ struct FacadeLine {
   double distance_min = 0.0, distance_max = 0.0;
   // Seen from far enough apart to be a wall (FacadeLinesParams::confirm_travel).
   bool confirmed = false;
+  // [m, along from `point`] how far beyond its seen extent the wall can run on: the
+  // nearest place past each end where the outdoor mode saw through the line (its beams
+  // returned from well behind it: past a building's corner, the side wall). Infinite
+  // extents (+-inf) where it never did — behind a smoke plume it sees nothing.
+  double open_before = -std::numeric_limits<double>::infinity();
+  double open_after = std::numeric_limits<double>::infinity();
 };
 
 class FacadeLines {
@@ -77,6 +90,9 @@ class FacadeLines {
 
  private:
   void Add(const FacadeLine& seen, const Eigen::Vector2d& uav);
+  // Where this scan saw through the lines' extensions (FacadeLine::open_before/after).
+  void SeeThrough(const PreparedScan& scan, const Pose& pose);
+  std::vector<double> past_;  // scratch
   // Fits a line to the returns `beams` (UAV frame) and adds it when long enough.
   void AddPiece(const PreparedScan& scan, const std::vector<int>& beams, const Pose& pose);
   std::vector<int> piece_;  // scratch: the beams of one contiguous wall

@@ -85,7 +85,7 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
   if (!(d0 > params_.sun_min_distance)) return;
   // How far along the line an opening may lie: sun_reach beyond the wall seen, but not
   // past a corner — another wall the outdoor mode saw, crossing the line near its end.
-  double lo = -params_.sun_reach, hi = line.length + params_.sun_reach;
+  double lo = std::max(-params_.sun_reach, line.open_before), hi = std::min(line.length + params_.sun_reach, line.open_after);
   for (const FacadeLine& other : facade) {
     if (&other == &line || !other.confirmed || !(std::abs(other.z - u_z) < params_.h_tol)) continue;
     const double cross = line.direction.x() * other.direction.y() - line.direction.y() * other.direction.x();
