@@ -124,6 +124,11 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
           Integer("sun_min_silent", &P::sun_min_silent, "beams", Closed(1, 1000),
                   {"", "The run of returns must be bounded on each side by this many beams without return (the sunlit "
                        "wall); fewer within it are dropped beams.", "Beams drop out singly (1 %)."}),
+          Real("sun_min_wall", &P::sun_min_wall, "m", Closed(0, 100),
+               {"", "... spanning at least this along the facade line; shorter stretches without return are dropouts.",
+                "The narrowest pier (0.25 m, the desert hut). In a smoke-filled room the indoor mode loses a third of its "
+                "returns, a few in a row now and then: such a run end gave a wrong width that matched another a-priori "
+                "window (an estimate 0.6 m off in altitude)."}),
           Real("sun_f_through", &P::sun_f_through, "", Closed(0, 1),
                {"", "Least fraction of the run's returns that come from the room (the others: its reveals).",
                 "Seen obliquely the far reveal fills up to a third of the view through the opening."}),

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace uavm {
 
@@ -121,13 +119,6 @@ void FacadeLines::AddPiece(const PreparedScan& scan, const std::vector<int>& bea
   const Eigen::Vector2d uav = pose.position.head<2>();
   seen.seen_from_min = seen.seen_from_max = seen.direction.dot(uav - seen.point);
   seen.distance_min = seen.distance_max = seen.outward.dot(uav - seen.point);
-  if (std::getenv("UAVM_SUN_DEBUG")) {
-    double mx = 0, ss = 0;
-    for (const int b : beams) { const double e = normal.dot(scan.points[b] - mean); mx = std::max(mx, std::abs(e)); ss += e * e; }
-    std::fprintf(stderr, "WALL uav (%.2f %.2f) seen (%.2f %.2f)+%.2f*(%.2f %.2f) returns %d res max %.3f rms %.3f range %.1f\n", pose.position.x(),
-                 pose.position.y(), seen.point.x(), seen.point.y(), seen.length, seen.direction.x(), seen.direction.y(),
-                 returns, mx, std::sqrt(ss / returns), mean.norm());
-  }
   Add(seen, uav);
 }
 

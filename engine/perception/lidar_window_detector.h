@@ -94,6 +94,9 @@ struct LidarDetectorParams {
   // [beams] the run must be bounded by this many beams without return on each side (the
   // sunlit wall); fewer inside it are dropouts.
   int sun_min_silent = 3;
+  // [m] ... spanning at least this along the line (a pier's width; a few beams without
+  // return in a row inside the room's view are dropouts, in a smoke-filled room often).
+  double sun_min_wall = 0.25;
   // Least fraction of the run's returns that come from the room (the rest: its reveals).
   double sun_f_through = 0.5;
   // [m] an opening may lie this far along the facade line beyond the wall the outdoor

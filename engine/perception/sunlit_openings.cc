@@ -10,9 +10,6 @@
 // it, or the end of the reveal visible beyond it, both on the facade line.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "engine/perception/lidar_window_detector.h"
 
@@ -51,9 +48,6 @@ bool LidarWindowDetector::BlindToFacade(const LidarScanContext& ctx, const Facad
     const double depth = scan_.ranges[static_cast<std::size_t>(i)] * c - d0;
     if (std::abs(depth) < params_.sun_face_tolerance * (1.0 + t)) ++face;
   }
-  if (std::getenv("UAVM_SUN_DEBUG"))
-    std::fprintf(stderr, "BLIND uav (%.2f %.2f) line (%.2f %.2f)+%.2f*(%.2f %.2f) silent %d face %d\n", o.x(), o.y(),
-                 line.point.x(), line.point.y(), line.length, line.direction.x(), line.direction.y(), silent, face);
   return silent >= params_.sun_min_blind_beams && face <= params_.sun_max_face_fraction * (silent + face);
 }
 
@@ -144,10 +138,19 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
   for (const AprioriWindow& w : apriori) widest = std::max(widest, w.width);
   auto at = [&](int j) { return sun_beams_[static_cast<std::size_t>((start + j) % n)]; };
 
-  // The runs of beams with a return along the line (walk order), and whether beams
-  // without return (sun_min_silent at least: the sunlit wall) bound them.
+  // The runs of beams with a return along the line (walk order), and whether a stretch of
+  // beams without return that is a wall bounds them: sun_min_silent beams, sun_min_wall
+  // along the line. Shorter stretches are dropouts within the run (a smoke-filled room
+  // loses a third of the indoor mode's returns, a few in a row now and then).
+  auto along = [&](int j) {
+    const Eigen::Vector2d u = ray(scan_.Bearing(start + j));
+    return line.direction.dot(o + (d0 / std::max(u.dot(inward), 1e-9)) * u - line.point);
+  };
   sun_runs_.clear();
-  int silent = 0;  // beams without return just walked
+  int silent = 0, silent_first = 0;  // beams without return just walked, the first of them
+  auto wall = [&](int j) {
+    return silent >= params_.sun_min_silent && std::abs(along(j) - along(silent_first)) >= params_.sun_min_wall;
+  };
   bool open = false;
   SunRun run;
   auto close_run = [&](bool bounded_after) {
@@ -163,14 +166,14 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
       continue;
     }
     if (st == SunBeam::kSilent) {
-      ++silent;
-      if (open && silent >= params_.sun_min_silent) close_run(true);
+      if (silent++ == 0) silent_first = j;
+      if (open && wall(j)) close_run(true);
       continue;
     }
     if (!open) {
       open = true;
       run = SunRun{};
-      run.bounded_before = silent >= params_.sun_min_silent;
+      run.bounded_before = j > 0 && wall(j - 1);
       run.first = j;
     }
     run.last = j;
@@ -224,13 +227,6 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
     det.altitude_ambiguous = ambiguous;
     for (const LidarWindowDetection& e : *out)
       if ((0.5 * (e.e1 + e.e2) - mid).norm() < params_.d_duplicate) return false;
-    if (std::getenv("UAVM_SUN_DEBUG")) {
-      std::string states;
-      for (int j = std::max(0, first - 8); j <= std::min(n - 1, last + 8); ++j) states += ".osTAF"[static_cast<int>(at(j))];
-      std::fprintf(stderr, "SUN uav (%.2f %.2f %.2f) line (%.2f %.2f)+%.2f*(%.2f %.2f) d0 %.2f e1 (%.2f %.2f) e2 (%.2f %.2f) w %.2f thr %d at %d %s\n",
-                   o.x(), o.y(), u_z, line.point.x(), line.point.y(), line.length, line.direction.x(), line.direction.y(), d0,
-                   det.e1.x(), det.e1.y(), det.e2.x(), det.e2.y(), (p1 - p2).norm(), through, at_line, states.c_str());
-    }
     out->push_back(det);
     return true;
   };
