@@ -861,3 +861,21 @@ endif()
 if(UAVM_BUILD_TESTS)
   target_sources(uavm_engine_tests PRIVATE engine/sunlit_openings_test.cc)
 endif()
+# smoke-sun: generated buildings whose only open window is behind a smoke plume on a sunlit
+# facade (smoke 22: smoke inside and outside; 41: outside), where before neither LiDAR
+# mode alone saw both jambs ("search: no open window found"). In, out, no collision, no
+# false SAFE estimate.
+if(UAVM_BUILD_TESTS)
+  set(SUN_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
+  file(MAKE_DIRECTORY ${SUN_GEN_DIR})
+  foreach(seed 22 41)
+    add_test(NAME worldgen_smoke_sun_${seed}
+             COMMAND $<TARGET_FILE:uavm> worldgen --class smoke --seed ${seed} --out ${SUN_GEN_DIR}/smoke-${seed}.lua)
+    set_tests_properties(worldgen_smoke_sun_${seed} PROPERTIES FIXTURES_SETUP gen_smoke_sun_${seed})
+    uavm_mission_test(generated_smoke_${seed}_sunlit_plume_window_from_both_lidar_modes
+      ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${SUN_GEN_DIR}/smoke-${seed}.lua --seed 1 --quiet
+      CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
+    set_tests_properties(mission_generated_smoke_${seed}_sunlit_plume_window_from_both_lidar_modes PROPERTIES
+                         FIXTURES_REQUIRED gen_smoke_sun_${seed} TIMEOUT 300)
+  endforeach()
+endif()
