@@ -437,6 +437,35 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field perpendicular_jambs? boolean default true. From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
 ---@field max_edge_spacing? number [m] (0, 10], default 0.2. Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
 ---@field d_verified? number [m] [0, 10], default 0.5. A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
+---@field sun_openings? boolean default true. Outside, in a scan of the indoor (sensitivity) mode, look for openings in the facade lines the outdoor mode saw: a run of returns from behind the line between beams without return.
+---@field sun_d_through? number [m] [0, 20], default 0.6. A return this far behind the facade line (perpendicular) comes from the room.
+---@field sun_d_front? number [m] [0, 10], default 0.3. A return this far in front of the facade line is something before the wall: the opening's extent is not known there.
+---@field sun_min_silent? integer [beams] [1, 1000], default 3. The run of returns must be bounded on each side by this many beams without return (the sunlit wall); fewer within it are dropped beams.
+---@field sun_min_wall? number [m] [0, 100], default 0.25. ... spanning at least this along the facade line; shorter stretches without return are dropouts.
+---@field sun_f_through? number [0, 1], default 0.5. Least fraction of the run's returns that come from the room (the others: its reveals).
+---@field sun_reach? number [m] [0, 100], default 6. An opening may lie this far along a facade line beyond the wall the outdoor mode saw.
+---@field sun_corner_margin? number [m] [0, 100], default 1. ... but not past a corner: another facade line (turned more than `max_misalignment`) crossing the line within this of both lines' seen extents.
+---@field sun_max_incidence? number [rad] [0, π/2], default 1.2217304763960306. Beams meeting the facade line at a larger incidence are not used.
+---@field sun_min_distance? number [m] [0, 100], default 0.5. The UAV must be at least this far in front of a facade line to use it.
+---@field sun_min_blind_beams? integer [beams] [1, 100000], default 10. The scan must be blind to the facade line: at least this many of its beams meeting the line where the outdoor mode saw the wall return nothing ...
+---@field sun_max_face_fraction? number [0, 1], default 0.25. ... and at most this fraction of those without return or returning from the wall's face return from the face.
+---@field sun_blind_range? number [m] (0, 100], default 20. Beams meeting the facade line farther than this are not counted for `sun_min_blind_beams`.
+---@field sun_blind_incidence? number [rad] [0, π/2], default 1.3962634015954636. ... nor those meeting it at a larger incidence.
+---@field sun_face_tolerance? number [m/m] [0, 10], default 0.01. A return within this × (1 m + its range to the line) of the facade line is from the wall's face.
+---@field min_length? number [m] [0, 100], default 1. A wall segment of the outdoor mode's scans outside this long is a facade line.
+---@field min_beams? integer [beams] [2, 100000], default 8. ... and has at least this many returns.
+---@field memory_scans? integer [scans] [1, 100000], default 130. A facade line not seen again for this many scans of the outdoor mode outside is forgotten (the indoor mode's scans do not count: nothing refreshes the lines while it looks).
+---@field merge_angle? number [rad] [0, π/2], default 0.05. Wall segments this parallel to a facade line ...
+---@field merge_offset? number [m] [0, 10], default 0.15. ... with both ends this close to the line are that wall (the line is extended over both).
+---@field merge_dz? number [m] [0, 10], default 0.3. ... when seen from altitudes this close.
+---@field max_lines? integer [1, 1024], default 32. Facade lines remembered (fixed storage; the oldest makes room).
+---@field confirm_travel? number [m] [0, 100], default 1. A line is a facade's only once seen from UAV positions this far apart along it or in distance from it.
+---@field max_gap? number [m] (0, 100], default 0.5. A wall's returns are no farther apart than this; a segment is cut into walls there.
+---@field ground_margin? number [m/m] [0, 10], default 0.15. Returns within this fraction of the range where the scan plane, tilted by roll and pitch, meets the ground (at the UAV's altitude) are not a wall's.
+---@field max_rms? number [m] (0, 10], default 0.02. A wall's returns lie this close to their fitted line (RMS).
+---@field through_beams? integer [beams] [1, 10000], default 3. A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
+---@field through_depth? number [m] [0, 100], default 0.6. ... this far behind it, perpendicular ...
+---@field reach? number [m] [0, 100], default 6. ... within this past an end of the wall seen.
 ---@field max_beams? integer [beams] [16, 1048576], default 16384. A scan with more beams is a corrupt message and is refused.
 
 ---@class uavm.DepthDetectorParams

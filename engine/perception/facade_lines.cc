@@ -6,7 +6,7 @@
 
 namespace uavm {
 
-FacadeLines::FacadeLines(const FacadeLinesParams& params) : params_(params) {
+FacadeLines::FacadeLines(const FacadeLinesSettings& params) : params_(params) {
   lines_.reserve(static_cast<std::size_t>(std::max(1, params_.max_lines)));
 }
 

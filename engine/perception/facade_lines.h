@@ -21,7 +21,8 @@
 
 namespace uavm {
 
-struct FacadeLinesParams {
+// LidarDetectorParams::facade (pipeline.lidar.facade.*, described there in engine/parameters.cc).
+struct FacadeLinesSettings {
   double min_length = 1.0;       // [m] a wall segment this long is a facade's wall
   int min_beams = 8;             // [beams] ... of at least this many returns
   int memory_scans = 130;        // [scans] a line the outdoor mode's scans outside have not seen again for this long is forgotten
@@ -62,7 +63,7 @@ struct FacadeLine {
   // The UAV positions it was seen from, along the line (from `point`) and off it.
   double seen_from_min = 0.0, seen_from_max = 0.0;
   double distance_min = 0.0, distance_max = 0.0;
-  // Seen from far enough apart to be a wall (FacadeLinesParams::confirm_travel).
+  // Seen from far enough apart to be a wall (FacadeLinesSettings::confirm_travel).
   bool confirmed = false;
   // [m, along from `point`] how far beyond its seen extent the wall can run on: the
   // nearest place past each end where the outdoor mode saw through the line (its beams
@@ -74,7 +75,7 @@ struct FacadeLine {
 
 class FacadeLines {
  public:
-  explicit FacadeLines(const FacadeLinesParams& params = {});
+  explicit FacadeLines(const FacadeLinesSettings& params = {});
 
   // A scan of the outdoor mode outside has passed (ages the lines, forgets old ones).
   // Only those count: while the indoor mode looks, or close to the facade in a plume,
@@ -86,7 +87,7 @@ class FacadeLines {
   void Clear() { lines_.clear(); }
 
   const std::vector<FacadeLine>& lines() const { return lines_; }
-  const FacadeLinesParams& params() const { return params_; }
+  const FacadeLinesSettings& params() const { return params_; }
 
  private:
   void Add(const FacadeLine& seen, const Eigen::Vector2d& uav);
@@ -97,7 +98,7 @@ class FacadeLines {
   void AddPiece(const PreparedScan& scan, const std::vector<int>& beams, const Pose& pose);
   std::vector<int> piece_;  // scratch: the beams of one contiguous wall
 
-  FacadeLinesParams params_;
+  FacadeLinesSettings params_;
   std::vector<FacadeLine> lines_;
 };
 

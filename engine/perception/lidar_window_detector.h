@@ -120,7 +120,7 @@ struct LidarDetectorParams {
   double sun_blind_incidence = DegToRad(80.0);   // [rad]
   double sun_face_tolerance = 0.01;              // [m/m]
   // The facade lines those openings are put on (the engine pipeline's FacadeLines).
-  FacadeLinesParams facade;
+  FacadeLinesSettings facade;
 
   ScanLimits limits;
 };

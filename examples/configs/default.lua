@@ -35,6 +35,35 @@ return {
       perpendicular_jambs = true,  -- From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
       max_edge_spacing = 0.2,  -- [m] (0, 10] Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
       d_verified = 0.5,  -- [m] [0, 10] A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
+      sun_openings = true,  -- Outside, in a scan of the indoor (sensitivity) mode, look for openings in the facade lines the outdoor mode saw: a run of returns from behind the line between beams without return.
+      sun_d_through = 0.6,  -- [m] [0, 20] A return this far behind the facade line (perpendicular) comes from the room.
+      sun_d_front = 0.3,  -- [m] [0, 10] A return this far in front of the facade line is something before the wall: the opening's extent is not known there.
+      sun_min_silent = 3,  -- [beams] [1, 1000] The run of returns must be bounded on each side by this many beams without return (the sunlit wall); fewer within it are dropped beams.
+      sun_min_wall = 0.25,  -- [m] [0, 100] ... spanning at least this along the facade line; shorter stretches without return are dropouts.
+      sun_f_through = 0.5,  -- [0, 1] Least fraction of the run's returns that come from the room (the others: its reveals).
+      sun_reach = 6,  -- [m] [0, 100] An opening may lie this far along a facade line beyond the wall the outdoor mode saw.
+      sun_corner_margin = 1,  -- [m] [0, 100] ... but not past a corner: another facade line (turned more than `max_misalignment`) crossing the line within this of both lines' seen extents.
+      sun_max_incidence = 1.2217304763960306,  -- [rad] = 70° [0, π/2] Beams meeting the facade line at a larger incidence are not used.
+      sun_min_distance = 0.5,  -- [m] [0, 100] The UAV must be at least this far in front of a facade line to use it.
+      sun_min_blind_beams = 10,  -- [beams] [1, 100000] The scan must be blind to the facade line: at least this many of its beams meeting the line where the outdoor mode saw the wall return nothing ...
+      sun_max_face_fraction = 0.25,  -- [0, 1] ... and at most this fraction of those without return or returning from the wall's face return from the face.
+      sun_blind_range = 20,  -- [m] (0, 100] Beams meeting the facade line farther than this are not counted for `sun_min_blind_beams`.
+      sun_blind_incidence = 1.3962634015954636,  -- [rad] = 80° [0, π/2] ... nor those meeting it at a larger incidence.
+      sun_face_tolerance = 0.01,  -- [m/m] [0, 10] A return within this × (1 m + its range to the line) of the facade line is from the wall's face.
+      min_length = 1,  -- [m] [0, 100] A wall segment of the outdoor mode's scans outside this long is a facade line.
+      min_beams = 8,  -- [beams] [2, 100000] ... and has at least this many returns.
+      memory_scans = 130,  -- [scans] [1, 100000] A facade line not seen again for this many scans of the outdoor mode outside is forgotten (the indoor mode's scans do not count: nothing refreshes the lines while it looks).
+      merge_angle = 0.05,  -- [rad] = 2.865° [0, π/2] Wall segments this parallel to a facade line ...
+      merge_offset = 0.15,  -- [m] [0, 10] ... with both ends this close to the line are that wall (the line is extended over both).
+      merge_dz = 0.3,  -- [m] [0, 10] ... when seen from altitudes this close.
+      max_lines = 32,  -- [1, 1024] Facade lines remembered (fixed storage; the oldest makes room).
+      confirm_travel = 1,  -- [m] [0, 100] A line is a facade's only once seen from UAV positions this far apart along it or in distance from it.
+      max_gap = 0.5,  -- [m] (0, 100] A wall's returns are no farther apart than this; a segment is cut into walls there.
+      ground_margin = 0.15,  -- [m/m] [0, 10] Returns within this fraction of the range where the scan plane, tilted by roll and pitch, meets the ground (at the UAV's altitude) are not a wall's.
+      max_rms = 0.02,  -- [m] (0, 10] A wall's returns lie this close to their fitted line (RMS).
+      through_beams = 3,  -- [beams] [1, 10000] A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
+      through_depth = 0.6,  -- [m] [0, 100] ... this far behind it, perpendicular ...
+      reach = 6,  -- [m] [0, 100] ... within this past an end of the wall seen.
       max_beams = 16384,  -- [beams] [16, 1048576] A scan with more beams is a corrupt message and is refused.
     },
     depth = {  -- DepthDetectorParams
