@@ -80,6 +80,10 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
           near.e1 = g.LeftEdge2D();
           near.e2 = g.RightEdge2D();
           if (SeenThrough(far, near, pose)) return true;
+          // In the window's threshold, flying through it ("inside" flips only at its
+          // middle plane), the scans see the room behind it: a doorway 3 m in, seen from
+          // within the wall, was an estimate "seen from outside" (generated interior 35).
+          if (SeenFromThreshold(far, near, pose)) return true;
         }
       }
       return false;

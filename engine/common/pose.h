@@ -1,9 +1,10 @@
 // pose.h — The UAV pose in the world frame and the planar transforms the 2D LiDAR needs.
 //
 // World frame: x east-ish, y north-ish, z up (ENU-like, as in the MRS system). The UAV
-// body frame: x forward, y left, z up. The LiDAR is assumed mounted at the body origin
-// and level; tilt is handled by the altitude tolerances (h_tol) rather than by
-// re-projecting the scan, as in the thesis.
+// body frame: x forward, y left, z up. The LiDAR is assumed mounted at the body origin,
+// its scan plane the body's xy-plane. Its points are placed in the world's xy-plane by
+// the yaw alone (the thesis); but the plane tilts with the UAV, and the altitude at
+// which it meets a wall is ScanPlaneAltitude's, not the UAV's.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,6 +44,14 @@ class BodyToWorld2DTransform {
   double c_, s_;
   Eigen::Vector2d o_;
 };
+
+// The altitude [m] at which the scan plane reaches the body-frame point p (a return, an
+// edge): the UAV's altitude plus what roll and pitch (Z-Y-X Euler angles) lift the plane
+// there. Braking from a descent (roll 0.2, pitch 0.1 rad) the plane met a wall 9 m away
+// 2 m above the UAV: the window it saw there was the storey above's.
+inline double ScanPlaneAltitude(const Pose& pose, const Eigen::Vector2d& p) {
+  return pose.position.z() - p.x() * std::sin(pose.pitch) + p.y() * std::sin(pose.roll) * std::cos(pose.pitch);
+}
 
 inline Eigen::Vector2d WorldToBody2D(const Pose& pose, const Eigen::Vector2d& p) {
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);

@@ -154,7 +154,7 @@ LidarWindowDetection LidarWindowDetector::MakeDetection(const EdgeCandidate& a,
   det.e2 = BodyToWorld2D(ctx.uav, e2.point);
   det.beam1 = e1.beam;
   det.beam2 = e2.beam;
-  det.scan_z = ctx.uav.position.z();
+  det.scan_z = ScanPlaneAltitude(ctx.uav, 0.5 * (e1.point + e2.point));
   det.inside = ctx.inside;
   return det;
 }
@@ -163,11 +163,12 @@ void LidarWindowDetector::LinkToEstimates(const std::vector<EstimateForLinking>&
                                           const LidarScanContext& ctx,
                                           std::vector<LidarWindowDetection>* out) {
   if (scan_.size() == 0 || !ctx.uav.IsFinite()) return;
-  const double u_z = ctx.uav.position.z();
   const double margin = ctx.inside ? params_.d_empty : params_.d_beyond_outside;
   const int m = static_cast<int>(candidates_.size());
   for (const EstimateForLinking& est : estimates) {
     const WindowGeometry& g = est.geometry;
+    // Eq. 3.5 at the altitude where the (tilted) scan plane meets the window.
+    const double u_z = ScanPlaneAltitude(ctx.uav, WorldToBody2D(ctx.uav, g.center.head<2>()));
     if (!(std::abs(u_z - g.center.z()) < 0.5 * g.height + params_.h_tol)) continue;  // eq. 3.5
     const Eigen::Vector2d corner1 = WorldToBody2D(ctx.uav, g.LeftEdge2D());
     const Eigen::Vector2d corner2 = WorldToBody2D(ctx.uav, g.RightEdge2D());
@@ -358,7 +359,11 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       const EdgeCandidate& b = candidates_[j];
       double match_err = 0.0;
       bool ambiguous = false;
-      const int match = MatchApriori(apriori, ctx.uav.position.z(), (a.point - b.point).norm(),
+      // Eq. 3.12 at the altitude where the scan plane meets the pair, not the UAV's: tilted
+      // while braking, a plane 9 m from the wall saw the open window of the storey above
+      // and matched it to the covered one below.
+      const double pair_z = ScanPlaneAltitude(ctx.uav, 0.5 * (a.point + b.point));
+      const int match = MatchApriori(apriori, pair_z, (a.point - b.point).norm(),
                                      &match_err, &ambiguous);
       if (match < 0) continue;
       const Gap gap = MeasureGap(a, b, margin);

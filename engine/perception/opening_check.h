@@ -81,4 +81,14 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
 bool SeenThrough(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
                  double min_depth = 0.5);
 
+// Whether the scan origin at `pose` stands in the threshold of the opening `near`: within
+// `zone` [m] of its line, between its edges (and `zone` beyond them), and `far`'s centre
+// lies more than `min_depth` off that line. Flying through a window, the UAV is in the
+// wall (the mission's "inside" flips at the window's middle plane) and its scans see the
+// room: the ray to an interior doorway or a gap between furniture no longer crosses the
+// window's segment (SeenThrough), yet nothing it sees off the window's line is a window
+// seen from outside.
+bool SeenFromThreshold(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
+                       double zone = 1.0, double min_depth = 0.5);
+
 }  // namespace uavm

@@ -173,5 +173,41 @@ TEST(LinkToEstimates, EstimateTooFarFromAnyEdgeIsNotLinked) {
   EXPECT_TRUE(out.empty());
 }
 
+// Generated multi_floor 4 and 6 others: braking after a descent (roll 0.2, pitch 0.1 rad)
+// the scan plane met the facade 9 m away 2 m above the UAV, in the open window of the
+// storey above; matched at the UAV's altitude (within h_tol of the lower window's
+// lintel) it became a SAFE estimate on the covered window below.
+TEST(StandaloneDetection, ATiltedScanPlaneMatchesTheWindowWhereItMeetsTheWall) {
+  std::vector<PlanarSegment> scene;
+  AddWall(&scene, {0, -15}, {0, 15}, {{14.0, 16.0}});  // one 2 m opening at y = 0
+  AddWall(&scene, {5, -15}, {5, 15});
+  // Two storeys' windows of one width: 0.5-2.5 m and 3.5-5.5 m.
+  const std::vector<AprioriWindow> storeys = {{2.0, 2.0, 1.5}, {2.0, 2.0, 4.5}};
+  auto detect = [&](double pitch) {
+    Pose uav;
+    uav.position = {-9.0, 0.0, 2.9};  // within h_tol of the lower window only
+    uav.pitch = pitch;
+    LidarWindowDetector det;
+    EXPECT_TRUE(det.ProcessScan(synthetic::CastPlanarScan(scene, uav, PlanarScannerModel::Stability())));
+    LidarScanContext ctx;
+    ctx.uav = uav;
+    ctx.black_invisible = true;
+    std::vector<LidarWindowDetection> out;
+    det.DetectStandalone(storeys, ctx, &out);
+    return out;
+  };
+  const auto level = detect(0.0);
+  ASSERT_EQ(level.size(), 1u);
+  EXPECT_EQ(level[0].apriori_index, 0);
+  EXPECT_NEAR(level[0].scan_z, 2.9, 1e-9);
+  // Nose up 0.2 rad (Z-Y-X: a negative pitch lifts the plane ahead): 9 m ahead the plane
+  // is 1.8 m higher, in the upper window.
+  const auto tilted = detect(-0.2);
+  ASSERT_EQ(tilted.size(), 1u);
+  EXPECT_EQ(tilted[0].apriori_index, 1);
+  EXPECT_DOUBLE_EQ(tilted[0].z, 4.5);
+  EXPECT_NEAR(tilted[0].scan_z, 2.9 + 9.0 * std::sin(0.2), 0.05);
+}
+
 }  // namespace
 }  // namespace uavm

@@ -384,6 +384,51 @@ TEST(FilterFlightDetections, ADoorwaySeenThroughTheWindowJustFlownOutOfIsDropped
   EXPECT_EQ(dets.size(), 1u);
 }
 
+TEST(FilterFlightDetections, ADoorwaySeenFromTheThresholdOfTheWindowIsDropped) {
+  // Generated interior 35, 49, 63, 71, obstacle_behind 35, 53 (branch fsafe-campaign):
+  // flying in, the UAV stood in the open window's wall, 0.04-0.31 m from its middle
+  // plane, where the mission's "inside" still said outside; the scan saw the room's
+  // doorway (or a gap between furniture) 3 m in, the ray to it no longer crossing the
+  // window's segment, and the one detection "from outside" made it judged and SAFE.
+  const Eigen::Vector2d o(0.2, 5.1);  // in the window, just behind its line y = 5
+  const std::vector<Segment> scene = {{{-10, 5}, {-1, 5}}, {{1, 5}, {10, 5}},      // the facade
+                                      {{-10, 8}, {-0.7, 8}}, {{0.7, 8}, {10, 8}},  // the doorway's wall
+                                      {{-10, 12}, {10, 12}}};                      // the next room
+  const PreparedScan prepared = Cast(o, scene);
+  LaserScan scan;
+  scan.angle_min = prepared.angle_min;
+  scan.angle_increment = prepared.angle_increment;
+  scan.ranges = prepared.ranges;
+  LidarWindowDetector lidar;
+  ASSERT_TRUE(lidar.ProcessScan(scan));
+  const LidarWindowDetection doorway = Detection(lidar.scan(), o, -0.7, 0.7, 8);
+  LidarWindowDetection window_line;
+  window_line.e1 = {1, 5};
+  window_line.e2 = {-1, 5};
+  EXPECT_FALSE(SeenThrough(doorway, window_line, At(o)));  // the ray starts behind the line
+  EXPECT_TRUE(SeenFromThreshold(doorway, window_line, At(o)));
+  EXPECT_FALSE(SeenFromThreshold(window_line, window_line, At(o)));  // the window itself
+  EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({0.2, 3.5})));  // 1.5 m out: not in it
+  EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({3.0, 5.1})));  // in the wall, 2 m aside
+  EstimateForLinking window;
+  window.id = 0;
+  window.geometry.center = {0, 5, 2};
+  window.geometry.yaw = kPi / 2;
+  window.geometry.width = 2.0;
+  window.geometry.height = 1.5;
+  const std::vector<EstimateForLinking> estimates = {window};
+  std::vector<LidarWindowDetection> dets, gaps, scratch;
+  OpeningCheckStats stats;
+  std::uint64_t seen_through = 0;
+  for (const bool with_estimates : {false, true}) {
+    dets = {doorway};
+    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           with_estimates ? &estimates : nullptr);
+    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
+  }
+  EXPECT_EQ(seen_through, 1u);
+}
+
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
   const Eigen::Vector2d o(0, 0);
   std::vector<Segment> scene = Facade();
