@@ -25,11 +25,15 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
     const Eigen::Vector3d c = e.x.head<3>() - frame;
     double nearest = std::numeric_limits<double>::infinity(), open = nearest;
     const sim::WorldWindow* at = nullptr;
+    bool part = false;
     for (const sim::WorldWindow& w : s.windows()) {
       const double d = sim::ApertureDistance(w, c);
       if (d < nearest) nearest = d, at = &w;
-      if (w.state == sim::OpeningState::kOpen) open = std::min(open, d);
+      if (w.state != sim::OpeningState::kOpen) continue;
+      open = std::min(open, d);
+      part = part || PassablePartOf(w, c, e.x[kWidth]);
     }
+    if (part) open = 0.0;
     auto [it, first] = safe_.try_emplace(e.id);
     SafeEstimateScore& k = it->second;
     if (first) {
@@ -62,6 +66,23 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
     a.drift_m = std::max(a.drift_m, (s.truth().position - error_position_).norm());
     if (s.time() >= a.t_s + 1.0) a.max_speed_after_1s_mps = std::max(a.max_speed_after_1s_mps, s.truth().velocity.norm());
   }
+}
+
+// The detector reports a window with an obstacle close behind it (a cabinet over part of
+// its width) as its free part (CheckOpening), whose centre lies off the window's by up to
+// half the obstacle's width: 0.57 m for a 1.45 m part of a 2.58 m window (generated
+// obstacle_behind 37). Such an estimate is in the open window — flown through at its
+// centre, the UAV passes the window — and it is not scored by the distance to the window's
+// centre: its whole width must lie within the aperture (to kPartTolerance, the edges'
+// quantisation at range), its centre in the wall (to kFalseSafeDistance beyond its faces)
+// and at the window's altitude (to kFalseSafeDistance).
+bool TruthScorer::PassablePartOf(const sim::WorldWindow& w, const Eigen::Vector3d& c, double width) {
+  const Eigen::Vector3d d = c - w.geometry.center;
+  const Eigen::Vector3d n(std::cos(w.geometry.yaw), std::sin(w.geometry.yaw), 0.0);
+  const Eigen::Vector3d along(-n.y(), n.x(), 0.0);
+  const double off_plane = std::max(0.0, std::abs(d.dot(n)) - 0.5 * w.thickness);
+  return off_plane <= kFalseSafeDistance && std::abs(d.z()) <= kFalseSafeDistance && width > 0.0 &&
+         std::abs(d.dot(along)) + 0.5 * width <= 0.5 * w.geometry.width + kPartTolerance;
 }
 
 Eigen::Vector3d TruthScorer::FrameError(const WindowEstimate& e, const Eigen::Vector3d& shift) {

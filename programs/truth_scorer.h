@@ -6,7 +6,8 @@
 //   - every estimate that was ever SAFE, with the opening nearest to it and how far it
 //     was, at its worst moment while SAFE: `safe_estimates`, and `false_safe_estimates`,
 //     those that were not within 0.5 m of an open window's aperture (DESIGN: a SAFE
-//     estimate is an open window);
+//     estimate is an open window) nor a passable part of one (PassablePartOf: a window
+//     with an obstacle behind part of it is reported as its free part);
 //   - what the UAV did after the mission's first error: how many ticks were hovers, how
 //     far it drifted and how fast it still moved: `after_first_error`.
 // Estimates live in the frame of the UAV's localisation; each is shifted by the
@@ -42,7 +43,8 @@ struct SafeEstimateScore {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();  // [m] its centre then (true frame)
   std::string nearest, state;       // the opening nearest to it (any state), and its state
   double distance_m = 0;            // [m] from that opening's aperture
-  double open_distance_m = 0;       // [m] from the nearest open window's aperture (inf: none)
+  // [m] from the nearest open window's aperture (inf: none; 0 for a passable part of one)
+  double open_distance_m = 0;
   bool false_safe = false;          // open_distance_m > kFalseSafeDistance
   double t_worst_s = 0;             // [s] the moment x, nearest and distance_m were taken
   // [m] the shift taken off the estimate at t_worst_s to put it in the true frame: the
@@ -62,6 +64,10 @@ struct AfterFirstError {
 class TruthScorer {
  public:
   static constexpr double kFalseSafeDistance = 0.5;  // [m] DESIGN: "within 0.5 m of an open window"
+  static constexpr double kPartTolerance = 0.1;      // [m] a part's edges beyond the window's jambs
+  // Whether an estimate centred at c (true frame), `width` wide, is a passable part of the
+  // open window w: its width within the aperture, in the wall, at the window's altitude.
+  static bool PassablePartOf(const sim::WorldWindow& w, const Eigen::Vector3d& c, double width);
 
   // After each engine tick. `estimates` as the engine has them (localisation frame),
   // `used_window` the id the command flies through (-1: none), `hover` the command sent

@@ -855,3 +855,8 @@ if(UAVM_BUILD_TESTS)
     set_tests_properties(mission_attack_line_through_a_covered_window_seed${seed} PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+# fsafe-campaign: the scorer counts a SAFE estimate of a passable part of an open window
+# (an obstacle behind the rest of it) as in that window.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_explored_area_tests PRIVATE sim/truth_scorer_test.cc)
+endif()
