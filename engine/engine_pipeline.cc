@@ -83,7 +83,7 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
           // In the window's threshold, flying through it ("inside" flips only at its
           // middle plane), the scans see the room behind it: a doorway 3 m in, seen from
           // within the wall, was an estimate "seen from outside" (generated interior 35).
-          if (SeenFromThreshold(far, near, pose)) return true;
+          if (SeenFromThreshold(far, near, pose, opening.threshold_zone)) return true;
         }
       }
       return false;
@@ -95,6 +95,12 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
     };
     drop(scratch);
     drop(gaps);
+    // A window seen from its own threshold is not seen from outside: just out of the
+    // window flown out of (its estimate long lost while exploring), the scans saw a gap
+    // of the room's furniture 0.5 m behind its line as a window and counted it "from
+    // outside" (generated obstacle_behind 37). It still corrects an estimate.
+    for (LidarWindowDetection& d : *scratch)
+      if (WithinThreshold(d, pose, opening.threshold_zone)) d.inside = true;
   }
   dets->swap(*scratch);
 }

@@ -467,6 +467,13 @@ const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>() {
                     "`f_min_finite` of its beams seen open.",
                 "A cover sits behind the window line (the wall's middle plane): from inside the MBZIRC rooms the far "
                 "wall's inner face is 9.9 m away, its covers 10.05 m — just out of the sensitivity mode's reach."}),
+          Real("threshold_zone", &P::threshold_zone, "m", Closed(0, 10),
+               {"", "Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its "
+                    "edges) is taken in that window's threshold: its detections of that window do not count as seen "
+                    "from outside, and what it sees off that window's line is dropped.",
+                "Flying through a window the mission's `inside` flips at its middle plane; from within the wall the "
+                "scans see the room (an interior doorway 3 m in became a SAFE estimate \"seen from outside\"), and "
+                "just out of it they see the room's furniture at the window's line. The UAV's length."}),
       },
       {}};
   return d;

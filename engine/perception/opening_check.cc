@@ -131,15 +131,20 @@ bool SeenThrough(const LidarWindowDetection& far, const LidarWindowDetection& ne
   return (1.0 - s) * c.norm() > min_depth;  // near's line crossed well before far's centre
 }
 
-bool SeenFromThreshold(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
-                       double zone, double min_depth) {
-  const Eigen::Vector2d along = near.e2 - near.e1;
+bool WithinThreshold(const LidarWindowDetection& window, const Pose& pose, double zone) {
+  const Eigen::Vector2d along = window.e2 - window.e1;
   const double w = along.norm();
   if (!(w > 1e-6)) return false;
   const Eigen::Vector2d u = along / w, n(-u.y(), u.x());
-  const Eigen::Vector2d o = pose.position.head<2>() - near.e1;
+  const Eigen::Vector2d o = pose.position.head<2>() - window.e1;
   const double t = o.dot(u);
-  if (!(std::abs(o.dot(n)) < zone && t > -zone && t < w + zone)) return false;
+  return std::abs(o.dot(n)) < zone && t > -zone && t < w + zone;
+}
+
+bool SeenFromThreshold(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
+                       double zone, double min_depth) {
+  if (!WithinThreshold(near, pose, zone)) return false;
+  const Eigen::Vector2d u = (near.e2 - near.e1).normalized(), n(-u.y(), u.x());
   return std::abs((0.5 * (far.e1 + far.e2) - near.e1).dot(n)) > min_depth;
 }
 

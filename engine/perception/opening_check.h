@@ -42,6 +42,10 @@ struct OpeningCheckParams {
   // a gap without returns farther than black_range minus this cannot be told from a
   // cover by a scan that sees black only to black_range.
   double black_margin = 0.5;
+  // [m] outside, a scan taken this close to a window's line is taken in its threshold
+  // (SeenFromThreshold, FilterFlightDetections): the mission's "inside" flips at the
+  // window's middle plane, and from within the wall the scans see the room.
+  double threshold_zone = 1.0;
 };
 
 // SPACE_IS_EMPTY's thresholds, the detector's own (LidarDetectorParams): f_max, and the
@@ -80,6 +84,10 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
 // opening; the farther one is a window of the far wall, seen from inside).
 bool SeenThrough(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
                  double min_depth = 0.5);
+
+// Whether the scan origin at `pose` is within `zone` [m] of the line of `window`, between
+// its edges or up to `zone` beyond them: in the window's threshold.
+bool WithinThreshold(const LidarWindowDetection& window, const Pose& pose, double zone);
 
 // Whether the scan origin at `pose` stands in the threshold of the opening `near`: within
 // `zone` [m] of its line, between its edges (and `zone` beyond them), and `far`'s centre

@@ -427,6 +427,22 @@ TEST(FilterFlightDetections, ADoorwaySeenFromTheThresholdOfTheWindowIsDropped) {
     EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
   }
   EXPECT_EQ(seen_through, 1u);
+  // Generated obstacle_behind 37, 64: the window itself (or the room's furniture just
+  // behind its line) seen from its threshold is kept, but not as seen from outside: an
+  // estimate the LiDAR saw only from inside and from there turned SAFE after the exit.
+  EXPECT_TRUE(WithinThreshold(window_line, At(o), 1.0));
+  EXPECT_FALSE(WithinThreshold(window_line, At({0.2, 3.5}), 1.0));
+  for (const double y : {4.4, 3.5}) {  // 0.6 m and 1.5 m out of the window's line
+    const Eigen::Vector2d from(0.2, y);
+    const PreparedScan near = Cast(from, scene);
+    scan.ranges = near.ranges;
+    ASSERT_TRUE(lidar.ProcessScan(scan));
+    dets = {Detection(lidar.scan(), from, -1.0, 1.0, 5)};
+    FilterFlightDetections(lidar, At(from), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats,
+                           &seen_through, nullptr);
+    ASSERT_EQ(dets.size(), 1u) << y;
+    EXPECT_EQ(dets[0].inside, y > 4.0) << y;
+  }
 }
 
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
