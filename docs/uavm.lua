@@ -524,7 +524,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field depth_front? number [m] [0, 10], default 0.3. Returns between the jambs up to this far in front of the window line block the opening.
 ---@field depth_behind? number [m] [0, 20], default 1. … and up to this far behind it.
 ---@field black_margin? number [m] [0, 10], default 0.5. A beam without a return that meets the window line farther than `black_range` minus this is no look at empty space to a scan that sees black only to `black_range`; each part of an opening needs `f_min_finite` of its beams seen open.
----@field threshold_zone? number [m] [0, 10], default 1. Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its edges) is taken in that window's threshold: its detections of that window do not count as seen from outside, and what it sees off that window's line is dropped.
+---@field threshold_zone? number [m] [0, 10], default 1. Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its edges) is taken in that window's threshold: its detections of that window do not count as seen from outside, what it sees off that window's line is dropped, and a pair there only corrects an estimate of its width (within twice `w_tol`) — it starts none.
 
 ---@class uavm.BumperParams
 ---@field enabled? boolean default true. Cut trajectories short before LiDAR returns (uavm sim --no-bumper turns it off).

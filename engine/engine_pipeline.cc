@@ -102,6 +102,24 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
     for (LidarWindowDetection& d : *scratch)
       if (WithinThreshold(d, pose, opening.threshold_zone)) d.inside = true;
   }
+  // From a window's threshold its jambs are seen at grazing incidence, both ways along the
+  // facade: a pair from its jamb to the next window's, 2.6 m for a 1.6 m window, linked to
+  // its estimate and pulled it 0.55 m aside while the UAV left (generated u_shape 14). In
+  // the threshold a pair only corrects an estimate of its width (the window flown through,
+  // which the live detections keep aligned in the wind); it starts none.
+  if (estimates) {
+    auto stray = [&](const LidarWindowDetection& d) {
+      if (!WithinThreshold(d, pose, opening.threshold_zone)) return false;
+      const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
+      const double w = (d.e1 - d.e2).norm();
+      for (const EstimateForLinking& e : *estimates)
+        if ((e.geometry.center.head<2>() - c).norm() < opening.threshold_zone &&
+            std::abs(e.geometry.width - w) < 2.0 * lp.w_tol)
+          return false;
+      return true;
+    };
+    scratch->erase(std::remove_if(scratch->begin(), scratch->end(), stray), scratch->end());
+  }
   dets->swap(*scratch);
 }
 

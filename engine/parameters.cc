@@ -470,7 +470,8 @@ const ParamStruct<OpeningCheckParams>& Description<OpeningCheckParams>() {
           Real("threshold_zone", &P::threshold_zone, "m", Closed(0, 10),
                {"", "Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its "
                     "edges) is taken in that window's threshold: its detections of that window do not count as seen "
-                    "from outside, and what it sees off that window's line is dropped.",
+                    "from outside, what it sees off that window's line is dropped, and a pair there only corrects an "
+                    "estimate of its width (within twice `w_tol`) — it starts none.",
                 "Flying through a window the mission's `inside` flips at its middle plane; from within the wall the "
                 "scans see the room (an interior doorway 3 m in became a SAFE estimate \"seen from outside\"), and "
                 "just out of it they see the room's furniture at the window's line. The UAV's length."}),

@@ -44,7 +44,8 @@ struct OpeningCheckParams {
   double black_margin = 0.5;
   // [m] outside, a scan taken this close to a window's line is taken in its threshold
   // (SeenFromThreshold, FilterFlightDetections): the mission's "inside" flips at the
-  // window's middle plane, and from within the wall the scans see the room.
+  // window's middle plane, from within the wall the scans see the room, and the jambs
+  // are seen at grazing incidence both ways along the facade.
   double threshold_zone = 1.0;
 };
 

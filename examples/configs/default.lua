@@ -122,7 +122,7 @@ return {
       depth_front = 0.3,  -- [m] [0, 10] Returns between the jambs up to this far in front of the window line block the opening.
       depth_behind = 1,  -- [m] [0, 20] … and up to this far behind it.
       black_margin = 0.5,  -- [m] [0, 10] A beam without a return that meets the window line farther than `black_range` minus this is no look at empty space to a scan that sees black only to `black_range`; each part of an opening needs `f_min_finite` of its beams seen open.
-      threshold_zone = 1,  -- [m] [0, 10] Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its edges) is taken in that window's threshold: its detections of that window do not count as seen from outside, and what it sees off that window's line is dropped.
+      threshold_zone = 1,  -- [m] [0, 10] Outside, a scan taken this close to a window's line (a detection's, or an estimate's between its edges) is taken in that window's threshold: its detections of that window do not count as seen from outside, what it sees off that window's line is dropped, and a pair there only corrects an estimate of its width (within twice `w_tol`) — it starts none.
     },
   },
   bumper = {  -- BumperParams

@@ -445,6 +445,39 @@ TEST(FilterFlightDetections, ADoorwaySeenFromTheThresholdOfTheWindowIsDropped) {
   }
 }
 
+TEST(FilterFlightDetections, InTheThresholdAPairOnlyCorrectsAnEstimateOfItsWidth) {
+  // Generated u_shape 14: leaving through a 1.6 m window, the UAV in its threshold saw a
+  // 2.6 m pair along the facade (the window's jamb to the next window's), which linked to
+  // the window's estimate and pulled it 0.55 m aside. Here a 2.6 m opening seen from
+  // 0.6 m in front of it, with an estimate 1.6 m wide or 2.6 m wide at its place.
+  const std::vector<Segment> scene = {{{-10, 5}, {-1.3, 5}}, {{1.3, 5}, {10, 5}}, {{-10, 12}, {10, 12}}};
+  auto filtered = [&](const Eigen::Vector2d& from, double estimate_width) {
+    const PreparedScan prepared = Cast(from, scene);
+    LaserScan scan;
+    scan.angle_min = prepared.angle_min;
+    scan.angle_increment = prepared.angle_increment;
+    scan.ranges = prepared.ranges;
+    LidarWindowDetector lidar;
+    EXPECT_TRUE(lidar.ProcessScan(scan));
+    EstimateForLinking window;
+    window.id = 0;
+    window.geometry.center = {0, 5, 2};
+    window.geometry.yaw = kPi / 2;
+    window.geometry.width = estimate_width;
+    window.geometry.height = 1.5;
+    const std::vector<EstimateForLinking> estimates = {window};
+    std::vector<LidarWindowDetection> dets = {Detection(lidar.scan(), from, -1.3, 1.3, 5)}, gaps, scratch;
+    OpeningCheckStats stats;
+    std::uint64_t seen_through = 0;
+    FilterFlightDetections(lidar, At(from), true, true, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           &estimates);
+    return dets.size();
+  };
+  EXPECT_EQ(filtered({0.2, 5.6}, 1.6), 0u);  // inside, 0.6 m from the line: another width, dropped
+  EXPECT_EQ(filtered({0.2, 5.6}, 2.6), 1u);  // the estimate's own width: it corrects it
+  EXPECT_EQ(filtered({0.2, 7.0}, 1.6), 1u);  // 2 m in: not in the threshold, the estimator links
+}
+
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
   const Eigen::Vector2d o(0, 0);
   std::vector<Segment> scene = Facade();
