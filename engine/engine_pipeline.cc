@@ -80,6 +80,10 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
           near.e1 = g.LeftEdge2D();
           near.e2 = g.RightEdge2D();
           if (SeenThrough(far, near, pose)) return true;
+          // In the window's threshold, flying through it ("inside" flips only at its
+          // middle plane), the scans see the room behind it: a doorway 3 m in, seen from
+          // within the wall, was an estimate "seen from outside" (generated interior 35).
+          if (SeenFromThreshold(far, near, pose, opening.threshold_zone)) return true;
         }
       }
       return false;
@@ -91,6 +95,30 @@ void FilterFlightDetections(const LidarWindowDetector& lidar, const Pose& pose, 
     };
     drop(scratch);
     drop(gaps);
+    // A window seen from its own threshold is not seen from outside: just out of the
+    // window flown out of (its estimate long lost while exploring), the scans saw a gap
+    // of the room's furniture 0.5 m behind its line as a window and counted it "from
+    // outside" (generated obstacle_behind 37). It still corrects an estimate.
+    for (LidarWindowDetection& d : *scratch)
+      if (WithinThreshold(d, pose, opening.threshold_zone)) d.inside = true;
+  }
+  // From a window's threshold its jambs are seen at grazing incidence, both ways along the
+  // facade: a pair from its jamb to the next window's, 2.6 m for a 1.6 m window, linked to
+  // its estimate and pulled it 0.55 m aside while the UAV left (generated u_shape 14). In
+  // the threshold a pair only corrects an estimate of its width (the window flown through,
+  // which the live detections keep aligned in the wind); it starts none.
+  if (estimates) {
+    auto stray = [&](const LidarWindowDetection& d) {
+      if (!WithinThreshold(d, pose, opening.threshold_zone)) return false;
+      const Eigen::Vector2d c = 0.5 * (d.e1 + d.e2);
+      const double w = (d.e1 - d.e2).norm();
+      for (const EstimateForLinking& e : *estimates)
+        if ((e.geometry.center.head<2>() - c).norm() < opening.threshold_zone &&
+            std::abs(e.geometry.width - w) < 2.0 * lp.w_tol)
+          return false;
+      return true;
+    };
+    scratch->erase(std::remove_if(scratch->begin(), scratch->end(), stray), scratch->end());
   }
   dets->swap(*scratch);
 }

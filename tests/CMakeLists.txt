@@ -913,3 +913,8 @@ if(UAVM_BUILD_TESTS)
                          FIXTURES_REQUIRED gen_smoke_sun_${seed} TIMEOUT 300)
   endforeach()
 endif()
+# fsafe-campaign: the scorer counts a SAFE estimate of a passable part of an open window
+# (an obstacle behind the rest of it) as in that window.
+if(UAVM_BUILD_TESTS)
+  target_sources(uavm_explored_area_tests PRIVATE sim/truth_scorer_test.cc)
+endif()

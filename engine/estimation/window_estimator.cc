@@ -305,14 +305,13 @@ std::uint32_t WindowEstimator::PlanesCrossed(const LidarWindowDetection& d) cons
 }
 
 // The a-priori windows whose openings reach to within probe_altitude_tol of the height the
-// pair's tilted plane had at the window: the others would have shown the plane a wall.
+// pair's tilted plane had at the window (scan_z): the others would have shown it a wall.
 std::uint32_t WindowEstimator::PlanesWithin(const LidarWindowDetection& d) const {
-  if (!std::isfinite(d.plane_z)) return ~0u;
   std::uint32_t within = 0;
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
   for (int k = 0; k < n; ++k) {
     const AprioriWindow& a = apriori_[k];
-    if (std::abs(d.plane_z - a.altitude) <= 0.5 * a.height + params_.probe_altitude_tol) within |= 1u << k;
+    if (std::abs(d.scan_z - a.altitude) <= 0.5 * a.height + params_.probe_altitude_tol) within |= 1u << k;
   }
   return within;
 }

@@ -42,6 +42,11 @@ struct OpeningCheckParams {
   // a gap without returns farther than black_range minus this cannot be told from a
   // cover by a scan that sees black only to black_range.
   double black_margin = 0.5;
+  // [m] outside, a scan taken this close to a window's line is taken in its threshold
+  // (SeenFromThreshold, FilterFlightDetections): the mission's "inside" flips at the
+  // window's middle plane, from within the wall the scans see the room, and the jambs
+  // are seen at grazing incidence both ways along the facade.
+  double threshold_zone = 1.0;
 };
 
 // SPACE_IS_EMPTY's thresholds, the detector's own (LidarDetectorParams): f_max, and the
@@ -80,5 +85,19 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
 // opening; the farther one is a window of the far wall, seen from inside).
 bool SeenThrough(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
                  double min_depth = 0.5);
+
+// Whether the scan origin at `pose` is within `zone` [m] of the line of `window`, between
+// its edges or up to `zone` beyond them: in the window's threshold.
+bool WithinThreshold(const LidarWindowDetection& window, const Pose& pose, double zone);
+
+// Whether the scan origin at `pose` stands in the threshold of the opening `near`: within
+// `zone` [m] of its line, between its edges (and `zone` beyond them), and `far`'s centre
+// lies more than `min_depth` off that line. Flying through a window, the UAV is in the
+// wall (the mission's "inside" flips at the window's middle plane) and its scans see the
+// room: the ray to an interior doorway or a gap between furniture no longer crosses the
+// window's segment (SeenThrough), yet nothing it sees off the window's line is a window
+// seen from outside.
+bool SeenFromThreshold(const LidarWindowDetection& far, const LidarWindowDetection& near, const Pose& pose,
+                       double zone = 1.0, double min_depth = 0.5);
 
 }  // namespace uavm

@@ -387,6 +387,100 @@ TEST(FilterFlightDetections, ADoorwaySeenThroughTheWindowJustFlownOutOfIsDropped
   EXPECT_EQ(dets.size(), 1u);
 }
 
+TEST(FilterFlightDetections, ADoorwaySeenFromTheThresholdOfTheWindowIsDropped) {
+  // Generated interior 35, 49, 63, 71, obstacle_behind 35, 53 (branch fsafe-campaign):
+  // flying in, the UAV stood in the open window's wall, 0.04-0.31 m from its middle
+  // plane, where the mission's "inside" still said outside; the scan saw the room's
+  // doorway (or a gap between furniture) 3 m in, the ray to it no longer crossing the
+  // window's segment, and the one detection "from outside" made it judged and SAFE.
+  const Eigen::Vector2d o(0.2, 5.1);  // in the window, just behind its line y = 5
+  const std::vector<Segment> scene = {{{-10, 5}, {-1, 5}}, {{1, 5}, {10, 5}},      // the facade
+                                      {{-10, 8}, {-0.7, 8}}, {{0.7, 8}, {10, 8}},  // the doorway's wall
+                                      {{-10, 12}, {10, 12}}};                      // the next room
+  const PreparedScan prepared = Cast(o, scene);
+  LaserScan scan;
+  scan.angle_min = prepared.angle_min;
+  scan.angle_increment = prepared.angle_increment;
+  scan.ranges = prepared.ranges;
+  LidarWindowDetector lidar;
+  ASSERT_TRUE(lidar.ProcessScan(scan));
+  const LidarWindowDetection doorway = Detection(lidar.scan(), o, -0.7, 0.7, 8);
+  LidarWindowDetection window_line;
+  window_line.e1 = {1, 5};
+  window_line.e2 = {-1, 5};
+  EXPECT_FALSE(SeenThrough(doorway, window_line, At(o)));  // the ray starts behind the line
+  EXPECT_TRUE(SeenFromThreshold(doorway, window_line, At(o)));
+  EXPECT_FALSE(SeenFromThreshold(window_line, window_line, At(o)));  // the window itself
+  EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({0.2, 3.5})));  // 1.5 m out: not in it
+  EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({3.0, 5.1})));  // in the wall, 2 m aside
+  EstimateForLinking window;
+  window.id = 0;
+  window.geometry.center = {0, 5, 2};
+  window.geometry.yaw = kPi / 2;
+  window.geometry.width = 2.0;
+  window.geometry.height = 1.5;
+  const std::vector<EstimateForLinking> estimates = {window};
+  std::vector<LidarWindowDetection> dets, gaps, scratch;
+  OpeningCheckStats stats;
+  std::uint64_t seen_through = 0;
+  for (const bool with_estimates : {false, true}) {
+    dets = {doorway};
+    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           with_estimates ? &estimates : nullptr);
+    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
+  }
+  EXPECT_EQ(seen_through, 1u);
+  // Generated obstacle_behind 37, 64: the window itself (or the room's furniture just
+  // behind its line) seen from its threshold is kept, but not as seen from outside: an
+  // estimate the LiDAR saw only from inside and from there turned SAFE after the exit.
+  EXPECT_TRUE(WithinThreshold(window_line, At(o), 1.0));
+  EXPECT_FALSE(WithinThreshold(window_line, At({0.2, 3.5}), 1.0));
+  for (const double y : {4.4, 3.5}) {  // 0.6 m and 1.5 m out of the window's line
+    const Eigen::Vector2d from(0.2, y);
+    const PreparedScan near = Cast(from, scene);
+    scan.ranges = near.ranges;
+    ASSERT_TRUE(lidar.ProcessScan(scan));
+    dets = {Detection(lidar.scan(), from, -1.0, 1.0, 5)};
+    FilterFlightDetections(lidar, At(from), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats,
+                           &seen_through, nullptr);
+    ASSERT_EQ(dets.size(), 1u) << y;
+    EXPECT_EQ(dets[0].inside, y > 4.0) << y;
+  }
+}
+
+TEST(FilterFlightDetections, InTheThresholdAPairOnlyCorrectsAnEstimateOfItsWidth) {
+  // Generated u_shape 14: leaving through a 1.6 m window, the UAV in its threshold saw a
+  // 2.6 m pair along the facade (the window's jamb to the next window's), which linked to
+  // the window's estimate and pulled it 0.55 m aside. Here a 2.6 m opening seen from
+  // 0.6 m in front of it, with an estimate 1.6 m wide or 2.6 m wide at its place.
+  const std::vector<Segment> scene = {{{-10, 5}, {-1.3, 5}}, {{1.3, 5}, {10, 5}}, {{-10, 12}, {10, 12}}};
+  auto filtered = [&](const Eigen::Vector2d& from, double estimate_width) {
+    const PreparedScan prepared = Cast(from, scene);
+    LaserScan scan;
+    scan.angle_min = prepared.angle_min;
+    scan.angle_increment = prepared.angle_increment;
+    scan.ranges = prepared.ranges;
+    LidarWindowDetector lidar;
+    EXPECT_TRUE(lidar.ProcessScan(scan));
+    EstimateForLinking window;
+    window.id = 0;
+    window.geometry.center = {0, 5, 2};
+    window.geometry.yaw = kPi / 2;
+    window.geometry.width = estimate_width;
+    window.geometry.height = 1.5;
+    const std::vector<EstimateForLinking> estimates = {window};
+    std::vector<LidarWindowDetection> dets = {Detection(lidar.scan(), from, -1.3, 1.3, 5)}, gaps, scratch;
+    OpeningCheckStats stats;
+    std::uint64_t seen_through = 0;
+    FilterFlightDetections(lidar, At(from), true, true, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           &estimates);
+    return dets.size();
+  };
+  EXPECT_EQ(filtered({0.2, 5.6}, 1.6), 0u);  // inside, 0.6 m from the line: another width, dropped
+  EXPECT_EQ(filtered({0.2, 5.6}, 2.6), 1u);  // the estimate's own width: it corrects it
+  EXPECT_EQ(filtered({0.2, 7.0}, 1.6), 1u);  // 2 m in: not in the threshold, the estimator links
+}
+
 TEST(CorridorCheck, AMullionOnTheLineBlocksTheJambsDoNot) {
   const Eigen::Vector2d o(0, 0);
   std::vector<Segment> scene = Facade();

@@ -359,7 +359,7 @@ TEST(WindowEstimator, PlanesThatSawTheOpeningWhereOneWindowHasWallRuleItOut) {
   int k = 0;
   auto pair_at = [&](double plane_z) {
     LidarWindowDetection d = Lidar(g);
-    d.scan_z = d.plane_z = plane_z;
+    d.scan_z = plane_z;
     est.AddLidarDetection(d);
     est.Step(kUav, 0.05 * k++);
   };
@@ -383,8 +383,7 @@ TEST(WindowEstimator, PlanesThatSawTheOpeningWhereOneWindowHasWallRuleItOut) {
   WindowEstimator near(EstimationMode::kLidarApriori, p, apriori);
   for (int i = 0; i <= p.k_safe + 6; ++i) {
     LidarWindowDetection d = Lidar(g);
-    d.scan_z = 2.25;
-    d.plane_z = i <= p.k_safe ? 2.25 : 2.4 + p.probe_altitude_tol - 0.02;
+    d.scan_z = i <= p.k_safe ? 2.25 : 2.4 + p.probe_altitude_tol - 0.02;
     near.AddLidarDetection(d);
     near.Step(kUav, 0.05 * i);
   }
