@@ -283,6 +283,18 @@ local function retry_transient(m)
   return true
 end
 
+-- The live estimate nearest the UAV of those `wanted` accepts, nil when none.
+local function nearest_window(ctx, wanted)
+  local best, best_d = nil, math.huge
+  for _, w in ipairs(ctx.windows) do
+    if wanted(w) then
+      local d = uavm.distance(ctx.pose, w)
+      if d < best_d then best, best_d = w, d end
+    end
+  end
+  return best
+end
+
 -- The window to fly through now: the estimator's best if it is safe and not given up;
 -- when the best is one given up, the nearest safe estimate that is not.
 local function candidate(ctx)
@@ -290,14 +302,7 @@ local function candidate(ctx)
   if not b then return nil end
   if b.safe and not given_up(b) then return b end
   if not given_up(b) then return nil end
-  local best, best_d = nil, math.huge
-  for _, w in ipairs(ctx.windows) do
-    if w.safe and not given_up(w) then
-      local d = uavm.distance(ctx.pose, w)
-      if d < best_d then best, best_d = w, d end
-    end
-  end
-  return best
+  return nearest_window(ctx, function(w) return w.safe and not given_up(w) end)
 end
 
 -- How often the window near `w` was probed.
@@ -310,15 +315,10 @@ end
 
 -- The nearest estimate to probe (see d_probe), nil when none.
 local function probe_target(ctx)
-  local best, best_d = nil, math.huge
-  for _, w in ipairs(ctx.windows) do
+  return nearest_window(ctx, function(w)
     local p = probes_of(w)
-    if w.probe_lo and not w.closed and not given_up(w) and (not p or p.tries < P.probe_tries) then
-      local d = uavm.distance(ctx.pose, w)
-      if d < best_d then best, best_d = w, d end
-    end
-  end
-  return best
+    return w.probe_lo and not w.closed and not given_up(w) and (not p or p.tries < P.probe_tries)
+  end)
 end
 
 -- Leaves the mission with a failure after flying home (and landing): `why` names the

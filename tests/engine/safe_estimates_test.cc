@@ -346,6 +346,33 @@ TEST(LidarWindowDetector, APairFittingTwoAprioriWindowsAtDifferentAltitudesIsNev
   }
 }
 
+// The 2 m window 5 m ahead of the doorway tests, as the estimator would hand it over.
+EstimateForLinking TheWindowAhead() {
+  EstimateForLinking window;
+  window.id = 0;
+  window.geometry.center = {0, 5, 2};
+  window.geometry.yaw = kPi / 2;
+  window.geometry.width = 2.0;
+  window.geometry.height = 1.5;
+  return window;
+}
+
+// The doorway's detection from `o` is kept without estimates, dropped behind the window's.
+void ExpectDroppedOnlyBehindTheWindow(const LidarWindowDetector& lidar, const Eigen::Vector2d& o,
+                                      const LidarWindowDetection& doorway) {
+  const std::vector<EstimateForLinking> estimates = {TheWindowAhead()};
+  std::vector<LidarWindowDetection> dets, gaps, scratch;
+  OpeningCheckStats stats;
+  std::uint64_t seen_through = 0;
+  for (const bool with_estimates : {false, true}) {
+    dets = {doorway};
+    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
+                           with_estimates ? &estimates : nullptr);
+    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
+  }
+  EXPECT_EQ(seen_through, 1u);
+}
+
 TEST(FilterFlightDetections, ADoorwaySeenThroughTheWindowJustFlownOutOfIsDropped) {
   // Branch false-safe-2 (u_shape 49 of the campaign): just out of the open window (1 m in
   // front of it, too close for the window itself to be a detection), the scans saw the
@@ -363,23 +390,11 @@ TEST(FilterFlightDetections, ADoorwaySeenThroughTheWindowJustFlownOutOfIsDropped
   LidarWindowDetector lidar;
   ASSERT_TRUE(lidar.ProcessScan(scan));
   const LidarWindowDetection doorway = Detection(lidar.scan(), o, -0.7, 0.7, 8);
-  EstimateForLinking window;
-  window.id = 0;
-  window.geometry.center = {0, 5, 2};
-  window.geometry.yaw = kPi / 2;
-  window.geometry.width = 2.0;
-  window.geometry.height = 1.5;
-  const std::vector<EstimateForLinking> estimates = {window};
+  ExpectDroppedOnlyBehindTheWindow(lidar, o, doorway);
+  const std::vector<EstimateForLinking> estimates = {TheWindowAhead()};
   std::vector<LidarWindowDetection> dets, gaps, scratch;
   OpeningCheckStats stats;
   std::uint64_t seen_through = 0;
-  for (const bool with_estimates : {false, true}) {
-    dets = {doorway};
-    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
-                           with_estimates ? &estimates : nullptr);
-    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
-  }
-  EXPECT_EQ(seen_through, 1u);
   // The window itself, detected again, is not behind its own estimate.
   dets = {Detection(lidar.scan(), o, -1.0, 1.0, 5)};
   FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
@@ -413,23 +428,11 @@ TEST(FilterFlightDetections, ADoorwaySeenFromTheThresholdOfTheWindowIsDropped) {
   EXPECT_FALSE(SeenFromThreshold(window_line, window_line, At(o)));  // the window itself
   EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({0.2, 3.5})));  // 1.5 m out: not in it
   EXPECT_FALSE(SeenFromThreshold(doorway, window_line, At({3.0, 5.1})));  // in the wall, 2 m aside
-  EstimateForLinking window;
-  window.id = 0;
-  window.geometry.center = {0, 5, 2};
-  window.geometry.yaw = kPi / 2;
-  window.geometry.width = 2.0;
-  window.geometry.height = 1.5;
-  const std::vector<EstimateForLinking> estimates = {window};
+  ExpectDroppedOnlyBehindTheWindow(lidar, o, doorway);
+  const std::vector<EstimateForLinking> estimates = {TheWindowAhead()};
   std::vector<LidarWindowDetection> dets, gaps, scratch;
   OpeningCheckStats stats;
   std::uint64_t seen_through = 0;
-  for (const bool with_estimates : {false, true}) {
-    dets = {doorway};
-    FilterFlightDetections(lidar, At(o), false, false, true, {}, {}, &dets, &gaps, &scratch, &stats, &seen_through,
-                           with_estimates ? &estimates : nullptr);
-    EXPECT_EQ(dets.size(), with_estimates ? 0u : 1u) << with_estimates;
-  }
-  EXPECT_EQ(seen_through, 1u);
   // Generated obstacle_behind 37, 64: the window itself (or the room's furniture just
   // behind its line) seen from its threshold is kept, but not as seen from outside: an
   // estimate the LiDAR saw only from inside and from there turned SAFE after the exit.
