@@ -102,14 +102,15 @@ M.params = {
   dark_look_always = true,
   -- A window that several a-priori types of its width may be (ctx.windows[i].probe_lo,
   -- probe_hi: their openings share too little height to be passable whichever it is) is
-  -- probed: from d_probe in front, the UAV climbs to probe_margin under the highest lintel
-  -- and descends to probe_margin over the lowest sill at v_probe, scanning; a plane that
-  -- sees the opening where one type has wall tells them apart. At most probe_tries per
-  -- window, each for at most probe_time.
+  -- probed: from d_probe in front, the UAV flies at v_probe to the nearer of probe_margin
+  -- under the highest lintel and over the lowest sill (never below probe_z_min), then to
+  -- the other, scanning; a plane that sees the opening where one type has wall tells them
+  -- apart. The nearer first: a window out of sight for long is lost (n_lost_max, 10 s).
+  -- At most probe_tries per window, each for at most probe_time.
   d_probe = 2.5,           -- [m]
-  v_probe = 0.2,           -- [m/s]
+  v_probe = 0.3,           -- [m/s]
   probe_margin = 0.08,     -- [m]
-  probe_z_min = 0.6,       -- [m] never lower
+  probe_z_min = 0.5,       -- [m] never lower (the 0.45 m body 0.275 m over the ground)
   probe_time = 45.0,       -- [s]
   probe_tries = 2,
 }
@@ -492,16 +493,23 @@ states.probe = {
     local phase = m.data.probe_phase
     if phase == "front" then
       cmd:line({ x = x, y = y, z = ctx.pose.z }, { speed = P.v_search, heading = heading })
-      if uavm.distance(ctx.pose, { x = x, y = y, z = ctx.pose.z }) < 0.3 then m.data.probe_phase = "up" end
+      if uavm.distance(ctx.pose, { x = x, y = y, z = ctx.pose.z }) < 0.3 then
+        m.data.probe_phase = math.abs(ctx.pose.z - z_lo) < math.abs(ctx.pose.z - z_hi) and "down" or "up"
+        m.data.probe_first = m.data.probe_phase
+      end
     elseif phase == "up" or phase == "down" then
       local z = phase == "up" and z_hi or z_lo
       cmd:line({ x = x, y = y, z = z }, { speed = P.v_probe, heading = heading })
       if math.abs(ctx.pose.z - z) < 0.05 then
-        m.data.probe_phase = phase == "up" and "down" or "settle"
+        if phase == m.data.probe_first then
+          m.data.probe_phase = phase == "up" and "down" or "up"
+        else
+          m.data.probe_phase, m.data.probe_end = "settle", z
+        end
         m.data.settle_t = ctx.t
       end
-    else  -- the last scans at the bottom, and the estimator's step after them
-      cmd:line({ x = x, y = y, z = z_lo }, { speed = P.v_probe, heading = heading })
+    else  -- the last scans at the far end, and the estimator's step after them
+      cmd:line({ x = x, y = y, z = m.data.probe_end }, { speed = P.v_probe, heading = heading })
       if ctx.t - m.data.settle_t > 1.0 then
         cmd:log(string.format("probe: window %d not told apart; searching on", w.id))
         return "search"
