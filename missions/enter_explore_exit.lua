@@ -911,14 +911,7 @@ states.back_to_window = {
 -- Another way out when the entry window is blocked from inside: the nearest SAFE
 -- estimate that is not the entry window and not given up (nil when there is none).
 local function other_exit(ctx)
-  local best, best_d = nil, math.huge
-  for _, w in ipairs(ctx.windows) do
-    if w.safe and uavm.distance(w, window) > 1.0 and not given_up(w) then
-      local d = uavm.distance(ctx.pose, w)
-      if d < best_d then best, best_d = w, d end
-    end
-  end
-  return best
+  return nearest_window(ctx, function(w) return w.safe and uavm.distance(w, window) > 1.0 and not given_up(w) end)
 end
 
 -- A way out that failed: the same window again, then another SAFE one (through the map),

@@ -285,39 +285,28 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   x0 << m.cx, m.cy, a.altitude, m.phi, m.w, a.height;
   if (!CreateTrack(x0, false, t)) return false;
   tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
-  tracks_.back().planes_crossed = PlanesCrossed(d);
+  tracks_.back().planes_crossed = OpeningsNear(d, params_.apriori_altitude_tol);
   RuleOut(tracks_.back(), d);
   tracks_.back().first_match = d.apriori_index;
   CommonAprioriOpening(tracks_.back());
   return true;
 }
 
-// The a-priori windows whose openings the pair's scan plane crosses (eq. 3.12 with the
-// estimator's apriori_altitude_tol).
-std::uint32_t WindowEstimator::PlanesCrossed(const LidarWindowDetection& d) const {
-  std::uint32_t crossed = 0;
+// The a-priori windows (bits of the first 32) whose openings reach to within `tol` of the
+// pair's scan plane where it met the window (scan_z): with apriori_altitude_tol, those the
+// plane crosses (eq. 3.12); with probe_altitude_tol, those it did not show a wall.
+std::uint32_t WindowEstimator::OpeningsNear(const LidarWindowDetection& d, double tol) const {
+  std::uint32_t near = 0;
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
   for (int k = 0; k < n; ++k) {
     const AprioriWindow& a = apriori_[k];
-    if (std::abs(d.scan_z - a.altitude) < 0.5 * a.height + params_.apriori_altitude_tol) crossed |= 1u << k;
+    if (std::abs(d.scan_z - a.altitude) < 0.5 * a.height + tol) near |= 1u << k;
   }
-  return crossed;
-}
-
-// The a-priori windows whose openings reach to within probe_altitude_tol of the height the
-// pair's tilted plane had at the window (scan_z): the others would have shown it a wall.
-std::uint32_t WindowEstimator::PlanesWithin(const LidarWindowDetection& d) const {
-  std::uint32_t within = 0;
-  const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
-  for (int k = 0; k < n; ++k) {
-    const AprioriWindow& a = apriori_[k];
-    if (std::abs(d.scan_z - a.altitude) <= 0.5 * a.height + params_.probe_altitude_tol) within |= 1u << k;
-  }
-  return within;
+  return near;
 }
 
 void WindowEstimator::RuleOut(Track& tr, const LidarWindowDetection& d) const {
-  const std::uint32_t within = PlanesWithin(d);
+  const std::uint32_t within = OpeningsNear(d, params_.probe_altitude_tol);
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
   for (int k = 0; k < n; ++k)
     if (!(within & (1u << k)) && tr.ruled_out[k] < 255) ++tr.ruled_out[k];
@@ -455,7 +444,7 @@ void WindowEstimator::LinkLidarDetections(double t) {
       continue;
     }
     if (UsesApriori(mode_)) {
-      tracks_[k].planes_crossed |= PlanesCrossed(d);
+      tracks_[k].planes_crossed |= OpeningsNear(d, params_.apriori_altitude_tol);
       RuleOut(tracks_[k], d);
     }
     Pending p;

@@ -211,8 +211,7 @@ class WindowEstimator {
   bool InitFromLidar(const LidarWindowDetection& d, double t);
   bool CreateTrack(const WindowState& x0, bool depth, double t);
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
-  std::uint32_t PlanesCrossed(const LidarWindowDetection& d) const;
-  std::uint32_t PlanesWithin(const LidarWindowDetection& d) const;
+  std::uint32_t OpeningsNear(const LidarWindowDetection& d, double tol) const;
   void RuleOut(Track& tr, const LidarWindowDetection& d) const;
   static constexpr int kRuledOut = 3;
   void CommonAprioriOpening(Track& tr) const;
