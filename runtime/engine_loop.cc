@@ -95,6 +95,7 @@ const MissionCommand& EngineLoop::Tick(const TickInput& uav) {
       OperatorTick(uav);
     }
     if (command_.kind == MissionCommand::Kind::kTrajectory) Check(uav.pose.position, uav.t);
+    LatchHover(uav);
     return command_;
   }
   // An edited mission file is picked up at a tick boundary.
@@ -109,7 +110,33 @@ const MissionCommand& EngineLoop::Tick(const TickInput& uav) {
     pipeline_.SetInside(inside_);
   }
   if (command_.kind == MissionCommand::Kind::kTrajectory) Check(uav.pose.position, uav.t);
+  LatchHover(uav);
   return command_;
+}
+
+void EngineLoop::LatchHover(const TickInput& uav) {
+  if (command_.kind != MissionCommand::Kind::kHover) {
+    hold_.reset();
+    return;
+  }
+  const Eigen::Vector3d& p = uav.pose.position;
+  if (hold_ && hold_latched_) {
+    const Eigen::Vector3d back(hold_->x, hold_->y, hold_->z);
+    bool keep = (back - p).norm() <= kMaxHoldOffset;
+    if (keep && config_.bumper_enabled) {
+      hold_check_.Clear();
+      hold_check_.Push({hold_->x, hold_->y, hold_->z, hold_->yaw});
+      keep = bumper_.Cut(p, &hold_check_).first_violation < 0;
+    }
+    if (keep) {
+      command_.hold = hold_;
+      return;
+    }
+  }
+  if (!hold_) hold_since_ = uav.t;
+  hold_ = HoldPoint{p.x(), p.y(), p.z(), uav.pose.yaw};
+  hold_latched_ = uav.velocity.norm() < kLatchSpeed || uav.t - hold_since_ >= kMaxBrakeTime;
+  command_.hold = hold_;
 }
 
 bool EngineLoop::Landed(const TickInput& uav) {

@@ -6,7 +6,8 @@
 // command (finite, in the geofence, within the speed limit, first point near the UAV, no
 // step through an opening known to be closed) and cuts a trajectory short before a return
 // of the latest scans of either LiDAR mode (Bumper). A refused command becomes a
-// hover in the same tick. The returned command is what the driver must send; the loop
+// hover in the same tick. A run of hover ticks holds one point, where the first of them
+// found the UAV (LatchHover). The returned command is what the driver must send; the loop
 // keeps no I/O.
 //
 // Operator requests (Operator(): hold, resume, land, home, abort) work whatever the
@@ -25,6 +26,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -123,6 +125,17 @@ class EngineLoop {
 
  private:
   void Check(const Eigen::Vector3d& uav_position, double t);
+  // A run of hover ticks holds one point: re-reading the pose at every tick would hold
+  // wherever gusts had pushed the UAV, and a UAV held by the bumper 0.48 m from a pier was
+  // blown into it so (generated windy 11). While the UAV brakes (faster than kLatchSpeed,
+  // for at most kMaxBrakeTime from the run's start) the point follows it, so that it stops
+  // on its velocity alone rather than overshooting and coming back; then it is latched.
+  // It is dropped (latched afresh where the UAV is) when it lies more than kMaxHoldOffset
+  // away (the estimate jumped), or where the bumper would not let the UAV back to it.
+  void LatchHover(const TickInput& uav);
+  static constexpr double kLatchSpeed = 0.2;     // [m/s]
+  static constexpr double kMaxBrakeTime = 2.0;   // [s]
+  static constexpr double kMaxHoldOffset = 1.0;  // [m]
   // The operator override's command for this tick (the mission is not asked).
   void OperatorTick(const TickInput& uav);
   void LandTick(const TickInput& uav, const char* why);
@@ -136,6 +149,10 @@ class EngineLoop {
   double range_up_ = std::numeric_limits<double>::quiet_NaN();  // ctx.range_up
   bool have_uav_ = false;                // a pose is known (Start or a tick)
   MissionCommand command_;
+  std::optional<HoldPoint> hold_;        // the hover's point while hover ticks follow each other
+  bool hold_latched_ = false;            // ... for good (the braking is over)
+  double hold_since_ = 0.0;              // [s] the run of hover ticks began
+  TrajectoryReference hold_check_;       // one point: the way back to it, for the bumper
   EngineLoopStats stats_;
   TickInput last_uav_;
   Pose scan_pose_;

@@ -85,8 +85,8 @@ echo "real scans at $d"
                         PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_config_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(uavm_runtime_tests runtime/repl_test.cc runtime/engine_runner_test.cc)
-  target_link_libraries(uavm_runtime_tests PRIVATE uavm_runtime PkgConfig::LUA GTest::gtest GTest::gtest_main)
+  add_executable(uavm_runtime_tests runtime/repl_test.cc runtime/engine_runner_test.cc runtime/hover_hold_test.cc)
+  target_link_libraries(uavm_runtime_tests PRIVATE uavm_runtime uavm_drivers_synthetic PkgConfig::LUA GTest::gtest GTest::gtest_main)
   gtest_discover_tests(uavm_runtime_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(uavm_lcm_tests lcm/lcm_driver_test.cc)
@@ -217,6 +217,16 @@ echo "real scans at $d"
     ARGS ${MISSIONS}/memory_bomb.lua --world ${WORLDS}/desert_hut.lua --time-limit 4 --lua-memory-mb 16 --quiet
     CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^time limit reached$" -DMIN_SIM_TIME_S=4 -DMIN_MISSION_ERRORS=50
            -DMAX_WALL_S=30 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_DRIFT_M=0.3)
+  # The failsafe hover in strong gusts (0.8 m/s^2) 1.2 m before a wall: the hover holds the
+  # point where it began, so the UAV is brought back after each gust (held wherever the last
+  # gust left it, seeds 1-3 drifted 0.76-1.17 m in 60 s and hit the wall in each).
+  foreach(seed 1 2 3)
+    uavm_mission_test(failsafe_hover_holds_its_point_in_gusts_seed${seed}
+      ARGS ${MISSIONS}/error_midflight.lua --world ${PROJECT_SOURCE_DIR}/tests/worlds/gusty_field.lua --seed ${seed}
+           --time-limit 30 --quiet
+      CHECKS -DEXPECT_SUCCESS=false -DMIN_MISSION_ERRORS=100 -DEXPECT_HOVER_AFTER_ERROR=true -DMAX_DRIFT_M=1.0
+             -DMAX_HOVER_SPEED_MPS=0.6 -DEXPECT_PASSAGES=0)
+  endforeach()
   # The estimate lost mid-flythrough: escaped back, and truly not through the window.
   uavm_mission_test(estimate_lost_flythrough_escapes
     ARGS ${MISSIONS}/estimate_lost_flythrough.lua --world ${WORLDS}/mbzirc_building.lua --time-limit 160 --quiet

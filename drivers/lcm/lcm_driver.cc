@@ -249,11 +249,15 @@ void LcmDriver::PublishReference(std::int64_t t_us, const TrajectoryReference& t
   out_->publish(kTrajectory, &ref);
 }
 
-void LcmDriver::PublishHover(std::int64_t t_us) {
-  if (odometry_.empty()) return;
-  TrajectoryReference hold;  // one point: hold there
-  const Pose& p = odometry_.back().pose;
-  hold.Push({p.position.x(), p.position.y(), p.position.z(), p.yaw});
+void LcmDriver::PublishHover(std::int64_t t_us, const std::optional<HoldPoint>& at) {
+  TrajectoryReference hold;  // one point: hold there (the engine's, else the latest odometry)
+  if (at) {
+    hold.Push({at->x, at->y, at->z, at->yaw});
+  } else {
+    if (odometry_.empty()) return;
+    const Pose& p = odometry_.back().pose;
+    hold.Push({p.position.x(), p.position.y(), p.position.z(), p.yaw});
+  }
   PublishReference(t_us, hold);
 }
 
@@ -273,7 +277,7 @@ void LcmDriver::Send(const EngineOutput& out) {
   if (cmd.kind == MissionCommand::Kind::kTrajectory) {
     PublishReference(t_us, cmd.trajectory);
   } else if (cmd.kind == MissionCommand::Kind::kHover) {
-    PublishHover(t_us);
+    PublishHover(t_us, cmd.hold);
   }
   if (cmd.lidar_indoor || cmd.inside) {
     uavm_lcm::sensor_modes_t m{};

@@ -87,7 +87,8 @@ class LcmDriver : public Driver {
   void SkipBacklog();
   const OdometryInput* OdometryAt(std::int64_t utime) const;
   void PublishReference(std::int64_t t_us, const TrajectoryReference& trajectory);
-  void PublishHover(std::int64_t t_us);
+  // A one-point reference: `at` (the engine's hover point), else the latest odometry.
+  void PublishHover(std::int64_t t_us, const std::optional<HoldPoint>& at);
   void PublishStatus(std::int64_t t_us, const MissionStatus& status);
   std::int64_t Micros(double t) const { return first_us_ + static_cast<std::int64_t>(t * 1e6 + (t >= 0 ? 0.5 : -0.5)); }
 

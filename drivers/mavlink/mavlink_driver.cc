@@ -133,6 +133,10 @@ void MavlinkDriver::Send(const EngineOutput& out) {
   const MissionCommand& cmd = *out.command;
   if (cmd.kind == MissionCommand::Kind::kTrajectory) {
     core_.SetReference(cmd.trajectory, now_);
+  } else if (cmd.kind == MissionCommand::Kind::kHover && cmd.hold) {
+    TrajectoryReference hold;  // the engine's point for this run of hover ticks
+    hold.Push({cmd.hold->x, cmd.hold->y, cmd.hold->z, cmd.hold->yaw});
+    core_.SetReference(hold, now_);
   } else if (cmd.kind == MissionCommand::Kind::kHover) {
     // Hold the latest odometry (as the LCM driver and the simulator do); nothing before one.
     if (const std::optional<OdometrySample>& o = core_.last_odometry()) {

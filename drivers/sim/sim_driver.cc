@@ -72,7 +72,10 @@ void SimDriver::Send(const EngineOutput& out) {
   const MissionCommand& cmd = *out.command;
   if (cmd.lidar_indoor) simulator_->SetLidarMode(*cmd.lidar_indoor ? LidarMode::kSensitivity : LidarMode::kStability);
   if (cmd.kind == MissionCommand::Kind::kTrajectory) simulator_->SetReference(cmd.trajectory);
-  else if (cmd.kind == MissionCommand::Kind::kHover) simulator_->Hover();
+  else if (cmd.kind == MissionCommand::Kind::kHover && cmd.hold)
+    simulator_->HoldAt({cmd.hold->x, cmd.hold->y, cmd.hold->z}, cmd.hold->yaw);
+  else if (cmd.kind == MissionCommand::Kind::kHover)
+    simulator_->Hover();
 }
 
 void SimDriver::OnAltitude(double, double altitude) { simulator_->SetAltitudeEstimate(altitude); }

@@ -91,6 +91,8 @@ void Simulator::Hover() {
   uav_.Hold(p.position, p.yaw);
 }
 
+void Simulator::HoldAt(const Eigen::Vector3d& position, double yaw) { uav_.Hold(position, yaw); }
+
 void Simulator::UpdateLocalisation(double dt) {
   const LocalisationConfig& c = config_.localisation;
   std::normal_distribution<double> n(0.0, 1.0);

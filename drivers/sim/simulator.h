@@ -100,6 +100,7 @@ class Simulator {
   // Commands.
   void SetReference(const TrajectoryReference& ref);
   void Hover();  // hold the estimated position
+  void HoldAt(const Eigen::Vector3d& position, double yaw);  // hold this point (estimate's frame)
   void SetLidarMode(LidarMode mode) { lidar_mode_ = mode; }
   // The engine's altitude filter output [m above the ground] (see altitude_from_filter).
   void SetAltitudeEstimate(double altitude) { altitude_estimate_ = altitude; }

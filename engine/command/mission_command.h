@@ -2,7 +2,9 @@
 //
 // A mission fills a MissionCommand through the `cmd` object it is given (cmd:line,
 // cmd:hover, ...); the engine checks it (command_check.h) and the bumper may cut it before
-// a driver sends it. A hover holds the UAV where its estimate says it is now.
+// a driver sends it. A hover holds the UAV where its estimate was when the hover began:
+// the engine latches that point (`hold`) over a run of hover ticks, so that a UAV blown
+// aside while it hovers is brought back, not held wherever the gusts left it.
 #pragma once
 
 #include <optional>
@@ -12,9 +14,17 @@
 
 namespace uavm {
 
+// Where a hover holds the UAV (the estimate's frame).
+struct HoldPoint {
+  double x = 0.0, y = 0.0, z = 0.0, yaw = 0.0;
+};
+
 struct MissionCommand {
   enum class Kind { kNone, kHover, kTrajectory } kind = Kind::kNone;
   TrajectoryReference trajectory;
+  // A hover's point, set by the engine loop (EngineLoop::LatchHover); none: the latest
+  // odometry (a hover the loop did not make, e.g. the runner's failsafe on stale odometry).
+  std::optional<HoldPoint> hold;
   // The trajectory is a landing (cmd:land): it descends to what the lower rangefinder sees,
   // so the command check takes the ground from that reading, not from the altitude filter
   // (whose held offset over sills and obstacles is right for flying, wrong for touching down).
@@ -29,6 +39,7 @@ struct MissionCommand {
   void Reset() {
     kind = Kind::kNone;
     trajectory.Clear();
+    hold.reset();
     landing = false;
     lidar_indoor.reset();
     inside.reset();

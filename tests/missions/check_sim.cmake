@@ -6,9 +6,10 @@
 #                                  each through a window the mission flew at (window_errors)
 #   -DMAX_POSITION_M=0.1 -DMAX_YAW_RAD=0.0524   every window flown through, scored
 #   -DMIN_MISSION_ERRORS=1 -DEXPECT_MESSAGE=regex -DMIN_SIM_TIME_S=10 -DMAX_WALL_S=30
-#   -DEXPECT_HOVER_AFTER_ERROR=true [-DMAX_DRIFT_M=1.0]   after the first mission error every
-#                                  tick's command was a hover, the UAV stayed within MAX_DRIFT_M of
-#                                  where it was and was still (< 0.1 m/s) from 1 s after
+#   -DEXPECT_HOVER_AFTER_ERROR=true [-DMAX_DRIFT_M=1.0] [-DMAX_HOVER_SPEED_MPS=0.1]   after the
+#                                  first mission error every tick's command was a hover, the UAV
+#                                  stayed within MAX_DRIFT_M of where it was and was still (below
+#                                  MAX_HOVER_SPEED_MPS; gusts move a held UAV) from 1 s after
 #   -DEXPECT_COLLISION=true -DMIN_TRAJECTORIES_CUT=1
 #   -DUNPLANNED_PASSAGES=w2_f0_1[,w1_f0_1]   windows the UAV may pass that it did not fly at (an excursion
 #                                  through an opening the map did not know, flown back)
@@ -159,7 +160,10 @@ if(EXPECT_HOVER_AFTER_ERROR)
   if(drift GREATER MAX_DRIFT_M)
     message(FATAL_ERROR "drifted ${drift} m from where the error happened (> ${MAX_DRIFT_M} m)")
   endif()
-  if(speed GREATER 0.1)
+  if(NOT DEFINED MAX_HOVER_SPEED_MPS)
+    set(MAX_HOVER_SPEED_MPS 0.1)
+  endif()
+  if(speed GREATER MAX_HOVER_SPEED_MPS)
     message(FATAL_ERROR "still moving at ${speed} m/s from 1 s after the error: not a hover")
   endif()
 endif()
