@@ -700,7 +700,7 @@ endif()
 if(UAVM_BUILD_TESTS)
   set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated_worlds)
   file(MAKE_DIRECTORY ${GEN_DIR})
-  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52 multi_floor:28 windy:38 interior:42)
+  foreach(world l_shape:10 simple:24 corner:17 windy:84 annex:62 no_open:2 multi_floor:3 interior:52 multi_floor:28 windy:38 interior:42 windy:11)
     string(REPLACE ":" ";" cs ${world})
     list(GET cs 0 class)
     list(GET cs 1 seed)
@@ -774,7 +774,15 @@ if(UAVM_BUILD_TESTS)
   uavm_mission_test(generated_interior_42_climbs_before_turning_in_a_narrow_room
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/interior-42.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  # windy 11: exploring in gusts (sigma 0.78 m/s^2), out through two windows of the far facade
+  # and back in; held by the bumper 0.48 m from a pier on the way back in, each hover tick
+  # held wherever the gusts had left the UAV, and it was blown into the pier. A hover holds
+  # its point (EngineLoop::LatchHover).
+  uavm_mission_test(generated_windy_11_holds_its_hover_point_in_gusts
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/windy-11.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DUNPLANNED_PASSAGES=w3_f0_1,w3_f0_3 -DMAX_FALSE_SAFE=0)
   foreach(t multi_floor_3_holds_its_height_straddling_the_sill:multi_floor_3
+            windy_11_holds_its_hover_point_in_gusts:windy_11
             interior_42_climbs_before_turning_in_a_narrow_room:interior_42
             windy_38_probes_which_of_two_windows_it_is:windy_38
             multi_floor_28_keeps_the_windows_normal_through_the_passage:multi_floor_28
