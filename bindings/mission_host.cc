@@ -397,10 +397,12 @@ const MissionCommand& MissionHost::Tick(const MissionInput& in) {
   } else {
     failed_ticks_ = 0;
   }
-  // Collection in small steps between ticks: bounded pauses.
-  lua_gc(L, LUA_GCSTEP, 0);
+  if (!defer_collection_) CollectStep();
   return command_;
 }
+
+// Collection in small steps between ticks: bounded pauses.
+void MissionHost::CollectStep() { lua_gc(sandbox_->L(), LUA_GCSTEP, 0); }
 
 int MissionHost::CmdLine(lua_State* L) {
   MissionHost* self = Self(L);

@@ -68,8 +68,14 @@ class MissionHost {
   bool Load(const std::vector<std::pair<std::string, std::string>>& params, const MissionInput& first,
             std::string* error);
 
-  // One tick. On any failure the command is a hover and last_error() says why.
+  // One tick. On any failure the command is a hover and last_error() says why. A step of
+  // the garbage collector follows the tick, unless deferred: then CollectStep() does it.
   const MissionCommand& Tick(const MissionInput& in);
+  // The collector's step after each tick left to CollectStep(): EngineRunner sends the
+  // command first, then collects (the output does not wait for the collector; the order
+  // of everything the script sees is the same).
+  void DeferCollection(bool defer) { defer_collection_ = defer; }
+  void CollectStep();
   // ctx brought up to date without a tick (the mission paused by an operator request).
   void Refresh(const MissionInput& in) { UpdateContext(in); }
 
@@ -131,6 +137,7 @@ class MissionHost {
   std::vector<std::string> recent_errors_;
   int errors_ = 0;
   int failed_ticks_ = 0;     // in a row
+  bool defer_collection_ = false;
   bool abandoned_ = false;
   bool state_failed_ = false;  // M.state() failed: not asked again until a reload
   std::vector<std::string> log_;

@@ -117,6 +117,10 @@ bool SimMission::Tick() {
   // The engine's share of the tick (detectors, estimator, mission, command check), not
   // the simulator's physics and rendering.
   engine_s_ = std::chrono::duration<double>(Clock::now() - t0).count() - driver_->simulation_seconds();
+  // ... of which up to the output (the rest, the collector's step, comes after it).
+  output_s_ = runner_->last_sent_at() > t0
+                  ? std::chrono::duration<double>(runner_->last_sent_at() - t0).count() - driver_->simulation_seconds()
+                  : engine_s_;
   const MissionCommand& cmd = *runner_->last_output().command;
   truth_.OnTick(s, loop_->pipeline().estimator().estimates(), cmd.used_window, cmd.kind == MissionCommand::Kind::kHover,
                 loop_->host().errors());

@@ -111,6 +111,8 @@ class SimMission {
   // Wall time [s] the engine (detectors, estimator, mission, command check; not the
   // simulator) spent in the last Tick: for the tick-time distribution benchmark.
   double last_engine_seconds() const { return engine_s_; }
+  // The part of it before the command was sent (the tick's latency against the 50 Hz).
+  double last_output_seconds() const { return output_s_; }
 
   // The flight for its report (options.record), with the summary's fields as a table.
   report::FlightRecord Record() const;
@@ -136,7 +138,7 @@ class SimMission {
   MissionCommand last_command_;
   std::chrono::steady_clock::time_point wall0_;
   double wall_s_ = 0;
-  double engine_s_ = 0;
+  double engine_s_ = 0, output_s_ = 0;
   std::unique_ptr<SimRecorder> recorder_;
   int seen_errors_ = 0, seen_refused_ = 0, seen_cut_ = 0, seen_reloads_ = 0;
   std::size_t seen_log_ = 0;

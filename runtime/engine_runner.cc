@@ -12,6 +12,7 @@ constexpr double kClockSlack = 1e-9;  // [s] time stamps that are equal up to ro
 
 EngineRunner::EngineRunner(EngineLoop* loop, Driver* driver, const EngineRunnerConfig& config)
     : loop_(loop), driver_(driver), config_(config) {
+  loop_->host().DeferCollection(true);  // after the output: Send
   failsafe_command_.SetFailsafeHover();
   status_.mission = loop_->config().mission;
 }
@@ -198,7 +199,10 @@ void EngineRunner::Send(double t, const MissionCommand& command, bool failsafe, 
   output_.status = status_due ? &UpdateStatus(failsafe) : nullptr;
   output_.log = &log_;
   driver_->Send(output_);
+  sent_at_ = std::chrono::steady_clock::now();
   log_.clear();
+  // The output is out: the mission's collector step no longer delays it.
+  loop_->host().CollectStep();
 }
 
 void EngineRunner::Warn(double t, int level, const std::string& text) {

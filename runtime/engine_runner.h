@@ -19,6 +19,7 @@
 // the altitude and, at `status_every_ticks`, the mission status to the driver.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -67,6 +68,9 @@ class EngineRunner : public SensorSink {
   bool lidar_sensitivity() const { return lidar_sensitivity_; }
   const MissionStatus& status() const { return status_; }
   const EngineOutput& last_output() const { return output_; }
+  // When the last output left (the driver's Send returned): the tick's latency is measured
+  // to here (the collector's step and the rest of the tick come after it).
+  std::chrono::steady_clock::time_point last_sent_at() const { return sent_at_; }
 
   // SensorSink.
   void OnOdometry(const Odometry& odometry) override;
@@ -90,6 +94,7 @@ class EngineRunner : public SensorSink {
 
   EngineLoop* loop_;
   Driver* driver_;
+  std::chrono::steady_clock::time_point sent_at_{};
   EngineRunnerConfig config_;
   EngineRunnerSummary summary_;
   std::optional<Odometry> odometry_;

@@ -5,8 +5,10 @@
 // `uavm sim` flies it. Per 20 ms tick, the engine's share (detectors on the scans and
 // frames that arrived, estimator, the Lua mission, command check and bumper; not the
 // simulator's rendering and physics) is timed; its median, p99, p99.9 and maximum are
-// reported with the whole run's real-time factor. Targets (../shared/DESIGN.md): whole
-// mission >= 500x real time LiDAR only, >= 100x with the depth camera rendered.
+// reported with the whole run's real-time factor; and the part of each tick up to the
+// command sent (`out_*`: the latency the 50 Hz output sees; the collector's step follows).
+// Targets (../shared/DESIGN.md): whole mission >= 500x real time LiDAR only, >= 100x with
+// the depth camera rendered.
 //
 // Two ways of running the same flights:
 //   BM_WholeMission       as fast as possible: the real-time factor. The next tick comes
@@ -50,8 +52,9 @@ const Flight kFlights[] = {
 
 void RunFlight(benchmark::State& state, bool paced) {
   const Flight& f = kFlights[state.range(0)];
-  std::vector<double> ticks;
+  std::vector<double> ticks, outputs;
   ticks.reserve(1 << 16);
+  outputs.reserve(1 << 16);
   SimSummary summary;
   for (auto _ : state) {
     SimMissionOptions o;
@@ -67,6 +70,7 @@ void RunFlight(benchmark::State& state, bool paced) {
       return;
     }
     ticks.clear();
+    outputs.clear();
     const lua::ExplorerWorker::Blocked blocked0 = lua::ExplorerWorker::TotalBlocked();
     constexpr std::chrono::milliseconds kPeriod(20);
     auto next = std::chrono::steady_clock::now();
@@ -77,6 +81,7 @@ void RunFlight(benchmark::State& state, bool paced) {
       }
       if (!sim.Tick()) break;
       ticks.push_back(sim.last_engine_seconds() * 1e6);
+      outputs.push_back(sim.last_output_seconds() * 1e6);
     }
     summary = sim.Summary();
     // How often a tick found the explorer's job still under way, and how long it waited.
@@ -85,7 +90,14 @@ void RunFlight(benchmark::State& state, bool paced) {
     state.counters["explorer_wait_ms"] = 1e3 * (blocked.seconds - blocked0.seconds);
   }
   std::sort(ticks.begin(), ticks.end());
-  auto pct = [&](double p) { return ticks[std::min(ticks.size() - 1, static_cast<std::size_t>(p * ticks.size()))]; };
+  std::sort(outputs.begin(), outputs.end());
+  auto at = [](const std::vector<double>& v, double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))]; };
+  auto pct = [&](double p) { return at(ticks, p); };
+  // To the command sent: the tick's latency against the 50 Hz deadline (the collector's
+  // step after it is not).
+  state.counters["out_p50_us"] = at(outputs, 0.5);
+  state.counters["out_p99.9_us"] = at(outputs, 0.999);
+  state.counters["out_max_us"] = outputs.back();
   if (!paced) state.counters["real_time_factor"] = summary.real_time_factor;
   state.counters["sim_s"] = summary.sim_time_s;
   state.counters["tick_p50_us"] = pct(0.5);
