@@ -287,6 +287,7 @@ bool WindowEstimator::InitFromLidar(const LidarWindowDetection& d, double t) {
   tracks_.back().estimate.lidar_detections_outside = d.inside ? 0 : 1;
   tracks_.back().planes_crossed = OpeningsNear(d, params_.apriori_altitude_tol);
   RuleOut(tracks_.back(), d);
+  NoteCutFrom(tracks_.back(), d);
   tracks_.back().first_match = d.apriori_index;
   CommonAprioriOpening(tracks_.back());
   return true;
@@ -312,6 +313,10 @@ void WindowEstimator::RuleOut(Track& tr, const LidarWindowDetection& d) const {
     if (!(within & (1u << k)) && tr.ruled_out[k] < 255) ++tr.ruled_out[k];
 }
 
+void WindowEstimator::NoteCutFrom(Track& tr, const LidarWindowDetection& d) {
+  if (d.part && d.apriori_index >= 0 && d.apriori_index < 32) tr.cut_from |= 1u << d.apriori_index;
+}
+
 // A LiDAR-only estimate's altitude and height, after every step: the a-priori windows of
 // its filtered width (within apriori_width_tol) whose openings its planes crossed — else
 // the one its first pair matched — and of those the part of the openings common to all,
@@ -328,6 +333,11 @@ void WindowEstimator::CommonAprioriOpening(Track& tr) const {
   for (int k = 0; k < n; ++k)
     if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < params_.apriori_width_tol)
       candidates |= 1u << k;
+  // A part of a wider opening (an obstacle close behind it) is of the window it was cut
+  // from, whatever its width fits: the 1.5-1.6 m free part of a 2.28 m window fitted a
+  // 1.59 m a-priori window 0.76 m lower, and the estimate, safe, moved to 0.08 m above the
+  // real sill (generated obstacle_behind 60). Both stay candidates until planes rule one out.
+  candidates |= tr.cut_from;
   // Those a plane ruled out are not it (a plane between one's lintel and another's saw
   // the window), unless that leaves none: then the planes disagree and all stay.
   std::uint32_t standing = 0;
@@ -446,6 +456,7 @@ void WindowEstimator::LinkLidarDetections(double t) {
     if (UsesApriori(mode_)) {
       tracks_[k].planes_crossed |= OpeningsNear(d, params_.apriori_altitude_tol);
       RuleOut(tracks_[k], d);
+      NoteCutFrom(tracks_[k], d);
     }
     Pending p;
     p.track = k;

@@ -187,6 +187,9 @@ class WindowEstimator {
     // lintel flown into).
     std::array<std::uint8_t, 32> ruled_out{};
     int first_match = -1;
+    // The a-priori windows its parts (LidarWindowDetection::part) were cut from: a part's
+    // width is not its window's, and may be another a-priori window's.
+    std::uint32_t cut_from = 0;
     bool altitude_measured = false;
     bool once_safe = false;  // marked safe once, then narrowed below passable
   };
@@ -213,6 +216,7 @@ class WindowEstimator {
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
   std::uint32_t OpeningsNear(const LidarWindowDetection& d, double tol) const;
   void RuleOut(Track& tr, const LidarWindowDetection& d) const;
+  static void NoteCutFrom(Track& tr, const LidarWindowDetection& d);
   static constexpr int kRuledOut = 3;
   void CommonAprioriOpening(Track& tr) const;
   void SelectBest(const Eigen::Vector3d& uav);

@@ -106,6 +106,7 @@ int CheckOpening(const PreparedScan& scan, const Pose& pose, bool inside, const 
     LidarWindowDetection part = det;
     part.e1 = BodyToWorld2D(pose, a + u0 * t);
     part.e2 = BodyToWorld2D(pose, a + u1 * t);
+    part.part = true;
     out->push_back(part);
     ++parts;
   }

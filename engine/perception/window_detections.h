@@ -38,6 +38,10 @@ struct LidarWindowDetection {
   // Alg. 4: another a-priori window at another altitude fits as well (the scan plane
   // crosses both): `z` may be the wrong one's. Such a pair does not start an estimate.
   bool altitude_ambiguous = false;
+  // A free part of a wider opening, cut by returns inside it (CheckOpening: an obstacle
+  // close behind, a mullion). Its width is not the window's: `apriori_index` and `z` are
+  // those of the whole opening the detector's pair matched.
+  bool part = false;
 
   // Eq. 3.37-3.40.
   LidarMeasurement Measurement() const {

@@ -392,6 +392,54 @@ TEST(WindowEstimator, PlanesThatSawTheOpeningWhereOneWindowHasWallRuleItOut) {
   EXPECT_FALSE(near.estimates()[0].safe);
 }
 
+// A free part of a wider window (an obstacle close behind part of it, CheckOpening) is of
+// the window it was cut from: the 1.55 m part of a 2.28 m window fits a 1.59 m a-priori
+// window 0.77 m lower, whose opening the plane crosses too (within apriori_altitude_tol).
+// Taken by its width, the estimate was safe at the lower window's altitude, 0.08 m above
+// the real sill (generated obstacle_behind 60). Both are candidates, the common opening too
+// low to pass; the planes at 1.8 m, outside the lower one's opening, rule it out.
+TEST(WindowEstimator, APartOfAWiderWindowIsOfTheWindowItWasCutFrom) {
+  const std::vector<AprioriWindow> apriori = {{2.28, 1.69, 1.77}, {1.59, 0.86, 1.0}};
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, apriori);
+  WindowGeometry g = Truth();
+  g.width = 1.55;
+  g.center.z() = 1.77;
+  for (int k = 0; k <= p.k_safe + 20; ++k) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = 1.8;
+    d.apriori_index = 0;  // the whole window's pair matched the 2.28 m one
+    d.z = 1.77;
+    d.part = true;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k);
+    ASSERT_EQ(est.estimates().size(), 1u);
+    const WindowEstimate& e = est.estimates()[0];
+    if (e.safe) {
+      EXPECT_NEAR(e.x[kCz], 1.77, 1e-9) << k;
+    }
+  }
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_TRUE(e.safe);
+  EXPECT_NEAR(e.x[kCz], 1.77, 1e-9);
+  EXPECT_NEAR(e.x[kHeight], 1.69, 1e-9);
+  // From a plane both openings contain, the part may be either: only their common
+  // opening (0.93-1.43 m) is known open, too little to pass.
+  WindowEstimator low(EstimationMode::kLidarApriori, p, apriori);
+  for (int k = 0; k <= p.k_safe + 20; ++k) {
+    LidarWindowDetection d = Lidar(g);
+    d.scan_z = 1.2;
+    d.apriori_index = 0;
+    d.z = 1.77;
+    d.part = true;
+    low.AddLidarDetection(d);
+    low.Step(kUav, 0.05 * k);
+  }
+  ASSERT_EQ(low.estimates().size(), 1u);
+  EXPECT_FALSE(low.estimates()[0].safe);
+  EXPECT_NEAR(low.estimates()[0].x[kHeight], 1.43 - 0.925, 1e-9);
+}
+
 TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
   WindowEstimatorParams p;
   p.k_safe = 10;
