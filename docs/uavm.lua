@@ -466,6 +466,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field through_beams? integer [beams] [1, 10000], default 3. A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
 ---@field through_depth? number [m] [0, 100], default 0.6. ... this far behind it, perpendicular ...
 ---@field reach? number [m] [0, 100], default 6. ... within this past an end of the wall seen.
+---@field open_width? number [m] (0, 100], default 3. A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive beams all returning from `through_depth` behind it) is no wall: no window is put there.
 ---@field max_beams? integer [beams] [16, 1048576], default 16384. A scan with more beams is a corrupt message and is refused.
 
 ---@class uavm.DepthDetectorParams

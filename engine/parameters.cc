@@ -222,6 +222,13 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
           Nested("facade", &P::facade,
                  Real("reach", &FacadeLinesSettings::reach, "m", Closed(0, 100),
                       {"", "... within this past an end of the wall seen.", "`sun_reach`."})),
+          Nested("facade", &P::facade,
+                 Real("open_width", &FacadeLinesSettings::open_width, "m", OpenClosed(0, 100),
+                      {"", "A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive "
+                           "beams all returning from `through_depth` behind it) is no wall: no window is put there.",
+                       "Collinear walls merged into one line span the mouth of a U-shaped building, or run past a "
+                       "corner to a wall further on; wider than any window (2.6 m), whose room is seen between "
+                       "its jambs."})),
           Nested("limits", &P::limits,
                  Integer("max_beams", &ScanLimits::max_beams, "beams", Closed(16, 1 << 20),
                          {"", "A scan with more beams is a corrupt message and is refused.",

@@ -6,6 +6,24 @@
 
 namespace uavm {
 
+void FacadeLine::AddOpenSpan(double a, double b) {
+  for (int k = 0; k < open_span_count; ++k) {
+    Eigen::Vector2d& o = open_spans[k];
+    if (b >= o.x() && a <= o.y()) {  // overlapping: one stretch
+      o = {std::min(o.x(), a), std::max(o.y(), b)};
+      return;
+    }
+  }
+  if (open_span_count < kMaxOpenSpans) {
+    open_spans[open_span_count++] = {a, b};
+    return;
+  }
+  int narrowest = 0;  // full: the widest stretches stay
+  for (int k = 1; k < open_span_count; ++k)
+    if (open_spans[k].y() - open_spans[k].x() < open_spans[narrowest].y() - open_spans[narrowest].x()) narrowest = k;
+  if (b - a > open_spans[narrowest].y() - open_spans[narrowest].x()) open_spans[narrowest] = {a, b};
+}
+
 FacadeLines::FacadeLines(const FacadeLinesSettings& params) : params_(params) {
   lines_.reserve(static_cast<std::size_t>(std::max(1, params_.max_lines)));
 }
@@ -58,6 +76,34 @@ void FacadeLines::SeeThrough(const PreparedScan& scan, const Pose& pose) {
     const Eigen::Vector2d inward = -l.outward;
     const double d0 = inward.dot(l.point - o);
     if (!(d0 > 0.0)) continue;  // seen from behind: not the side the line was seen from
+    // Within the seen extent: runs of consecutive beams all returning from well behind the
+    // line, wider than a window (open_width).
+    bool in_run = false;
+    double run_lo = 0.0, run_hi = 0.0;
+    auto close_run = [&] {
+      if (in_run && run_hi - run_lo >= params_.open_width) l.AddOpenSpan(run_lo, run_hi);
+      in_run = false;
+    };
+    for (int i = 0; i < n; ++i) {
+      const double b = pose.yaw + scan.Bearing(i);
+      const Eigen::Vector2d u(std::cos(b), std::sin(b));
+      const double c = u.dot(inward);
+      const double s = c > 0.1 ? l.direction.dot(o + (d0 / c) * u - l.point) : -1.0;
+      if (!(s >= 0.0 && s <= l.length)) {
+        close_run();
+        continue;
+      }
+      const bool through = scan.HasReturn(i) && scan.ranges[static_cast<std::size_t>(i)] * c - d0 >= params_.through_depth;
+      if (!through) {
+        close_run();
+        continue;
+      }
+      if (!in_run) run_lo = run_hi = s;
+      in_run = true;
+      run_lo = std::min(run_lo, s);
+      run_hi = std::max(run_hi, s);
+    }
+    close_run();
     for (const bool after : {true, false}) {
       past_.clear();
       for (int i = 0; i < n; ++i) {
@@ -158,6 +204,13 @@ void FacadeLines::Add(const FacadeLine& seen, const Eigen::Vector2d& uav) {
     // The places seen through, on the merged line (and never inside its seen extent).
     merged.open_before = std::min(0.0, std::max(l.open_before + shift, seen.open_before + (seen.point - merged.point).dot(dir)));
     merged.open_after = std::max(merged.length, std::min(l.open_after + shift, seen.open_after + (seen.point - merged.point).dot(dir)));
+    // The stretches seen through, on the merged line.
+    merged.open_span_count = 0;
+    for (const FacadeLine* src : {static_cast<const FacadeLine*>(&l), &seen}) {
+      const double d = (src->point - merged.point).dot(dir);
+      for (int k = 0; k < src->open_span_count; ++k)
+        merged.AddOpenSpan(src->open_spans[k].x() + d, src->open_spans[k].y() + d);
+    }
     merged.confirmed = l.confirmed || merged.seen_from_max - merged.seen_from_min >= params_.confirm_travel ||
                        merged.distance_max - merged.distance_min >= params_.confirm_travel;
     l = merged;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <vector>
 
@@ -49,6 +50,12 @@ struct FacadeLinesSettings {
   int through_beams = 3;
   double through_depth = 0.6;
   double reach = 6.0;
+  // [m] A stretch of a line's seen extent this wide that one outdoor scan saw through —
+  // consecutive beams all returning `through_depth` or more behind it — is no wall: the
+  // extent of collinear walls merged into one line spans the mouth of a U-shaped building
+  // or runs past a corner to a wall further on. Wider than any window, whose room the
+  // outdoor mode sees between its jambs.
+  double open_width = 3.0;
 };
 
 struct FacadeLine {
@@ -71,6 +78,18 @@ struct FacadeLine {
   // extents (+-inf) where it never did — behind a smoke plume it sees nothing.
   double open_before = -std::numeric_limits<double>::infinity();
   double open_after = std::numeric_limits<double>::infinity();
+  // [m, along from `point`] stretches within the seen extent the outdoor mode saw through
+  // (FacadeLinesSettings::open_width): no wall there, so no window. The widest kept.
+  static constexpr int kMaxOpenSpans = 4;
+  std::array<Eigen::Vector2d, kMaxOpenSpans> open_spans{};  // (from, to) along the line
+  int open_span_count = 0;
+  // Whether [a, b] along the line overlaps a stretch seen through.
+  bool SeenThrough(double a, double b) const {
+    for (int k = 0; k < open_span_count; ++k)
+      if (b > open_spans[k].x() && a < open_spans[k].y()) return true;
+    return false;
+  }
+  void AddOpenSpan(double a, double b);
 };
 
 class FacadeLines {

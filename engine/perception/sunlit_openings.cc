@@ -205,6 +205,12 @@ void LidarWindowDetector::SunlitOpeningsOnLine(const std::vector<AprioriWindow>&
     if (match < 0) return false;
     if ((last - first + 2) * inc + 1e-9 < params_.fov_min) return false;  // line 8
     const Eigen::Vector2d mid = 0.5 * (p1 + p2);
+    // Not where the outdoor mode saw through the line, wider than a window: no wall there
+    // (the mouth of a U-shaped building, past a corner, spanned by collinear walls' line).
+    {
+      const double a1 = line.direction.dot(p1 - line.point), a2 = line.direction.dot(p2 - line.point);
+      if (line.SeenThrough(std::min(a1, a2), std::max(a1, a2))) return false;
+    }
     if (ctx.building_direction) {  // line 12
       const Eigen::Vector2d bd(std::cos(*ctx.building_direction), std::sin(*ctx.building_direction));
       if ((mid - o).dot(bd) < 0.0) return false;

@@ -64,6 +64,7 @@ return {
       through_beams = 3,  -- [beams] [1, 10000] A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
       through_depth = 0.6,  -- [m] [0, 100] ... this far behind it, perpendicular ...
       reach = 6,  -- [m] [0, 100] ... within this past an end of the wall seen.
+      open_width = 3,  -- [m] (0, 100] A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive beams all returning from `through_depth` behind it) is no wall: no window is put there.
       max_beams = 16384,  -- [beams] [16, 1048576] A scan with more beams is a corrupt message and is refused.
     },
     depth = {  -- DepthDetectorParams

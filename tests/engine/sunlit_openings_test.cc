@@ -233,6 +233,47 @@ TEST(SunlitOpenings, TheGroundInATiltedScanIsNoFacade) {
   EXPECT_FALSE(lines.lines().empty());
 }
 
+// The mouth of a U-shaped building: the arms' ends (x in [-8, -4] and [4, 8], y = 5,
+// sunlit) are one facade line across the 8 m between them, and there is no wall there.
+// Behind it the courtyard: its side walls (x = -4, 4) and a broken back wall at y = 12-12.4
+// (pieces too short to be a facade line), sunlit but for x in [-3, 3]. The indoor mode's
+// returns from that shaded stretch, between the silent sunlit ones, were an opening on
+// the line, 2.2 m wide: a window in the air (generated multi_floor 8, u_shape 55, 79,
+// no_open 44; past a corner, corner 69). The outdoor mode saw through the whole mouth.
+TEST(SunlitOpenings, NoneWhereTheOutdoorModeSawThroughTheLineWiderThanAWindow) {
+  std::vector<Segment> scene;
+  scene.push_back({{-8, 5}, {-4, 5}, true, false});
+  scene.push_back({{4, 5}, {8, 5}, true, false});
+  scene.push_back({{-4, 5}, {-4, 12}, false, false});
+  scene.push_back({{4, 5}, {4, 12}, false, false});
+  for (int k = 0; k < 10; ++k) {
+    const double x0 = -4.0 + 0.8 * k, x1 = x0 + 0.8, y = k % 2 == 0 ? 12.0 : 12.4;
+    const bool shaded = x0 >= -3.0 - 1e-9 && x1 <= 3.0 + 1e-9;
+    if (shaded) {
+      scene.push_back({{x0, y}, {x1, y}, false, false});
+    } else if (x0 < -3.0 && x1 > -3.0) {
+      scene.push_back({{x0, y}, {-3.0, y}, true, false});
+      scene.push_back({{-3.0, y}, {x1, y}, false, false});
+    } else if (x0 < 3.0 && x1 > 3.0) {
+      scene.push_back({{x0, y}, {3.0, y}, false, false});
+      scene.push_back({{3.0, y}, {x1, y}, true, false});
+    } else {
+      scene.push_back({{x0, y}, {x1, y}, true, false});
+    }
+  }
+  const FacadeLines lines = SeenFacade(scene, false);
+  bool across = false;  // the arms' ends are one line, spanning the mouth
+  for (const FacadeLine& l : lines.lines())
+    if (l.confirmed && std::abs(l.direction.y()) < 0.02 && std::abs(l.point.y() - 5.0) < 0.05 && l.length > 12.0) {
+      across = true;
+      EXPECT_TRUE(l.SeenThrough(l.direction.dot(Eigen::Vector2d(-1.0, 5.0) - l.point) - 0.1,
+                                l.direction.dot(Eigen::Vector2d(1.0, 5.0) - l.point) + 0.1));
+    }
+  ASSERT_TRUE(across);
+  for (const Eigen::Vector2d& uav : {Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(-0.5, 1.5), Eigen::Vector2d(0.0, 0.0)})
+    EXPECT_TRUE(IndoorLook(scene, lines, uav, true).empty()) << uav.transpose();
+}
+
 TEST(SunlitOpenings, ThePipelineFeedsThemToTheEstimator) {
   const std::vector<Segment> scene = Scene(Fill::kOpen);
   EnginePipeline pipeline(EstimationMode::kLidarApriori, kApriori);
