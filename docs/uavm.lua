@@ -434,6 +434,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_duplicate? number [m] [0, 10], default 0.3. Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
 ---@field alignment_weight? number [m] [0, 100], default 0.5. Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
 ---@field max_misalignment? number [rad] [0, π/2], default 0.5235987755982988. Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+---@field max_jamb_offset? number [m] [0, 10], default 0.3. Standalone pairs whose edges both end walls running along the pair, the far edge this far off the better placed wall (plus its direction's uncertainty over the pair's width), are not a window in one wall.
 ---@field perpendicular_jambs? boolean default true. From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
 ---@field max_edge_spacing? number [m] (0, 10], default 0.2. Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
 ---@field d_verified? number [m] [0, 10], default 0.5. A dark gap whose centre is this close to one verified open (at the same altitude) is a window.

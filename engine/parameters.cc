@@ -96,6 +96,13 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                {"", "Standalone pairs whose line turns more than this from the wall either edge ends are not a window "
                     "in that wall.",
                 "The reveal case above, when the proper pair is not available."}),
+          Real("max_jamb_offset", &P::max_jamb_offset, "m", Closed(0, 10),
+               {"", "Standalone pairs whose edges both end walls running along the pair, the far edge this far off the "
+                    "better placed wall (plus its direction's uncertainty over the pair's width), are not a window "
+                    "in one wall.",
+                "A pillar's face 0.64 m before the facade: a pair from its corner to the jamb turned 19° from the "
+                "facade, within `max_misalignment`, and fitted another a-priori width (generated annex 47). A "
+                "window's jambs lie on one face."}),
           Boolean("perpendicular_jambs", &P::perpendicular_jambs,
                   {"", "From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window "
                        "line, is aligned too.",

@@ -307,6 +307,38 @@ double LidarWindowDetector::WallMisalignment(const EdgeCandidate& a, const EdgeC
   return misalignment;
 }
 
+bool LidarWindowDetector::OnOffsetWalls(const EdgeCandidate& a, const EdgeCandidate& b) const {
+  // A window's jambs lie on one face of its wall. The angle test (WallMisalignment) lets a
+  // pair turn up to max_misalignment from its walls, for a far edge found at the inner end
+  // of its reveal (a wall's thickness deep, no wall along the pair there). A pair from a
+  // jamb to the corner of a pillar 0.64 m before the facade turned 19° from the facade and
+  // matched another a-priori width; both its edges end walls along the pair (the facade,
+  // the pillar's face). Measured on the better placed of the two walls (a short segment's
+  // direction is its few beams' scatter), the far edge lies off it by more than a face's
+  // roughness.
+  const Eigen::Vector2d d = b.point - a.point;
+  const double w = d.norm();
+  if (!(w > 1e-9)) return false;
+  const Eigen::Vector2d line = d / w;
+  const double along_max = std::sin(params_.max_misalignment);
+  auto along = [&](const Eigen::Vector2d& wall) {
+    return wall.squaredNorm() > 0.0 && std::abs(line.x() * wall.y() - line.y() * wall.x()) < along_max;
+  };
+  if (!(along(a.wall_direction) || along(a.other_wall_direction))) return false;
+  if (!(along(b.wall_direction) || along(b.other_wall_direction))) return false;
+  // Each wall's direction is known to about its returns' scatter (a third of the IEPF
+  // threshold at its range) over its length, twice: the far edge's offset from the better
+  // one carries that uncertainty over the pair's width.
+  auto direction_error = [&](const EdgeCandidate& e) {
+    const double scatter = std::max(params_.d_thr_iepf, params_.d_thr_iepf_per_m * e.range) / 3.0;
+    return 2.0 * scatter / std::max(e.segment_length, 0.1);
+  };
+  const EdgeCandidate& better = direction_error(a) <= direction_error(b) ? a : b;
+  if (!along(better.wall_direction)) return false;
+  const Eigen::Vector2d normal(-better.wall_direction.y(), better.wall_direction.x());
+  return std::abs(normal.dot(d)) > params_.max_jamb_offset + w * direction_error(better);
+}
+
 bool LidarWindowDetector::VerifiedOpen(const LidarWindowDetection& det,
                                        const LidarScanContext& ctx) const {
   if (!ctx.verified_open) return false;
@@ -388,6 +420,7 @@ void LidarWindowDetector::DetectStandalone(const std::vector<AprioriWindow>& apr
       det.altitude_ambiguous = ambiguous;
       const double misalignment = WallMisalignment(a, b, ctx.inside);
       if (misalignment > std::sin(params_.max_misalignment)) continue;
+      if (OnOffsetWalls(a, b)) continue;
       if (dark && !VerifiedOpen(det, ctx)) {
         dark_gaps_.push_back(det);
         continue;

@@ -70,6 +70,11 @@ struct LidarDetectorParams {
   // [rad] pairs whose line turns more than this from the wall of either edge are not a
   // window in that wall (e.g. the far edge found at the inner end of a reveal).
   double max_misalignment = DegToRad(30.0);
+  // [m] Pairs whose edges end walls running along the pair (within max_misalignment),
+  // this far apart across the better placed one (plus its direction's uncertainty over
+  // the pair's width), are no window in one wall: a pillar's face before the facade,
+  // paired with a jamb.
+  double max_jamb_offset = 0.3;
   // From inside, a jump edge ending a wall at right angles to the pair is aligned too (a
   // reveal's end, a side wall's end at a corner).
   bool perpendicular_jambs = true;
@@ -232,6 +237,9 @@ class LidarWindowDetector {
                              const LidarScanContext& ctx) const;
   // sin of the largest angle between the pair's line and the walls its edges end.
   double WallMisalignment(const EdgeCandidate& a, const EdgeCandidate& b, bool inside) const;
+  // Whether a and b end walls that run along the pair, parallel to each other, but more
+  // than max_jamb_offset apart across them (two faces, not one wall).
+  bool OnOffsetWalls(const EdgeCandidate& a, const EdgeCandidate& b) const;
   // A dark gap at a centre a scan seeing black found open (ctx.verified_open).
   bool VerifiedOpen(const LidarWindowDetection& det, const LidarScanContext& ctx) const;
   // Appends the best-scored pair of each window to `out`, dropping the pairs near it.

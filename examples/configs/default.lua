@@ -32,6 +32,7 @@ return {
       d_duplicate = 0.3,  -- [m] [0, 10] Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
       alignment_weight = 0.5,  -- [m] [0, 100] Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
       max_misalignment = 0.5235987755982988,  -- [rad] = 30° [0, π/2] Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+      max_jamb_offset = 0.3,  -- [m] [0, 10] Standalone pairs whose edges both end walls running along the pair, the far edge this far off the better placed wall (plus its direction's uncertainty over the pair's width), are not a window in one wall.
       perpendicular_jambs = true,  -- From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
       max_edge_spacing = 0.2,  -- [m] (0, 10] Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
       d_verified = 0.5,  -- [m] [0, 10] A dark gap whose centre is this close to one verified open (at the same altitude) is a window.

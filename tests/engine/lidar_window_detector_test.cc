@@ -128,6 +128,47 @@ TEST(StandaloneDetection, WindowBesidePerpendicularWall) {
   EXPECT_NEAR(dets[0].Measurement().w, 2.0, 0.06);
 }
 
+// Generated annex 47: a pillar 0.64 m deep stands before the facade beside a 1.36 m
+// window. The pair from the pillar's outer corner to the window's far jamb is 1.9 m, the
+// width of another a-priori window, and turns 19° from the facade, within
+// max_misalignment; both its edges end walls along it (the pillar's face, the facade).
+// Not a window in one wall (max_jamb_offset); the window itself is still found.
+TEST(StandaloneDetection, APairFromAPillarsFaceToAJambIsNoWindow) {
+  std::vector<PlanarSegment> scene;
+  AddWall(&scene, {0, -8}, {0, 8}, {{8.0, 9.36}});     // the window: y in [0, 1.36]
+  AddWall(&scene, {0, -1.08}, {-0.64, -1.08});          // the pillar, 0.65 x 0.64 m
+  AddWall(&scene, {-0.64, -1.08}, {-0.64, -0.43});
+  AddWall(&scene, {-0.64, -0.43}, {0, -0.43});
+  AddWall(&scene, {5, -8}, {5, 8});                     // the room's back wall
+  const std::vector<AprioriWindow> apriori = {{1.9, 1.5, 2.5}, {1.36, 2.0, 2.5}};
+  int pillar_pairs = 0, windows = 0, views = 0;
+  for (double y : {-6.0, -4.0, -2.0, 0.0}) {
+    for (double x : {-9.0, -7.0, -5.0}) {
+      LidarWindowDetector det;
+      const Pose uav = At(x, y);
+      ASSERT_TRUE(det.ProcessScan(synthetic::CastPlanarScan(scene, uav, PlanarScannerModel::Stability())));
+      LidarScanContext ctx;
+      ctx.uav = uav;
+      ctx.black_invisible = true;
+      std::vector<LidarWindowDetection> out;
+      det.DetectStandalone(apriori, ctx, &out);
+      ++views;
+      for (const LidarWindowDetection& d : out) {
+        const double cy = d.Measurement().cy, w = d.Measurement().w;
+        if (d.apriori_index == 0) {
+          ++pillar_pairs;
+          ADD_FAILURE() << "a " << w << " m pair at y " << cy << " from " << x << ", " << y;
+        }
+        if (d.apriori_index == 1 && std::abs(cy - 0.68) < 0.1) ++windows;
+      }
+    }
+  }
+  EXPECT_EQ(pillar_pairs, 0);
+  // From y = -6 and -4 the pillar hides part of the window; from the others it is found
+  // (6 of the 12 views, as without the test of the jambs' faces).
+  EXPECT_GE(windows, views / 2) << windows << " of " << views;
+}
+
 TEST(LinkToEstimates, FindsTheEdgesOfAnOffsetEstimate) {
   LidarWindowDetector det;
   const Pose uav = At(-5.0, 0.5, 0.3);
