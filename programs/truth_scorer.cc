@@ -30,7 +30,7 @@ void TruthScorer::OnTick(const sim::Simulator& s, const std::vector<WindowEstima
       const double d = sim::ApertureDistance(w, c);
       if (d < nearest) nearest = d, at = &w;
       if (w.state != sim::OpeningState::kOpen) continue;
-      open = std::min(open, d);
+      open = std::min(open, std::min(d, BandDistance(w, c, e.x[kHeight])));
       part = part || PassablePartOf(w, c, e.x[kWidth]);
     }
     if (part) open = 0.0;
@@ -83,6 +83,20 @@ bool TruthScorer::PassablePartOf(const sim::WorldWindow& w, const Eigen::Vector3
   const double off_plane = std::max(0.0, std::abs(d.dot(n)) - 0.5 * w.thickness);
   return off_plane <= kFalseSafeDistance && std::abs(d.z()) <= kFalseSafeDistance && width > 0.0 &&
          std::abs(d.dot(along)) + 0.5 * width <= 0.5 * w.geometry.width + kPartTolerance;
+}
+
+// A LiDAR-only estimate that fits several a-priori windows is the band of their openings
+// common to all (CommonAprioriOpening): of a 1.95 m high window with a 1.48 m one whose
+// opening overlaps its lower half, the 0.92 m band above the sill, centred 0.52 m below
+// the window's centre (generated windy 20). Flown through at its centre, the UAV passes
+// the window; its altitude is not scored by the window's centre.
+double TruthScorer::BandDistance(const sim::WorldWindow& w, const Eigen::Vector3d& c, double height) {
+  if (!(height > 0.0) || !(std::abs(c.z() - w.geometry.center.z()) + 0.5 * height <=
+                           0.5 * w.geometry.height + kPartTolerance))
+    return std::numeric_limits<double>::infinity();
+  Eigen::Vector3d at = c;
+  at.z() = w.geometry.center.z();
+  return sim::ApertureDistance(w, at);
 }
 
 Eigen::Vector3d TruthScorer::FrameError(const WindowEstimate& e, const Eigen::Vector3d& shift) {

@@ -68,6 +68,11 @@ class TruthScorer {
   // Whether an estimate centred at c (true frame), `width` wide, is a passable part of the
   // open window w: its width within the aperture, in the wall, at the window's altitude.
   static bool PassablePartOf(const sim::WorldWindow& w, const Eigen::Vector3d& c, double width);
+  // [m] How far an estimate centred at c, `height` high, is from the open window w's
+  // aperture when its whole height lies within the window's (to kPartTolerance): measured
+  // at the window's altitude, since a band of the opening is in it (CommonAprioriOpening
+  // reports the part of the openings common to several a-priori windows). Infinity otherwise.
+  static double BandDistance(const sim::WorldWindow& w, const Eigen::Vector3d& c, double height);
 
   // After each engine tick. `estimates` as the engine has them (localisation frame),
   // `used_window` the id the command flies through (-1: none), `hover` the command sent

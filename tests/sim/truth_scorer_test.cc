@@ -27,5 +27,24 @@ TEST(TruthScorer, APassablePartOfAnOpenWindowIsInIt) {
   EXPECT_FALSE(TruthScorer::PassablePartOf(w, {0.0, 2.0, 1.7}, 1.3));    // beside the window
 }
 
+// Generated windy 20: a 1.95 m high open window (1.03-2.98 m) and a 1.48 m high a-priori
+// window whose opening overlaps its lower part; the estimate is the band common to both,
+// 1.03-1.95 m, centred 0.52 m below the window's centre. Within the opening, it is in it;
+// a band reaching beyond the sill or the lintel, or off the wall, is not.
+TEST(TruthScorer, ABandOfAnOpenWindowsHeightIsInIt) {
+  sim::WorldWindow w;
+  w.geometry.center = {0, 0, 2.0071};
+  w.geometry.yaw = 0.0;
+  w.geometry.width = 1.857;
+  w.geometry.height = 1.9525;
+  w.thickness = 0.35;
+  const Eigen::Vector3d band(-0.3, 0.2, 1.49);
+  EXPECT_GT(sim::ApertureDistance(w, band), TruthScorer::kFalseSafeDistance);  // by its centre: false
+  EXPECT_LE(TruthScorer::BandDistance(w, band, 0.92), TruthScorer::kFalseSafeDistance);
+  EXPECT_GT(TruthScorer::BandDistance(w, band, 1.2), 1e9);  // reaches 0.18 m below the sill
+  EXPECT_GT(TruthScorer::BandDistance(w, {-0.3, 0.2, 0.9}, 0.5), 1e9);  // below the window
+  EXPECT_GT(TruthScorer::BandDistance(w, {-1.2, 0.2, 1.49}, 0.92), TruthScorer::kFalseSafeDistance);  // off the wall
+}
+
 }  // namespace
 }  // namespace uavm::programs
