@@ -515,7 +515,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field n_min? integer [0, 100000], default 10. Detections an estimate needs to be the best. (3.3.2)
 ---@field min_safe_width? number [m] [0, 50], default 1.3. Narrower estimates are never marked safe, nor chosen as the best.
 ---@field min_safe_height? number [m] [0, 50], default 0.75. Lower estimates are never marked safe, nor chosen as the best.
----@field apriori_width_tol? number [m] [0, 5], default 0.1. An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
+---@field apriori_width_tol? number [m] [0, 5], default 0.1. An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice the filtered width's standard deviation, of its filtered width (and whose opening one of its scan planes crossed).
 ---@field narrowed_margin? number [m] [0, 5], default 0.1. A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no longer safe (kept, and safe again once passable).
 ---@field probe_altitude_tol? number [m] [0, 5], default 0.2. Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori window's opening rule that window out of an estimate's candidates.
 ---@field min_lidar_detections? integer [1, 100000], default 5. In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)

@@ -415,10 +415,13 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                 "0.65 m higher than the real one, and the UAV flew into the lintel). That part must pass the "
                 "0.45 m body with 0.15 m above and below."}),
           Real("apriori_width_tol", &P::apriori_width_tol, "m", Closed(0, 5),
-               {"", "An estimate from LiDAR pairs may be each a-priori window whose width is within this of its "
-                    "filtered width (and whose opening one of its scan planes crossed).",
+               {"", "An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice "
+                    "the filtered width's standard deviation, of its filtered width (and whose opening one of its scan "
+                    "planes crossed).",
                 "The filtered width is within a few centimetres of the truth (a corner's wide first pair included); "
-                "windows whose widths differ by less cannot be told apart by the LiDAR."}),
+                "windows whose widths differ by less cannot be told apart by the LiDAR. After a few pairs the width "
+                "is known to +-0.07 m only: two pairs (2.16, 1.99 m) made a 2.16 m window the 2.01 m one, 0.76 m "
+                "lower, and safe there (generated interior 8)."}),
           Real("narrowed_margin", &P::narrowed_margin, "m", Closed(0, 5),
                {"", "A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no "
                     "longer safe (kept, and safe again once passable).",

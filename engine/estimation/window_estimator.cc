@@ -329,10 +329,15 @@ void WindowEstimator::CommonAprioriOpening(Track& tr) const {
   if (tr.altitude_measured) return;
   const int n = std::min<int>(32, static_cast<int>(apriori_.size()));
   const double w = tr.filter.x()[kWidth];
+  // Within the tolerance plus twice the filtered width's standard deviation: after two
+  // pairs, 2.16 and 1.99 m, the width was 1.99 m and its filter knew it to +-0.07 m; taken
+  // as the 2.01 m a-priori window's, the estimate was safe at that window's altitude, 0.76 m
+  // below the 2.16 m one it was (generated interior 8). While the width cannot tell two
+  // windows apart, both are candidates.
+  const double width_tol = params_.apriori_width_tol + 2.0 * std::sqrt(std::max(0.0, tr.filter.P()(kWidth, kWidth)));
   std::uint32_t candidates = 0;
   for (int k = 0; k < n; ++k)
-    if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < params_.apriori_width_tol)
-      candidates |= 1u << k;
+    if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < width_tol) candidates |= 1u << k;
   // A part of a wider opening (an obstacle close behind it) is of the window it was cut
   // from, whatever its width fits: the 1.5-1.6 m free part of a 2.28 m window fitted a
   // 1.59 m a-priori window 0.76 m lower, and the estimate, safe, moved to 0.08 m above the

@@ -77,7 +77,7 @@ struct WindowEstimatorParams {
   // it keeps the part of their openings common to all (CommonAprioriOpening), which must
   // still pass the 0.45 m body with margins.
   double min_safe_height = 0.75;
-  double apriori_width_tol = 0.1;  // [m]
+  double apriori_width_tol = 0.1;  // [m] plus twice the filtered width's standard deviation
   // [m] A safe estimate that narrows more than this below min_safe_width or
   // min_safe_height is no longer safe (kept, judged again as it widens).
   double narrowed_margin = 0.1;

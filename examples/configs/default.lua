@@ -113,7 +113,7 @@ return {
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
       min_safe_width = 1.3,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
       min_safe_height = 0.75,  -- [m] [0, 50] Lower estimates are never marked safe, nor chosen as the best.
-      apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
+      apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice the filtered width's standard deviation, of its filtered width (and whose opening one of its scan planes crossed).
       narrowed_margin = 0.1,  -- [m] [0, 5] A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no longer safe (kept, and safe again once passable).
       probe_altitude_tol = 0.2,  -- [m] [0, 5] Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori window's opening rule that window out of an estimate's candidates.
       min_lidar_detections = 5,  -- [1, 100000] In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)

@@ -440,6 +440,46 @@ TEST(WindowEstimator, APartOfAWiderWindowIsOfTheWindowItWasCutFrom) {
   EXPECT_NEAR(low.estimates()[0].x[kHeight], 1.43 - 0.925, 1e-9);
 }
 
+// Two a-priori windows 0.15 m apart in width (2.16 and 2.01 m), the narrower one 0.76 m
+// lower; the plane crosses both openings. After two pairs, 2.16 and 1.99 m, the filtered
+// width was 1.99 m — yet known only to +-0.07 m: taken as the 2.01 m window's by
+// apriori_width_tol alone, the estimate was judged safe at its altitude (generated
+// interior 8). While its width cannot tell them apart, only their common opening counts,
+// too low to pass; once it can (many pairs of 2.16 m), the estimate is the wider window.
+TEST(WindowEstimator, AWidthNotYetKnownWellEnoughKeepsBothAprioriWindows) {
+  const std::vector<AprioriWindow> apriori = {{2.1615, 1.5169, 4.5423}, {2.0115, 0.9898, 3.7849}};
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, apriori);
+  WindowGeometry g = Truth();
+  g.center.z() = 4.5423;
+  int k = 0;
+  auto pair = [&](double width) {
+    WindowGeometry seen = g;
+    seen.width = width;
+    LidarWindowDetection d = Lidar(seen);
+    d.scan_z = 3.7;
+    d.apriori_index = 1;
+    d.z = 3.7849;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k++);
+  };
+  pair(2.16);
+  for (int i = 0; i < 3; ++i) est.Step(kUav, 0.05 * k++);
+  pair(1.99);
+  for (int i = 0; i < p.k_safe + 5; ++i) {
+    est.Step(kUav, 0.05 * k++);
+    ASSERT_EQ(est.estimates().size(), 1u);
+    const WindowEstimate& e = est.estimates()[0];
+    if (e.safe) {  // safe only as an opening of the real (upper) window
+      EXPECT_GE(e.x[kCz] - 0.5 * e.x[kHeight], 4.5423 - 0.5 * 1.5169 - 1e-9) << i;
+    }
+  }
+  for (int i = 0; i < 200; ++i) pair(2.16);
+  const WindowEstimate& e = est.estimates()[0];
+  EXPECT_TRUE(e.safe);
+  EXPECT_NEAR(e.x[kCz], 4.5423, 1e-9);
+}
+
 TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
   WindowEstimatorParams p;
   p.k_safe = 10;
