@@ -434,6 +434,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field d_duplicate? number [m] [0, 10], default 0.3. Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
 ---@field alignment_weight? number [m] [0, 100], default 0.5. Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
 ---@field max_misalignment? number [rad] [0, π/2], default 0.5235987755982988. Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+---@field max_jamb_offset? number [m] [0, 10], default 0.3. Standalone pairs whose edges both end walls running along the pair, the far edge this far off the better placed wall (plus its direction's uncertainty over the pair's width), are not a window in one wall.
 ---@field perpendicular_jambs? boolean default true. From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
 ---@field max_edge_spacing? number [m] (0, 10], default 0.2. Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
 ---@field d_verified? number [m] [0, 10], default 0.5. A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
@@ -466,6 +467,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field through_beams? integer [beams] [1, 10000], default 3. A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
 ---@field through_depth? number [m] [0, 100], default 0.6. ... this far behind it, perpendicular ...
 ---@field reach? number [m] [0, 100], default 6. ... within this past an end of the wall seen.
+---@field open_width? number [m] (0, 100], default 3. A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive beams all returning from `through_depth` behind it) is no wall: no window is put there.
 ---@field max_beams? integer [beams] [16, 1048576], default 16384. A scan with more beams is a corrupt message and is refused.
 
 ---@class uavm.DepthDetectorParams
@@ -513,7 +515,7 @@ function sim.sensor_fault(sensor, seconds) end
 ---@field n_min? integer [0, 100000], default 10. Detections an estimate needs to be the best. (3.3.2)
 ---@field min_safe_width? number [m] [0, 50], default 1.3. Narrower estimates are never marked safe, nor chosen as the best.
 ---@field min_safe_height? number [m] [0, 50], default 0.75. Lower estimates are never marked safe, nor chosen as the best.
----@field apriori_width_tol? number [m] [0, 5], default 0.1. An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
+---@field apriori_width_tol? number [m] [0, 5], default 0.1. An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice the filtered width's standard deviation, of its filtered width (and whose opening one of its scan planes crossed).
 ---@field narrowed_margin? number [m] [0, 5], default 0.1. A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no longer safe (kept, and safe again once passable).
 ---@field probe_altitude_tol? number [m] [0, 5], default 0.2. Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori window's opening rule that window out of an estimate's candidates.
 ---@field min_lidar_detections? integer [1, 100000], default 5. In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)

@@ -96,6 +96,13 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
                {"", "Standalone pairs whose line turns more than this from the wall either edge ends are not a window "
                     "in that wall.",
                 "The reveal case above, when the proper pair is not available."}),
+          Real("max_jamb_offset", &P::max_jamb_offset, "m", Closed(0, 10),
+               {"", "Standalone pairs whose edges both end walls running along the pair, the far edge this far off the "
+                    "better placed wall (plus its direction's uncertainty over the pair's width), are not a window "
+                    "in one wall.",
+                "A pillar's face 0.64 m before the facade: a pair from its corner to the jamb turned 19° from the "
+                "facade, within `max_misalignment`, and fitted another a-priori width (generated annex 47). A "
+                "window's jambs lie on one face."}),
           Boolean("perpendicular_jambs", &P::perpendicular_jambs,
                   {"", "From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window "
                        "line, is aligned too.",
@@ -222,6 +229,13 @@ const ParamStruct<LidarDetectorParams>& Description<LidarDetectorParams>() {
           Nested("facade", &P::facade,
                  Real("reach", &FacadeLinesSettings::reach, "m", Closed(0, 100),
                       {"", "... within this past an end of the wall seen.", "`sun_reach`."})),
+          Nested("facade", &P::facade,
+                 Real("open_width", &FacadeLinesSettings::open_width, "m", OpenClosed(0, 100),
+                      {"", "A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive "
+                           "beams all returning from `through_depth` behind it) is no wall: no window is put there.",
+                       "Collinear walls merged into one line span the mouth of a U-shaped building, or run past a "
+                       "corner to a wall further on; wider than any window (2.6 m), whose room is seen between "
+                       "its jambs."})),
           Nested("limits", &P::limits,
                  Integer("max_beams", &ScanLimits::max_beams, "beams", Closed(16, 1 << 20),
                          {"", "A scan with more beams is a corrupt message and is refused.",
@@ -401,10 +415,13 @@ const ParamStruct<WindowEstimatorParams>& Description<WindowEstimatorParams>() {
                 "0.65 m higher than the real one, and the UAV flew into the lintel). That part must pass the "
                 "0.45 m body with 0.15 m above and below."}),
           Real("apriori_width_tol", &P::apriori_width_tol, "m", Closed(0, 5),
-               {"", "An estimate from LiDAR pairs may be each a-priori window whose width is within this of its "
-                    "filtered width (and whose opening one of its scan planes crossed).",
+               {"", "An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice "
+                    "the filtered width's standard deviation, of its filtered width (and whose opening one of its scan "
+                    "planes crossed).",
                 "The filtered width is within a few centimetres of the truth (a corner's wide first pair included); "
-                "windows whose widths differ by less cannot be told apart by the LiDAR."}),
+                "windows whose widths differ by less cannot be told apart by the LiDAR. After a few pairs the width "
+                "is known to +-0.07 m only: two pairs (2.16, 1.99 m) made a 2.16 m window the 2.01 m one, 0.76 m "
+                "lower, and safe there (generated interior 8)."}),
           Real("narrowed_margin", &P::narrowed_margin, "m", Closed(0, 5),
                {"", "A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no "
                     "longer safe (kept, and safe again once passable).",

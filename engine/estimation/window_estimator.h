@@ -77,7 +77,7 @@ struct WindowEstimatorParams {
   // it keeps the part of their openings common to all (CommonAprioriOpening), which must
   // still pass the 0.45 m body with margins.
   double min_safe_height = 0.75;
-  double apriori_width_tol = 0.1;  // [m]
+  double apriori_width_tol = 0.1;  // [m] plus twice the filtered width's standard deviation
   // [m] A safe estimate that narrows more than this below min_safe_width or
   // min_safe_height is no longer safe (kept, judged again as it widens).
   double narrowed_margin = 0.1;
@@ -187,6 +187,9 @@ class WindowEstimator {
     // lintel flown into).
     std::array<std::uint8_t, 32> ruled_out{};
     int first_match = -1;
+    // The a-priori windows its parts (LidarWindowDetection::part) were cut from: a part's
+    // width is not its window's, and may be another a-priori window's.
+    std::uint32_t cut_from = 0;
     bool altitude_measured = false;
     bool once_safe = false;  // marked safe once, then narrowed below passable
   };
@@ -213,6 +216,7 @@ class WindowEstimator {
   const AprioriWindow* MatchApriori(const DepthWindowDetection& d) const;
   std::uint32_t OpeningsNear(const LidarWindowDetection& d, double tol) const;
   void RuleOut(Track& tr, const LidarWindowDetection& d) const;
+  static void NoteCutFrom(Track& tr, const LidarWindowDetection& d);
   static constexpr int kRuledOut = 3;
   void CommonAprioriOpening(Track& tr) const;
   void SelectBest(const Eigen::Vector3d& uav);

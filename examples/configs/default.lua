@@ -32,6 +32,7 @@ return {
       d_duplicate = 0.3,  -- [m] [0, 10] Standalone pairs whose centres are closer than this describe one window; the best-scored pair is kept.
       alignment_weight = 0.5,  -- [m] [0, 100] Score of a standalone pair = width error + this × sine of the angle between the pair's line and the walls its edges end.
       max_misalignment = 0.5235987755982988,  -- [rad] = 30° [0, π/2] Standalone pairs whose line turns more than this from the wall either edge ends are not a window in that wall.
+      max_jamb_offset = 0.3,  -- [m] [0, 10] Standalone pairs whose edges both end walls running along the pair, the far edge this far off the better placed wall (plus its direction's uncertainty over the pair's width), are not a window in one wall.
       perpendicular_jambs = true,  -- From inside, a jump edge ending a wall at right angles to the pair, the wall in front of the window line, is aligned too.
       max_edge_spacing = 0.2,  -- [m] (0, 10] Standalone pairs with an edge whose beams fall further apart than this on its wall are not reported.
       d_verified = 0.5,  -- [m] [0, 10] A dark gap whose centre is this close to one verified open (at the same altitude) is a window.
@@ -64,6 +65,7 @@ return {
       through_beams = 3,  -- [beams] [1, 10000] A facade line does not run on past the place where this many beams of one outdoor scan return from `through_depth` behind its extension ...
       through_depth = 0.6,  -- [m] [0, 100] ... this far behind it, perpendicular ...
       reach = 6,  -- [m] [0, 100] ... within this past an end of the wall seen.
+      open_width = 3,  -- [m] (0, 100] A stretch of a line's seen extent this wide that one outdoor scan saw through (consecutive beams all returning from `through_depth` behind it) is no wall: no window is put there.
       max_beams = 16384,  -- [beams] [16, 1048576] A scan with more beams is a corrupt message and is refused.
     },
     depth = {  -- DepthDetectorParams
@@ -111,7 +113,7 @@ return {
       n_min = 10,  -- [0, 100000] Detections an estimate needs to be the best. (3.3.2)
       min_safe_width = 1.3,  -- [m] [0, 50] Narrower estimates are never marked safe, nor chosen as the best.
       min_safe_height = 0.75,  -- [m] [0, 50] Lower estimates are never marked safe, nor chosen as the best.
-      apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this of its filtered width (and whose opening one of its scan planes crossed).
+      apriori_width_tol = 0.1,  -- [m] [0, 5] An estimate from LiDAR pairs may be each a-priori window whose width is within this, plus twice the filtered width's standard deviation, of its filtered width (and whose opening one of its scan planes crossed).
       narrowed_margin = 0.1,  -- [m] [0, 5] A safe estimate that narrows more than this below `min_safe_width` or `min_safe_height` is no longer safe (kept, and safe again once passable).
       probe_altitude_tol = 0.2,  -- [m] [0, 5] Three pairs whose tilted scan plane lay, at the window, further than this outside an a-priori window's opening rule that window out of an estimate's candidates.
       min_lidar_detections = 5,  -- [1, 100000] In realsense+lidar, LiDAR detections (Alg. 3) an estimate needs by `k_safe` to be marked safe. (3.3.2)
