@@ -267,6 +267,9 @@ constexpr const char* kLidarMeta = "uavm.LidarDetector";
 
 struct LidarDetectorUd {
   LidarWindowDetector detector;
+  // The facade lines of the outdoor (stability) mode's scans outside, as the pipeline
+  // keeps them: a sensitivity-mode scan outside looks for openings in them (sunlit facades).
+  FacadeLines facade;
   std::vector<AprioriWindow> apriori;
   std::vector<LidarWindowDetection> out;
   std::vector<EstimateForLinking> estimates;
@@ -288,6 +291,7 @@ int NewLidarDetectorL(lua_State* L) {
   std::vector<AprioriWindow> apriori = AprioriField(L, 1);
   LidarDetectorUd* d = NewObject<LidarDetectorUd>(L, kLidarMeta);
   d->detector = LidarWindowDetector(p);
+  d->facade = FacadeLines(p.facade);
   d->apriori = std::move(apriori);
   return 1;
 }
@@ -380,8 +384,10 @@ FlightArgs ReadFlightArgs(lua_State* L, int arg, LidarDetectorUd* d, bool inside
 // detector:detect(scan, pose [, {inside = false, mode = "stability", building_direction,
 //                                 verified_open = {{x, y, z}, ...}, estimates = ctx.windows}]) -> list
 // With estimates, pairs are linked to them (Alg. 3); with a-priori windows, found
-// standalone (Alg. 4); both when both are given. The context and the filter of each run
-// are EnginePipeline::OnScan's (FlightScanContext, FilterFlightDetections).
+// standalone (Alg. 4) and, in a sensitivity-mode scan outside, in the facade lines of the
+// detector's earlier stability-mode scans outside (DetectInSunlitFacade); both when both
+// are given. The context, the facade lines and the filter of each run are
+// EnginePipeline::OnScan's (FlightScanContext, FacadeLines, FilterFlightDetections).
 int LidarDetectL(lua_State* L) {
   LidarDetectorUd* d = CheckLidar(L);
   const LaserScan& scan = CheckScan(L, 2);
@@ -408,11 +414,14 @@ int LidarDetectL(lua_State* L) {
   }
   d->out.clear();
   d->gaps.clear();
+  const bool outdoor_outside = !f.inside && !f.sees_black;
+  if (outdoor_outside) d->facade.NextScan();
   if (!d->detector.ProcessScan(scan)) {
     lua_pushnil(L);
     lua_pushstring(L, ToString(d->detector.stats().last_rejection));
     return 2;
   }
+  if (outdoor_outside) d->facade.AddScan(d->detector.scan(), d->detector.segments(), pose);
   auto run = [&](bool standalone) {
     FilterFlightDetections(d->detector, pose, f.inside, f.sees_black, standalone, d->verified_open, d->opening,
                            &d->run, standalone ? &d->gaps : &d->link_gaps, &d->scratch, &d->opening_stats,
@@ -427,6 +436,7 @@ int LidarDetectL(lua_State* L) {
   if (!d->apriori.empty()) {
     d->run.clear();
     d->detector.DetectStandalone(d->apriori, ctx, &d->run);
+    if (!f.inside && f.sees_black) d->detector.DetectInSunlitFacade(d->apriori, ctx, d->facade.lines(), &d->run);
     run(true);
   }
   lua_createtable(L, static_cast<int>(d->out.size()), 0);

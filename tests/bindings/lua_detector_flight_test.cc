@@ -18,6 +18,7 @@
 
 #include "bindings/mission_host.h"
 #include "engine/engine_pipeline.h"
+#include "tests/support/sunlit_scene.h"
 
 namespace uavm {
 namespace {
@@ -128,6 +129,20 @@ struct Lua {
   lua_State* L;
 };
 
+// `scan` as a Lua expression: uavm.Scan { ranges = {...}, ... } (no return: math.huge).
+std::string LuaScan(const LaserScan& scan) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "uavm.Scan { ranges = {";
+  for (double r : scan.ranges) {
+    if (std::isfinite(r)) o << r << ",";
+    else o << "math.huge,";
+  }
+  o << "}, angle_min = " << scan.angle_min << ", angle_increment = " << scan.angle_increment
+    << ", range_min = " << scan.range_min << ", range_max = " << scan.range_max << " }";
+  return o.str();
+}
+
 std::string Opts(bool inside, bool sees_black) {
   return std::string("{ inside = ") + (inside ? "true" : "false") + ", mode = \"" +
          (sees_black ? "sensitivity" : "stability") + "\" }";
@@ -186,6 +201,51 @@ TEST(LuaDetectorFlight, VerifiedOpenGapBecomesADetectionAsInFlight) {
   EXPECT_FALSE(HasCentreNear(plain, -3.5, 5)) << Show(plain);
   ASSERT_EQ(gaps.size(), 1u) << Show(gaps);
   EXPECT_TRUE(HasCentreNear(gaps, -3.5, 5)) << Show(gaps);
+}
+
+// A window behind a smoke plume on a sunlit facade (tests/support/sunlit_scene.h): the
+// outdoor mode's scans along the search line make the facade lines, and a scan of the
+// indoor mode then finds the opening in them — in the pipeline and, given the same scans
+// in the same order, in the Lua detector (which keeps its own facade lines).
+TEST(LuaDetectorFlight, SunlitFacadeOpeningsAsInFlight) {
+  namespace sun = test::sunlit;
+  const std::vector<sun::Segment> scene = sun::Scene(sun::Fill::kOpen);
+  const std::vector<AprioriWindow> apriori = {{2.0, 2.0, 2.0}};
+  struct Look {
+    LaserScan scan;
+    Pose pose;
+    bool sees_black;
+  };
+  std::vector<Look> looks;
+  for (double x = -2.5; x <= 2.5; x += 0.5)
+    looks.push_back({sun::Render(scene, {x, 1.0}, sun::Mode::kOutdoor, true), sun::At(x, 1.0), false});
+  looks.push_back({sun::Render(scene, {0.5, 1.0}, sun::Mode::kIndoor, true), sun::At(0.5, 1.0), true});
+  EnginePipeline pipeline(EstimationMode::kLidarApriori, apriori);
+  Lua lua;
+  ASSERT_EQ(lua.Run("det = uavm.LidarDetector { apriori = { { width = 2.0, height = 2.0, altitude = 2.0 } } }"), "");
+  for (std::size_t k = 0; k < looks.size(); ++k) {
+    const Look& l = looks[k];
+    pipeline.OnScan(l.scan, l.pose, false, std::nullopt, l.sees_black);
+    std::ostringstream chunk;
+    chunk.precision(17);
+    chunk << "local s = " << LuaScan(l.scan) << "\nout = assert(det:detect(s, { x = " << l.pose.position.x() << ", y = " << l.pose.position.y()
+          << ", z = " << l.pose.position.z() << ", yaw = 0 }, { mode = \"" << (l.sees_black ? "sensitivity" : "stability")
+          << "\" }))";
+    ASSERT_EQ(lua.Run(chunk.str()), "") << k;
+    ExpectSame(lua.Read("out"), Edges(pipeline.last_lidar_detections()), "look " + std::to_string(k));
+  }
+  // The indoor look found the window behind the plume (the outdoor ones could not).
+  const std::vector<Edge> last = lua.Read("out");
+  EXPECT_TRUE(HasCentreNear(last, 0, 5) || HasCentreNear(last, 0, 5.15)) << Show(last);
+  // Without the outdoor scans before it, the Lua detector has no facade line: nothing.
+  Lua fresh;
+  std::ostringstream alone;
+  alone.precision(17);
+  alone << "det = uavm.LidarDetector { apriori = { { width = 2.0, height = 2.0, altitude = 2.0 } } }\n"
+        << "out = assert(det:detect(" << LuaScan(looks.back().scan) << ", { x = 0.5, y = 1, z = 2, yaw = 0 },"
+        << " { mode = \"sensitivity\" }))";
+  ASSERT_EQ(fresh.Run(alone.str()), "");
+  EXPECT_TRUE(fresh.Read("out").empty()) << Show(fresh.Read("out"));
 }
 
 // Bad fields: errors at the caller's line, naming the field.
