@@ -335,9 +335,22 @@ void WindowEstimator::CommonAprioriOpening(Track& tr) const {
   // below the 2.16 m one it was (generated interior 8). While the width cannot tell two
   // windows apart, both are candidates.
   const double width_tol = params_.apriori_width_tol + 2.0 * std::sqrt(std::max(0.0, tr.filter.P()(kWidth, kWidth)));
+  // A window whose width left that band is back only within apriori_width_tol: a 1.39 m
+  // window 0.12 m from a 1.27 m a-priori one, at the band's edge, had it in and out at
+  // every other step; safe, then narrowed, the flythrough gave up (generated divided 1).
   std::uint32_t candidates = 0;
-  for (int k = 0; k < n; ++k)
-    if ((tr.planes_crossed & (1u << k)) && std::abs(w - apriori_[k].width) < width_tol) candidates |= 1u << k;
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t bit = 1u << k;
+    if (!(tr.planes_crossed & bit)) continue;
+    const double dw = std::abs(w - apriori_[k].width);
+    const bool near = (tr.width_left & bit) ? dw < params_.apriori_width_tol : dw < width_tol;
+    if (near) {
+      candidates |= bit;
+      tr.width_seen |= bit;
+    } else if (tr.width_seen & bit) {
+      tr.width_left |= bit;
+    }
+  }
   // A part of a wider opening (an obstacle close behind it) is of the window it was cut
   // from, whatever its width fits: the 1.5-1.6 m free part of a 2.28 m window fitted a
   // 1.59 m a-priori window 0.76 m lower, and the estimate, safe, moved to 0.08 m above the

@@ -190,6 +190,10 @@ class WindowEstimator {
     // The a-priori windows its parts (LidarWindowDetection::part) were cut from: a part's
     // width is not its window's, and may be another a-priori window's.
     std::uint32_t cut_from = 0;
+    // The a-priori windows that were candidates by width (within apriori_width_tol plus
+    // twice the width's standard deviation) and then left that band: they come back only
+    // within apriori_width_tol itself (the band's edge would otherwise make them flicker).
+    std::uint32_t width_seen = 0, width_left = 0;
     bool altitude_measured = false;
     bool once_safe = false;  // marked safe once, then narrowed below passable
   };

@@ -480,6 +480,38 @@ TEST(WindowEstimator, AWidthNotYetKnownWellEnoughKeepsBothAprioriWindows) {
   EXPECT_NEAR(e.x[kCz], 4.5423, 1e-9);
 }
 
+// A 1.39 m window 0.12 m from a 1.27 m a-priori one: at the edge of the width band (the
+// tolerance plus twice the width's standard deviation) that window came in and out as the
+// filtered width wandered by a few centimetres; safe, then narrowed to the two's common
+// opening, the flythrough gave up (generated divided 1). Once out of the band it is back
+// only within apriori_width_tol: safe once, the estimate stays safe.
+TEST(WindowEstimator, AnAprioriWindowThatLeftTheWidthBandDoesNotFlickerBackIn) {
+  const std::vector<AprioriWindow> apriori = {{1.4084, 1.0899, 1.6082}, {1.2679, 0.8852, 1.3163}};
+  WindowEstimatorParams p;
+  WindowEstimator est(EstimationMode::kLidarApriori, p, apriori);
+  WindowGeometry g = Truth();
+  g.center.z() = 1.6082;
+  int k = 0, safe_then_not = 0;
+  bool was_safe = false;
+  for (int i = 0; i < 400; ++i) {
+    WindowGeometry seen = g;
+    seen.width = i < 150 ? 1.42 : 1.385;  // measured wide first, then a little narrow
+    LidarWindowDetection d = Lidar(seen);
+    d.scan_z = 1.41;  // through both openings
+    d.apriori_index = 0;
+    d.z = 1.6082;
+    est.AddLidarDetection(d);
+    est.Step(kUav, 0.05 * k++);
+    ASSERT_EQ(est.estimates().size(), 1u);
+    const bool safe = est.estimates()[0].safe;
+    safe_then_not += was_safe && !safe;
+    was_safe = was_safe || safe;
+  }
+  EXPECT_TRUE(was_safe);
+  EXPECT_EQ(safe_then_not, 0);
+  EXPECT_NEAR(est.estimates()[0].x[kCz], 1.6082, 1e-9);  // the 1.41 m window's own opening
+}
+
 TEST(WindowEstimator, SafeAfterKSafeWithLidarOtherwiseDiscarded) {
   WindowEstimatorParams p;
   p.k_safe = 10;
