@@ -712,10 +712,10 @@ if(UAVM_BUILD_TESTS)
   # l_shape 10: exploring, the UAV flew out through open windows the search had not seen
   # (and the altitude filter took a lintel reading for a 1.4 m fall); it notices the lost
   # ceiling, flies back in the way it came, walls the opening off and leaves by its own
-  # (three excursions through two such windows).
+  # (an excursion through each of two such windows).
   uavm_mission_test(generated_l_shape_10_back_in_through_an_unknown_opening
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${GEN_DIR}/l_shape-10.lua --seed 1 --quiet
-    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out,in,out,in,out,in,out -DUNPLANNED_PASSAGES=w2_f0_1,w1_f0_1
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out,in,out,in,out -DUNPLANNED_PASSAGES=w2_f0_1,w1_f0_1
            -DMAX_FALSE_SAFE=0)
   set_tests_properties(mission_generated_l_shape_10_back_in_through_an_unknown_opening PROPERTIES
                        FIXTURES_REQUIRED gen_l_shape_10)
