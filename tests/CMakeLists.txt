@@ -242,6 +242,11 @@ echo "real scans at $d"
   uavm_mission_test(any_building_windy
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/windy.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out)
+  # A cabinet 0.8 m behind the nearer of two open windows: that passage is blocked, and the
+  # mission goes in (and out) through the other one.
+  uavm_mission_test(any_building_blocked_window_takes_the_other
+    ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/blocked_window.lua --seed 1 --quiet
+    CHECKS -DEXPECT_SUCCESS=true -DEXPECT_PASSAGES=in,out -DMAX_FALSE_SAFE=0)
   uavm_mission_test(any_building_no_open_window_ends
     ARGS ${PROJECT_SOURCE_DIR}/missions/enter_explore_exit.lua --world ${ANY}/no_open_window.lua --seed 1 --quiet
     CHECKS -DEXPECT_SUCCESS=false "-DEXPECT_MESSAGE=^search: no open window found" -DEXPECT_PASSAGES=0)
